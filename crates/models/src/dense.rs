@@ -1,0 +1,68 @@
+//! A plain-Rust forward pass over weights copied out of a Burn [`Mlp`](crate::Mlp).
+//!
+//! Rollouts and evaluation only need inference on small batches, where Burn's per-operation
+//! overhead dominates (see shared/notes/burn-performance.md); this forward allocates once per
+//! call and matches Burn's to 1e-5 (tested).
+
+use crate::mlp::Mlp;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseMlp {
+    /// Per layer: weights row-major `[in, out]`, bias `[out]`, and the two widths.
+    layers: Vec<DenseLayer>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct DenseLayer {
+    weight: Vec<f32>,
+    bias: Vec<f32>,
+    input: usize,
+    output: usize,
+}
+
+impl DenseMlp {
+    pub fn from_mlp(mlp: &Mlp) -> Self {
+        let widths = mlp.shape().0;
+        let layers = mlp
+            .export()
+            .into_iter()
+            .zip(widths.windows(2))
+            .map(|((weight, bias), w)| DenseLayer { weight, bias, input: w[0], output: w[1] })
+            .collect();
+        Self { layers }
+    }
+
+    pub fn input_dim(&self) -> usize {
+        self.layers[0].input
+    }
+
+    pub fn output_dim(&self) -> usize {
+        self.layers.last().map(|l| l.output).unwrap_or(0)
+    }
+
+    /// `input` is row-major `[batch, input_dim]`; returns `[batch, output_dim]`.
+    pub fn forward(&self, input: &[f32]) -> Vec<f32> {
+        let batch = input.len() / self.input_dim();
+        assert_eq!(batch * self.input_dim(), input.len(), "input length is not a multiple of the input width");
+        let mut current = input.to_vec();
+        let last = self.layers.len() - 1;
+        for (i, layer) in self.layers.iter().enumerate() {
+            let mut next = vec![0.0f32; batch * layer.output];
+            for (row_in, row_out) in current.chunks_exact(layer.input).zip(next.chunks_exact_mut(layer.output)) {
+                row_out.copy_from_slice(&layer.bias);
+                // Row-times-matrix with the output row as accumulator: the inner loop is contiguous
+                // in both slices, so it vectorises.
+                for (x, w_row) in row_in.iter().zip(layer.weight.chunks_exact(layer.output)) {
+                    for (o, w) in row_out.iter_mut().zip(w_row) {
+                        *o += x * w;
+                    }
+                }
+                if i < last {
+                    row_out.iter_mut().for_each(|o| *o = o.tanh());
+                }
+            }
+            current = next;
+        }
+        current
+    }
+}

@@ -1,0 +1,140 @@
+use burn::tensor::{Device, Tensor};
+
+use super::*;
+
+fn cpu() -> Device {
+    DeviceKind::Ndarray.device().unwrap()
+}
+
+fn lcg_values(n: usize, seed: u64) -> Vec<f32> {
+    let mut rng = tsl_rng::Rng::seed_from(seed);
+    (0..n).map(|_| rng.uniform(-1.0, 1.0) as f32).collect()
+}
+
+#[test]
+fn dense_forward_matches_burn() {
+    let device = cpu();
+    device.seed(1);
+    let mlp = Mlp::new(&MlpShape::new(9, &[64, 64], 4), &device);
+    let input = lcg_values(9 * 37, 2);
+    let burn_out = to_vec(mlp.forward(matrix(input.clone(), 37, 9, &device)));
+    let dense_out = DenseMlp::from_mlp(&mlp).forward(&input);
+    assert_eq!(burn_out.len(), dense_out.len());
+    for (a, b) in burn_out.iter().zip(&dense_out) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn vae_loss_matches_hand_computed_values() {
+    let device = cpu();
+    // Two samples, 2-D action, 1-D code.
+    let out = CvaeOutput {
+        action: matrix(vec![1.0, 2.0, 0.0, 0.0], 2, 2, &device),
+        mean: matrix(vec![0.0, 1.0], 2, 1, &device),
+        log_std: matrix(vec![0.0, (2.0f32).ln()], 2, 1, &device),
+    };
+    let target = matrix(vec![4.0, 6.0, 0.0, 0.0], 2, 2, &device);
+    let loss = vae_loss(&out, target, 0.5);
+    // ||(-3, -4)|| = 5 and 0 -> mean 2.5.
+    let rec = to_vec(loss.reconstruction)[0];
+    assert!((rec - 2.5).abs() < 1e-5, "{rec}");
+    // KL: sample 1 -> 0; sample 2: 0.5 * (4 + 1 - 1 - ln 4) = 2 - ln 2; mean (2 - ln 2) / 2.
+    let kl = to_vec(loss.kl)[0];
+    let expected = (2.0 - 2.0f32.ln()) / 2.0;
+    assert!((kl - expected).abs() < 1e-5, "{kl} vs {expected}");
+    let total = to_vec(loss.total)[0];
+    assert!((total - (2.5 + 0.5 * expected)).abs() < 1e-5);
+}
+
+#[test]
+fn fit_learns_a_regression_and_stops_on_nan() {
+    let device = cpu().autodiff();
+    device.seed(3);
+    let xs = lcg_values(256, 4);
+    let ys: Vec<f32> = xs.iter().map(|x| (2.0 * x).sin()).collect();
+    let x = matrix(xs, 256, 1, &device);
+    let y = matrix(ys, 256, 1, &device);
+    let model = Mlp::new(&MlpShape::new(1, &[16], 1), &device);
+    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0 };
+    let mse = |m: &Mlp, _: usize| {
+        let err = (m.forward(x.clone()) - y.clone()).square().mean();
+        StepLoss { total: err.clone(), parts: vec![err] }
+    };
+    let (_, history) = fit(model, 300, &optim, "regression", mse, &mut Silent).unwrap();
+    let first = history[0].loss;
+    let last = history.last().unwrap().loss;
+    assert!(last < first * 0.05, "loss {first} -> {last}");
+    assert_eq!(history[10].parts.len(), 1);
+
+    let model = Mlp::new(&MlpShape::new(1, &[4], 1), &device);
+    let nan_at_5 = |m: &Mlp, step: usize| {
+        let out = m.forward(x.clone()).mean();
+        let total = if step == 5 { out.clone().div_scalar(0.0).mul_scalar(0.0) } else { out };
+        StepLoss { total, parts: vec![] }
+    };
+    let err = fit(model, 10, &optim, "diverging", nan_at_5, &mut Silent).unwrap_err().to_string();
+    assert!(err.contains("diverging") && err.contains("step 5"), "{err}");
+}
+
+#[test]
+fn lr_schedule_is_cosine_to_the_final_ratio() {
+    let o = OptimConfig { lr: 1.0, weight_decay: 0.0, lr_final_ratio: 0.1 };
+    assert!((o.lr_at(0, 101) - 1.0).abs() < 1e-12);
+    assert!((o.lr_at(50, 101) - 0.55).abs() < 1e-12);
+    assert!((o.lr_at(100, 101) - 0.1).abs() < 1e-12);
+}
+
+fn meta(robot: &str, shape: CvaeShape) -> CheckpointMeta {
+    CheckpointMeta {
+        task: "circle".into(),
+        robot: robot.into(),
+        links: vec![0.2; 5],
+        latent_dim: shape.latent_dim,
+        architecture: Architecture::Cvae(shape),
+        config_hash: "abc".into(),
+        trained_by: "teacher".into(),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    }
+}
+
+#[test]
+fn checkpoint_round_trip_and_checks() {
+    let device = cpu();
+    device.seed(5);
+    let dir = std::env::temp_dir().join(format!("tsl-models-ckpt-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = dir.join("teacher.json");
+    let shape = CvaeShape::paper(5, 5, 2);
+    let vae = ConditionalVae::new(&shape, &device);
+    save_checkpoint(&vae, &path, meta("5r", shape)).unwrap();
+
+    let z = matrix(lcg_values(2 * 8, 6), 8, 2, &device);
+    let s = matrix(lcg_values(5 * 8, 7), 8, 5, &device);
+    let before = to_vec(vae.decoder().forward(z.clone(), s.clone()));
+    let expect = Expectation { task: Some("circle"), robot: Some("5r"), links: Some(&[0.2; 5]) };
+    let (decoder, loaded_meta) = load_decoder(&path, &expect, &device).unwrap();
+    assert_eq!(loaded_meta.robot, "5r");
+    assert_eq!(to_vec(decoder.forward(z.clone(), s.clone())), before);
+    let (vae2, _) = load_cvae(&path, &expect, &device).unwrap();
+    assert_eq!(to_vec(vae2.decoder().forward(z, s)), before);
+
+    let wrong = Expectation { robot: Some("4r"), ..Default::default() };
+    let err = load_decoder(&path, &wrong, &device).unwrap_err().to_string();
+    assert!(err.contains("teacher.json") && err.contains("`robot`"), "{err}");
+
+    // Weights swapped behind the metadata's back are refused.
+    let other = ConditionalVae::new(&CvaeShape::paper(5, 5, 2), &device);
+    save_checkpoint(&other, &dir.join("other.json"), meta("5r", CvaeShape::paper(5, 5, 2))).unwrap();
+    std::fs::copy(dir.join("other.safetensors"), dir.join("teacher.safetensors")).unwrap();
+    let err = load_decoder(&path, &expect, &device).unwrap_err().to_string();
+    assert!(err.contains("weights_hash"), "{err}");
+}
+
+#[test]
+fn device_names_parse() {
+    assert_eq!("flex".parse::<DeviceKind>().unwrap(), DeviceKind::Flex);
+    assert!("tpu".parse::<DeviceKind>().unwrap_err().contains("ndarray"));
+    let _ = Tensor::<1>::zeros([1], &DeviceKind::Flex.device().unwrap());
+}

@@ -1,0 +1,117 @@
+//! The one training loop of the project: teacher VAE, direct VAE and TSL student all run here.
+//!
+//! The caller supplies the loss of step `i` for the current model; the loop does backward,
+//! the Adam step (with L2 weight decay, as the paper's Adam), the learning-rate schedule, NaN
+//! detection and progress reporting. Plain on purpose: forward, loss, `backward()`,
+//! `GradientsParams::from_grads`, `optimizer.step`.
+
+use burn::module::Module;
+use burn::optim::decay::WeightDecayConfig;
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::tensor::Tensor;
+use serde::{Deserialize, Serialize};
+
+use crate::ModelError;
+
+/// Optimiser settings shared by every trainer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimConfig {
+    /// Adam learning rate (5e-3 in the paper).
+    pub lr: f64,
+    /// L2 weight decay added to the gradient (1e-3 in the paper).
+    #[serde(default)]
+    pub weight_decay: f64,
+    /// Cosine decay of the learning rate down to `lr * lr_final_ratio` over the run;
+    /// 1.0 keeps it constant.
+    #[serde(default = "one")]
+    pub lr_final_ratio: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl OptimConfig {
+    pub fn lr_at(&self, step: usize, steps: usize) -> f64 {
+        let t = if steps > 1 { step as f64 / (steps - 1) as f64 } else { 1.0 };
+        let cosine = 0.5 * (1.0 + (std::f64::consts::PI * t).cos());
+        self.lr * (self.lr_final_ratio + (1.0 - self.lr_final_ratio) * cosine)
+    }
+}
+
+/// Receives the loop's progress; the CLI shows it as a progress bar.
+pub trait Progress {
+    fn begin(&mut self, label: &str, total: usize);
+    /// Called after every step with the step's loss.
+    fn step(&mut self, step: usize, loss: f64);
+    fn end(&mut self);
+}
+
+/// A [`Progress`] that shows nothing (tests, benchmarks).
+pub struct Silent;
+
+impl Progress for Silent {
+    fn begin(&mut self, _: &str, _: usize) {}
+    fn step(&mut self, _: usize, _: f64) {}
+    fn end(&mut self) {}
+}
+
+/// The loss of one step: the total to minimise and named parts to record (all scalars, `[1]`).
+pub struct StepLoss {
+    pub total: Tensor<1>,
+    pub parts: Vec<Tensor<1>>,
+}
+
+/// Values of one step, read back from the device.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    pub step: usize,
+    pub loss: f64,
+    pub parts: Vec<f64>,
+}
+
+/// Trains `model` for `steps` steps of `loss_at`. `label` names the run in progress output and in
+/// the error when a loss goes NaN or infinite, which stops training at once.
+pub fn fit<M, F>(
+    mut model: M,
+    steps: usize,
+    optim: &OptimConfig,
+    label: &str,
+    mut loss_at: F,
+    progress: &mut dyn Progress,
+) -> Result<(M, Vec<StepRecord>), ModelError>
+where
+    M: Module,
+    F: FnMut(&M, usize) -> StepLoss,
+{
+    let mut optimizer = AdamConfig::new()
+        .with_weight_decay((optim.weight_decay > 0.0).then(|| WeightDecayConfig::new(optim.weight_decay as f32)))
+        .init();
+    let mut history = Vec::with_capacity(steps);
+    progress.begin(label, steps);
+    for step in 0..steps {
+        let loss = loss_at(&model, step);
+        // One read-back per step for the total and every part.
+        let mut scalars = vec![loss.total.clone().detach()];
+        scalars.extend(loss.parts.iter().map(|p| p.clone().detach()));
+        let values: Vec<f64> = Tensor::cat(scalars, 0)
+            .into_data()
+            .try_into_vec::<f32>()
+            .map_err(|e| ModelError::Tensor(format!("{e:?}")))?
+            .into_iter()
+            .map(f64::from)
+            .collect();
+        if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+            progress.end();
+            let what = if bad == 0 { "loss".to_string() } else { format!("loss part {bad}") };
+            return Err(ModelError::NonFinite { label: label.to_string(), step, what });
+        }
+        let grads = GradientsParams::from_grads(loss.total.backward(), &model);
+        model = optimizer.step(optim.lr_at(step, steps), model, grads);
+        history.push(StepRecord { step, loss: values[0], parts: values[1..].to_vec() });
+        progress.step(step, values[0]);
+    }
+    progress.end();
+    Ok((model, history))
+}
