@@ -17,6 +17,8 @@ pub enum ArtifactError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("{path}: not valid JSON for this file kind: {message}")]
     Parse { path: PathBuf, message: String },
+    #[error("{path}: cannot encode as JSON: {message}")]
+    Encode { path: PathBuf, message: String },
     #[error("{path}: field `{field}` is {found}, expected {expected}")]
     Mismatch { path: PathBuf, field: String, found: String, expected: String },
     #[error("{path}: field `{field}`: {message}")]
@@ -56,7 +58,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ArtifactError> {
 /// Pretty JSON, written atomically.
 pub fn write_json_atomic<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), ArtifactError> {
     let mut text = serde_json::to_string_pretty(value)
-        .map_err(|e| ArtifactError::Parse { path: path.to_path_buf(), message: e.to_string() })?;
+        .map_err(|e| ArtifactError::Encode { path: path.to_path_buf(), message: e.to_string() })?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
 }

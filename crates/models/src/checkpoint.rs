@@ -19,7 +19,7 @@ use crate::ModelError;
 
 /// What network a checkpoint holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", content = "shape", rename_all = "snake_case")]
 pub enum Architecture {
     /// A whole conditional VAE (a teacher, or a robot's own directly trained VAE).
     Cvae(CvaeShape),

@@ -10,7 +10,7 @@ use burn::nn::{Initializer, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
-use crate::mlp::{Mlp, MlpShape};
+use crate::mlp::{tanh, Mlp, MlpShape};
 
 /// Sizes of a conditional VAE: state, action and code widths and the hidden widths.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -101,7 +101,7 @@ impl ConditionalVae {
 
     /// The code's mean and log standard deviation for (state, action).
     pub fn encode(&self, state: Tensor<2>, action: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
-        let h = self.encoder.forward(Tensor::cat(vec![state, action], 1)).tanh();
+        let h = tanh(self.encoder.forward(Tensor::cat(vec![state, action], 1)));
         (self.mean_head.forward(h.clone()), self.log_std_head.forward(h))
     }
 

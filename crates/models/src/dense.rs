@@ -58,11 +58,17 @@ impl DenseMlp {
                     }
                 }
                 if i < last {
-                    row_out.iter_mut().for_each(|o| *o = o.tanh());
+                    row_out.iter_mut().for_each(|o| *o = fast_tanh(*o));
                 }
             }
             current = next;
         }
         current
     }
+}
+
+/// tanh through exp, as [`crate::mlp::tanh`]: libm's tanhf is several times slower than expf.
+#[inline]
+fn fast_tanh(x: f32) -> f32 {
+    1.0 - 2.0 / ((2.0 * x).exp() + 1.0)
 }

@@ -1,0 +1,86 @@
+//! Expert datasets of (state, action) pairs with the metadata that says whose they are.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use tsl_artifacts::{check_field, read_json, write_json_atomic, ArtifactError};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetMeta {
+    pub task: String,
+    pub robot: String,
+    pub links: Vec<f64>,
+    pub dt: f64,
+    pub seed: u64,
+    pub trajectories: usize,
+    pub steps_per_trajectory: usize,
+    pub state_dim: usize,
+    pub action_dim: usize,
+    pub config_hash: String,
+}
+
+/// Row-major states `[len, state_dim]` and actions `[len, action_dim]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dataset {
+    pub meta: DatasetMeta,
+    pub states: Vec<f32>,
+    pub actions: Vec<f32>,
+}
+
+impl Dataset {
+    pub fn len(&self) -> usize {
+        self.states.len() / self.meta.state_dim.max(1)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn save(&self, path: &Path) -> Result<(), ArtifactError> {
+        write_json_atomic(path, self)
+    }
+
+    /// Loads a dataset and checks it belongs to `robot` with `links` and is whole.
+    pub fn load(path: &Path, robot: &str, links: &[f64]) -> Result<Self, ArtifactError> {
+        let data: Dataset = read_json(path)?;
+        check_field(path, "meta.robot", &data.meta.robot.as_str(), &robot)?;
+        check_field(path, "meta.links", &data.meta.links.as_slice(), &links)?;
+        let rows = data.meta.trajectories * data.meta.steps_per_trajectory;
+        check_field(path, "states (length)", &data.states.len(), &(rows * data.meta.state_dim))?;
+        check_field(path, "actions (length)", &data.actions.len(), &(rows * data.meta.action_dim))?;
+        if let Some(i) = data.states.iter().chain(&data.actions).position(|v| !v.is_finite()) {
+            return Err(ArtifactError::invalid(path, "states/actions", format!("value {i} is not finite")));
+        }
+        Ok(data)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn save_load_round_trip_and_robot_check() {
+        let meta = DatasetMeta {
+            task: "circle".into(),
+            robot: "5r".into(),
+            links: vec![0.2; 5],
+            dt: 0.05,
+            seed: 1,
+            trajectories: 1,
+            steps_per_trajectory: 2,
+            state_dim: 5,
+            action_dim: 5,
+            config_hash: "x".into(),
+        };
+        let data = Dataset { meta, states: (0..10).map(|v| v as f32).collect(), actions: vec![0.5; 10] };
+        let path = std::env::temp_dir().join(format!("tsl-dataset-{}.json", std::process::id()));
+        data.save(&path).unwrap();
+        assert_eq!(Dataset::load(&path, "5r", &[0.2; 5]).unwrap(), data);
+        let err = Dataset::load(&path, "4r", &[0.25; 4]).unwrap_err().to_string();
+        assert!(err.contains("meta.robot") && err.contains(path.to_str().unwrap()), "{err}");
+        let _ = std::fs::remove_file(path);
+    }
+}

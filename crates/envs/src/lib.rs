@@ -1,0 +1,15 @@
+//! The tasks of `tsl` and the experts that perform them.
+//!
+//! - [`Arm`]: a named planar robot with the posture its IK keeps.
+//! - [`CircleTask`] (Sect. 5.1 of the paper): move the effector along and between two quarter
+//!   circles; its IK expert writes a [`Dataset`] of (state, action) pairs.
+//!
+//! Depends on the `kinematics`, `rng` and `artifacts` crates; knows nothing of training.
+
+mod arm;
+mod circle;
+mod dataset;
+
+pub use arm::{Arm, ArmError};
+pub use circle::{CircleExpert, CircleTask};
+pub use dataset::{Dataset, DatasetMeta};

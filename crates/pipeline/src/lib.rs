@@ -1,0 +1,19 @@
+//! The `tsl` pipeline: configs, the stages of a run and what they write.
+//!
+//! expert -> dataset -> teacher -> transfer -> student -> evaluation -> report, one function per
+//! CLI subcommand in [`stages`]; [`LoadedConfig`] parses and checks the TOML; [`bench`] times the
+//! hot loops. Depends on every library crate of the workspace; the `tsl` binary only parses
+//! arguments and calls in here.
+
+pub mod bench;
+pub mod config;
+pub mod figures;
+pub mod layout;
+pub mod progress;
+mod report_page;
+pub mod stages;
+pub mod summary;
+
+pub use config::{Config, LoadedConfig};
+pub use stages::Context;
+pub use summary::Summary;

@@ -1,0 +1,81 @@
+//! The stages of a run, in the paper's order: expert -> teacher -> transfer -> evaluation.
+//! Each reads what the stage before it wrote in the run folder and writes its own files and a
+//! record of what it measured.
+
+mod eval;
+mod teacher;
+mod transfer;
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use burn::tensor::Device;
+use serde::{de::DeserializeOwned, Serialize};
+
+pub use eval::{eval, StudentEval};
+pub use teacher::{direct_vae, gen_expert, train_teacher, ExpertRecord, VaeRecord};
+pub use transfer::{transfer, TransferRecord};
+
+use crate::config::LoadedConfig;
+use crate::layout::RunDir;
+use crate::progress::Bars;
+use crate::summary::Summary;
+use tsl_models::DeviceKind;
+
+/// Everything a stage needs: the config, the run folder, the device and the seed.
+pub struct Context {
+    pub config: LoadedConfig,
+    pub dir: RunDir,
+    pub device_kind: DeviceKind,
+    pub seed: u64,
+    pub bars: Bars,
+}
+
+impl Context {
+    /// `out`, `seed` and `device` override the config's when given.
+    pub fn new(config: LoadedConfig, out: Option<&Path>, seed: Option<u64>, device: Option<DeviceKind>) -> Self {
+        let dir = RunDir::new(out.unwrap_or(&config.config.out));
+        let seed = seed.unwrap_or(config.config.seed);
+        let device_kind = device.unwrap_or(config.config.device);
+        Self { config, dir, device_kind, seed, bars: Bars::new() }
+    }
+
+    pub fn device(&self) -> Result<Device> {
+        Ok(self.device_kind.device()?)
+    }
+
+    /// An independent seed per stage and robot, fixed by the run's seed.
+    pub fn seed_for(&self, what: &str) -> u64 {
+        tsl_rng::Rng::seed_from(self.seed ^ u64::from_str_radix(&tsl_artifacts::content_hash(what.as_bytes()), 16).unwrap_or(0)).next_u64()
+    }
+
+    pub(crate) fn save_record<T: Serialize>(&self, stage: &str, record: &T) -> Result<()> {
+        Ok(tsl_artifacts::write_json_atomic(&self.dir.record(stage), record)?)
+    }
+
+    pub(crate) fn load_record<T: DeserializeOwned>(&self, stage: &str, hint: &str) -> Result<T> {
+        let path = self.dir.record(stage);
+        tsl_artifacts::read_json(&path).with_context(|| format!("run `tsl {hint}` first"))
+    }
+}
+
+/// Seconds since `start`.
+pub(crate) fn seconds(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
+
+/// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
+/// enabled), then the evaluation, which writes summary.json, the figures and report.html.
+pub fn run(ctx: &Context) -> Result<Summary> {
+    gen_expert(ctx)?;
+    train_teacher(ctx)?;
+    let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
+    for name in &students {
+        transfer(ctx, name)?;
+        if ctx.config.config.direct.enabled {
+            direct_vae(ctx, name)?;
+        }
+    }
+    eval(ctx, &students)
+}

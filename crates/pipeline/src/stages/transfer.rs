@@ -1,0 +1,97 @@
+//! `tsl transfer --student NAME`: distil the frozen teacher decoder into a student with the TSL.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{bail, Result};
+use burn::module::Module;
+use serde::{Deserialize, Serialize};
+use tsl_models::{load_decoder, save_checkpoint, Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation};
+use tsl_transfer::{train_student, StartPool};
+
+use super::{seconds, Context};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TransferRecord {
+    pub student: String,
+    /// Pool building and training.
+    pub seconds: f64,
+    pub pool_seconds: f64,
+    pub steps: usize,
+    pub horizon: usize,
+    pub final_loss: f64,
+    /// Per step: TSL loss and mean effector distance after the horizon / L.
+    pub loss: Vec<f64>,
+    pub distance_ratio: Vec<f64>,
+}
+
+/// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
+pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {
+    let cfg = &ctx.config.config;
+    let path = ctx.dir.teacher();
+    require(&path, "train-teacher")?;
+    let expect = Expectation { task: Some(&cfg.task), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
+    Ok(load_decoder(&path, &expect, device)?.0)
+}
+
+/// A clear error for a missing input file, naming the command that makes it.
+pub(crate) fn require(path: &Path, command: &str) -> Result<()> {
+    if !path.exists() {
+        bail!("{}: missing; run `tsl {command}` first (with the same --out)", path.display());
+    }
+    Ok(())
+}
+
+pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
+    let cfg = &ctx.config.config;
+    let teacher_arm = cfg.teacher_arm()?;
+    let student_arm = cfg.student_arm(name)?;
+    let start = Instant::now();
+    let device = ctx.device()?.autodiff();
+    let teacher = load_teacher(ctx, &device)?;
+    let pool = StartPool::build(
+        &cfg.pool,
+        &cfg.circle,
+        &teacher_arm,
+        &DenseMlp::from_mlp(teacher.mlp()),
+        &student_arm,
+        &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
+    )?;
+    let pool_seconds = seconds(start);
+    let (student, history) = train_student(
+        teacher,
+        &teacher_arm,
+        &student_arm,
+        &pool,
+        &cfg.transfer,
+        cfg.circle.dt,
+        &device,
+        ctx.seed_for(&format!("tsl {name}")),
+        &mut ctx.bars.clone(),
+    )?;
+    let seconds = seconds(start);
+    let meta = CheckpointMeta {
+        task: cfg.task.clone(),
+        robot: name.to_string(),
+        links: student_arm.chain.links().to_vec(),
+        latent_dim: cfg.teacher_training.latent_dim,
+        architecture: Architecture::Decoder(student.shape()),
+        config_hash: ctx.config.hash.clone(),
+        trained_by: "tsl".into(),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    };
+    save_checkpoint(&student.valid(), &ctx.dir.student(name), meta)?;
+    let record = TransferRecord {
+        student: name.to_string(),
+        seconds,
+        pool_seconds,
+        steps: cfg.transfer.steps,
+        horizon: cfg.transfer.horizon,
+        final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
+        loss: history.iter().map(|r| r.loss).collect(),
+        distance_ratio: history.iter().map(|r| r.parts[0]).collect(),
+    };
+    ctx.save_record(&format!("transfer_{name}"), &record)?;
+    Ok(record)
+}

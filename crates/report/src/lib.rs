@@ -1,0 +1,26 @@
+//! Metrics, SVG figures and the HTML report of a `tsl` run.
+//!
+//! - [`stats`]: percentiles (numpy's "linear" method), mean and median of error values;
+//! - [`figures`]: line charts (optionally log-y), scatter plots, overlaid histograms with
+//!   marker lines, and bar charts with error bars, all 640x420 SVG;
+//! - [`arms`]: grids of planar robot arm drawings with a shared, equal-aspect world window
+//!   (teacher and student configurations, Fig. 10 of the paper);
+//! - [`html`]: a self-contained HTML report page referring to the SVG files.
+//!
+//! The crate depends on nothing else of the project: callers pass plain numbers and get
+//! SVG or HTML text back, and write the files themselves. It uses `plotters` (SVG backend
+//! only; text is written as SVG `<text>` elements, so no font files or system libraries are
+//! needed), `serde`/`serde_json` and `thiserror`.
+
+pub mod arms;
+pub mod error;
+pub mod figures;
+mod frame;
+pub mod html;
+pub mod stats;
+
+pub use arms::{Arc, ArmDrawing, ArmPanel, arm_grid, arm_grid_with_arcs};
+pub use error::ReportError;
+pub use figures::{HistogramSeries, Series, bar_chart, bin_counts, histogram, line_chart, scatter};
+pub use html::{Report, escape_html};
+pub use stats::{Percentiles, mean, median, percentiles, quantile};

@@ -1,0 +1,93 @@
+//! The Fig. 10 measurement: teacher and student effectors start at the same place, both decode
+//! the same z for `steps` successive actions with no correction, and the distance between the
+//! effectors at the end is reported as a fraction of the body length L.
+
+use tsl_envs::{Arm, CircleTask};
+use tsl_models::DenseMlp;
+use tsl_rng::Rng;
+
+use crate::rollout::decode_rollout;
+use crate::TransferError;
+
+/// One evaluated pair, kept for drawing: joint angles at every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftExample {
+    pub teacher: Vec<Vec<f64>>,
+    pub student: Vec<Vec<f64>>,
+    pub code: Vec<f32>,
+    pub distance_ratio: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftReport {
+    /// Effector distance after the last action, / L, one per sample.
+    pub distance_ratio: Vec<f64>,
+    /// Path length of the teacher's effector over the actions, / L, one per sample.
+    pub travel_ratio: Vec<f64>,
+    /// The first few samples in full.
+    pub examples: Vec<DriftExample>,
+}
+
+/// Evaluates `student` (for `student_arm`) against `teacher` on `samples` starts of `task`,
+/// `steps` actions each, codes z ~ N(0, I). The same `seed` gives the same starts and codes
+/// for every student, so students are compared on identical cases.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_drift(
+    teacher: &DenseMlp,
+    teacher_arm: &Arm,
+    student: &DenseMlp,
+    student_arm: &Arm,
+    task: &CircleTask,
+    samples: usize,
+    steps: usize,
+    seed: u64,
+    keep_examples: usize,
+) -> Result<DriftReport, TransferError> {
+    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
+    let latent = teacher.input_dim() - nt;
+    if student.input_dim() != latent + ns || student.output_dim() != ns {
+        return Err(TransferError::Config(format!(
+            "the student decoder takes {} inputs and gives {}; robot `{}` needs {} and {}",
+            student.input_dim(),
+            student.output_dim(),
+            student_arm.name,
+            latent + ns,
+            ns
+        )));
+    }
+    let mut rng = Rng::seed_from(seed);
+    let mut teacher_starts = Vec::with_capacity(samples * nt);
+    let mut student_starts = Vec::with_capacity(samples * ns);
+    for _ in 0..samples {
+        let q = task.sample_start(teacher_arm, &mut rng)?;
+        student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
+        teacher_starts.extend(q);
+    }
+    let codes = rng.normals_f32(samples * latent);
+    let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.dt);
+    let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.dt);
+    let length = teacher_arm.total_length();
+    let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| arm.chain.effector(&path[step][b * n..(b + 1) * n]);
+    let mut report = DriftReport { distance_ratio: Vec::new(), travel_ratio: Vec::new(), examples: Vec::new() };
+    for b in 0..samples {
+        let (et, es) = (effector(teacher_arm, &tp, nt, steps, b), effector(student_arm, &sp, ns, steps, b));
+        let distance = (et[0] - es[0]).hypot(et[1] - es[1]) / length;
+        let travel: f64 = (0..steps)
+            .map(|i| {
+                let (a, c) = (effector(teacher_arm, &tp, nt, i, b), effector(teacher_arm, &tp, nt, i + 1, b));
+                (a[0] - c[0]).hypot(a[1] - c[1])
+            })
+            .sum();
+        report.distance_ratio.push(distance);
+        report.travel_ratio.push(travel / length);
+        if b < keep_examples {
+            report.examples.push(DriftExample {
+                teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),
+                student: sp.iter().map(|s| s[b * ns..(b + 1) * ns].to_vec()).collect(),
+                code: codes[b * latent..(b + 1) * latent].to_vec(),
+                distance_ratio: distance,
+            });
+        }
+    }
+    Ok(report)
+}

@@ -1,0 +1,99 @@
+//! Distilling the frozen teacher decoder into a student decoder with the TSL.
+
+use burn::module::Module;
+use burn::tensor::{Device, Tensor};
+use serde::{Deserialize, Serialize};
+use tsl_envs::Arm;
+use tsl_kinematics::TensorChain;
+use tsl_models::{fit, matrix, Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord};
+use tsl_rng::Rng;
+
+use crate::start_states::StartPool;
+use crate::tsl_loss::{effector_distance, tsl_loss};
+use crate::TransferError;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransferConfig {
+    pub steps: usize,
+    pub batch: usize,
+    /// Steps both agents are unrolled per sample (1 = Eq. 8-10; k > 1 = Eq. 12 over k steps).
+    pub horizon: usize,
+    /// alpha_task of Eq. 9, in 1/L.
+    pub alpha_task: f64,
+    pub hidden: Vec<usize>,
+    pub optim: OptimConfig,
+}
+
+impl TransferConfig {
+    pub fn validate(&self) -> Result<(), String> {
+        if self.steps == 0 || self.batch == 0 || self.horizon == 0 {
+            return Err("steps, batch and horizon must be at least 1".into());
+        }
+        if !(self.alpha_task >= 0.0) {
+            return Err("alpha_task must be >= 0".into());
+        }
+        Ok(())
+    }
+}
+
+/// Trains a fresh student decoder for `student_arm` against the frozen `teacher` decoder
+/// (`teacher_arm`'s). `device` must have autodiff; the teacher's parameters take no gradient.
+/// Returns the student and the per-step records (parts: the mean effector distance after the
+/// horizon, in units of L).
+#[allow(clippy::too_many_arguments)]
+pub fn train_student(
+    teacher: Decoder,
+    teacher_arm: &Arm,
+    student_arm: &Arm,
+    pool: &StartPool,
+    config: &TransferConfig,
+    dt: f64,
+    device: &Device,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
+    let teacher = teacher.no_grad();
+    let latent = teacher.shape().input() - teacher_arm.dof();
+    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
+    if pool.teacher_dof != nt || pool.student_dof != ns {
+        return Err(TransferError::Config("the start pool was built for other robots".into()));
+    }
+    let teacher_fk = TensorChain::new(&teacher_arm.chain, device);
+    let student_fk = TensorChain::new(&student_arm.chain, device);
+    let length = student_arm.total_length();
+    device.seed(seed);
+    let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, ns), device);
+    let mut rng = Rng::seed_from(seed);
+    let batch = config.batch;
+    let rows = |data: &[f32], dof: usize, idx: &[usize]| -> Tensor<2> {
+        let mut out = Vec::with_capacity(idx.len() * dof);
+        for &i in idx {
+            out.extend_from_slice(&data[i * dof..(i + 1) * dof]);
+        }
+        matrix(out, idx.len(), dof, device)
+    };
+
+    let loss_at = |student: &Decoder, _step: usize| {
+        let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();
+        let z = matrix(rng.normals_f32(batch * latent), batch, latent, device);
+        // The teacher's path does not depend on the student: computed without a graph.
+        let mut qt = rows(&pool.teacher, nt, &idx);
+        let mut teacher_path = vec![teacher_fk.effector(qt.clone())];
+        for _ in 0..config.horizon {
+            qt = qt.clone() + teacher.forward(z.clone(), qt).mul_scalar(dt);
+            teacher_path.push(teacher_fk.effector(qt.clone()));
+        }
+        let mut qs = rows(&pool.student, ns, &idx);
+        let mut distances = vec![effector_distance(student_fk.effector(qs.clone()), teacher_path[0].clone())];
+        for target in &teacher_path[1..] {
+            qs = qs.clone() + student.forward(z.clone(), qs).mul_scalar(dt);
+            distances.push(effector_distance(student_fk.effector(qs.clone()), target.clone()));
+        }
+        let final_distance = distances.last().expect("horizon >= 1").clone().mean().div_scalar(length);
+        StepLoss { total: tsl_loss(&distances, config.alpha_task), parts: vec![final_distance] }
+    };
+    let label = format!("transfer {}", student_arm.name);
+    let (student, history) = fit(student, config.steps, &config.optim, &label, loss_at, progress)?;
+    Ok((student, history))
+}
