@@ -1,8 +1,8 @@
 //! `tsl bench`: the hot loops timed on the chosen device, medians after warm-up.
 //!
 //! (a) one teacher cVAE optimiser step at batch 4096 (10 -> 64 -> heads 64 -> 2, decoder
-//! 2 + 5 -> 64 -> 64 -> 5), (b) one 1-step TSL step at batch 4096 (frozen 5R teacher decoder,
-//! 4R student decoder, FK of both), both through the real training loop; (c) one forward of a
+//! 2 + 5 -> 64 -> 64 -> 5), (b) one 1-step TSL step at batch 4096 (4R student decoder and FK; the
+//! frozen 5R teacher's path comes precomputed with the start pool), both through the real training loop; (c) one forward of a
 //! 9 -> 64 -> 64 -> 4 policy at batch 64 on the device, and the same with the plain-Rust forward.
 
 use std::time::Instant;
@@ -68,10 +68,10 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     device.seed(2);
     let teacher = Decoder::new(&MlpShape::new(7, &[64, 64], 5), &ad);
     let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0 };
-    let pool = StartPool::build(&pool_cfg, &task, &teacher_arm, &DenseMlp::from_mlp(teacher.mlp()), &student_arm, &mut rng)?;
+    let pool = StartPool::build(&pool_cfg, &task, &teacher_arm, &DenseMlp::from_mlp(teacher.mlp()), &student_arm, 1, &mut rng)?;
     let tsl_cfg = TransferConfig { steps: warmup + steps, batch, horizon: 1, alpha_task: 10.0, hidden: vec![64, 64], optim };
     let mut clock = StepClock { ends: Vec::new() };
-    train_student(teacher, &teacher_arm, &student_arm, &pool, &tsl_cfg, task.dt, &ad, 3, &mut clock)?;
+    train_student(&student_arm, &pool, &tsl_cfg, task.dt, &ad, 3, &mut clock)?;
     let tsl_step_ms = median_step_ms(&clock, warmup);
 
     // (c) policy inference at batch 64.

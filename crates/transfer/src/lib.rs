@@ -33,3 +33,6 @@ pub enum TransferError {
     #[error("{0}")]
     Config(String),
 }
+
+#[cfg(test)]
+mod tests;

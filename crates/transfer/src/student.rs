@@ -1,6 +1,5 @@
 //! Distilling the frozen teacher decoder into a student decoder with the TSL.
 
-use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
@@ -37,14 +36,12 @@ impl TransferConfig {
     }
 }
 
-/// Trains a fresh student decoder for `student_arm` against the frozen `teacher` decoder
-/// (`teacher_arm`'s). `device` must have autodiff; the teacher's parameters take no gradient.
+/// Trains a fresh student decoder for `student_arm` on `pool`, which holds the frozen teacher's
+/// behaviour (its starts, codes and effector paths). `device` must have autodiff.
 /// Returns the student and the per-step records (parts: the mean effector distance after the
 /// horizon, in units of L).
 #[allow(clippy::too_many_arguments)]
 pub fn train_student(
-    teacher: Decoder,
-    teacher_arm: &Arm,
     student_arm: &Arm,
     pool: &StartPool,
     config: &TransferConfig,
@@ -53,13 +50,13 @@ pub fn train_student(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
-    let teacher = teacher.no_grad();
-    let latent = teacher.shape().input() - teacher_arm.dof();
-    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
-    if pool.teacher_dof != nt || pool.student_dof != ns {
-        return Err(TransferError::Config("the start pool was built for other robots".into()));
+    let (latent, ns, horizon) = (pool.latent_dim, student_arm.dof(), config.horizon);
+    if pool.student_dof != ns || pool.horizon != horizon {
+        return Err(TransferError::Config(format!(
+            "the start pool was built for a {}-joint student and horizon {}, not {ns} and {horizon}",
+            pool.student_dof, pool.horizon
+        )));
     }
-    let teacher_fk = TensorChain::new(&teacher_arm.chain, device);
     let student_fk = TensorChain::new(&student_arm.chain, device);
     let length = student_arm.total_length();
     device.seed(seed);
@@ -76,14 +73,9 @@ pub fn train_student(
 
     let loss_at = |student: &Decoder, _step: usize| {
         let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();
-        let z = matrix(rng.normals_f32(batch * latent), batch, latent, device);
-        // The teacher's path does not depend on the student: computed without a graph.
-        let mut qt = rows(&pool.teacher, nt, &idx);
-        let mut teacher_path = vec![teacher_fk.effector(qt.clone())];
-        for _ in 0..config.horizon {
-            qt = qt.clone() + teacher.forward(z.clone(), qt).mul_scalar(dt);
-            teacher_path.push(teacher_fk.effector(qt.clone()));
-        }
+        let z = rows(&pool.codes, latent, &idx);
+        let path = rows(&pool.teacher_path, 2 * (horizon + 1), &idx);
+        let teacher_path: Vec<Tensor<2>> = (0..=horizon).map(|i| path.clone().slice([0..batch, 2 * i..2 * i + 2])).collect();
         let mut qs = rows(&pool.student, ns, &idx);
         let mut distances = vec![effector_distance(student_fk.effector(qs.clone()), teacher_path[0].clone())];
         for target in &teacher_path[1..] {

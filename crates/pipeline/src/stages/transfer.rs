@@ -55,12 +55,11 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         &teacher_arm,
         &DenseMlp::from_mlp(teacher.mlp()),
         &student_arm,
+        cfg.transfer.horizon,
         &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
     )?;
     let pool_seconds = seconds(start);
     let (student, history) = train_student(
-        teacher,
-        &teacher_arm,
         &student_arm,
         &pool,
         &cfg.transfer,

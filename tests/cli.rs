@@ -1,0 +1,144 @@
+//! End-to-end tests of the `tsl` binary on the small Circle config.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tsl-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn tsl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tsl")).args(args).current_dir(root()).output().expect("the tsl binary runs")
+}
+
+fn small_config() -> String {
+    root().join("configs/circle-small.toml").to_string_lossy().into_owned()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}
+
+/// A config file that is the small config with `from` replaced by `to`.
+fn edited_config(dir: &Path, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(small_config()).unwrap();
+    assert!(text.contains(from), "the small config has `{from}`");
+    let path = dir.join("edited.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn run_writes_the_contract_and_is_reproducible() {
+    let dir = scratch("run");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for out in [&a, &b] {
+        let o = tsl(&["run", "--config", &small_config(), "--out", out.to_str().unwrap(), "--seed", "3"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let summary = read_json(&a.join("summary.json"));
+    assert_eq!(summary["task"], "circle");
+    assert_eq!(summary["seed"], 3);
+    for key in ["expert", "teacher", "eval"] {
+        assert!(summary["timings_s"][key].as_f64().unwrap() >= 0.0, "timings_s.{key}");
+    }
+    assert!(summary["timings_s"]["transfer"]["4r"].as_f64().is_some());
+    assert!(summary["teacher"]["final_reconstruction_loss"].as_f64().unwrap().is_finite());
+    let s = &summary["students"]["4r"];
+    for key in ["distance_ratio", "random_init_distance_ratio", "direct_vae_distance_ratio"] {
+        for p in ["p50", "p90", "p99", "max"] {
+            assert!(s[key][p].as_f64().unwrap() >= 0.0, "{key}.{p}");
+        }
+    }
+    assert!(s["direct_vae_train_s"].as_f64().unwrap() > 0.0);
+    assert!(s["mean_travel_ratio"].as_f64().unwrap() > 0.0);
+    // Even a tiny transfer beats an untrained decoder by far.
+    assert!(s["distance_ratio"]["p50"].as_f64().unwrap() < 0.5 * s["random_init_distance_ratio"]["p50"].as_f64().unwrap());
+
+    let html = std::fs::read_to_string(a.join("report.html")).unwrap();
+    for plot in ["teacher_loss", "teacher_latent", "tsl_loss_4r", "distance_4r", "baselines_4r", "arms_4r"] {
+        let svg = a.join(format!("plots/{plot}.svg"));
+        assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"), "{}", svg.display());
+        assert!(html.contains(&format!("plots/{plot}.svg")), "report shows {plot}");
+    }
+    // Same seed, same device: the same accuracy numbers (timings aside).
+    let mut other = read_json(&b.join("summary.json"));
+    let mut students = summary["students"].clone();
+    for s in [&mut students, &mut other["students"]] {
+        s["4r"].as_object_mut().unwrap().remove("direct_vae_train_s");
+    }
+    assert_eq!(students, other["students"]);
+    assert_eq!(summary["teacher"], other["teacher"]);
+}
+
+#[test]
+fn stages_run_one_by_one_and_refuse_wrong_inputs() {
+    let dir = scratch("stages");
+    let out = dir.join("run");
+    let out_s = out.to_str().unwrap();
+    let cfg = small_config();
+
+    let o = tsl(&["transfer", "--student", "4r", "--config", &cfg, "--out", out_s]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("teacher.json") && err.contains("train-teacher"), "{err}");
+
+    for args in [vec!["gen-expert"], vec!["train-teacher"], vec!["transfer", "--student", "4r"], vec!["eval", "--student", "4r"]] {
+        let mut full = args.clone();
+        full.extend(["--config", &cfg, "--out", out_s]);
+        let o = tsl(&full);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    }
+    let summary_before = std::fs::read(out.join("summary.json")).unwrap();
+    assert!(!out.join("direct").exists(), "eval alone does not train the direct VAE");
+
+    // An unknown student name is named.
+    let o = tsl(&["transfer", "--student", "7r", "--config", &cfg, "--out", out_s]);
+    assert!(stderr(&o).contains("no student `7r`"), "{}", stderr(&o));
+
+    // The 4r student's checkpoint no longer fits a config whose 4r has other links.
+    let edited = edited_config(&dir, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.2, 0.2, 0.2]");
+    let o = tsl(&["eval", "--config", &edited, "--out", out_s]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("student.json") && err.contains("`links`"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    // ... and the failed evaluation left the earlier summary as it was.
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), summary_before);
+}
+
+#[test]
+fn config_errors_name_the_file_and_the_key() {
+    let dir = scratch("config");
+    let unknown = edited_config(&dir, "horizon = 3", "horizon = 3\nhorizn = 2");
+    let o = tsl(&["gen-expert", "--config", &unknown, "--out", dir.join("x").to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("edited.toml") && err.contains("horizn"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+
+    let ill_typed = edited_config(&dir, "alpha_task = 10.0", "alpha_task = \"ten\"");
+    let err = stderr(&tsl(&["gen-expert", "--config", &ill_typed]));
+    assert!(err.contains("edited.toml") && err.contains("transfer.alpha_task"), "{err}");
+
+    let bad_value = edited_config(&dir, "inner_radius = 0.5", "inner_radius = 0.9");
+    let err = stderr(&tsl(&["gen-expert", "--config", &bad_value]));
+    assert!(err.contains("edited.toml") && err.contains("inner_radius"), "{err}");
+
+    let err = stderr(&tsl(&["gen-expert", "--config", "/nonexistent/c.toml"]));
+    assert!(err.contains("/nonexistent/c.toml"), "{err}");
+
+    let err = stderr(&tsl(&["run", "--config", &small_config(), "--device", "tpu"]));
+    assert!(err.contains("tpu") && err.contains("ndarray"), "{err}");
+}
