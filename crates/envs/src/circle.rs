@@ -33,6 +33,7 @@ impl CircleTask {
     }
 
     /// A description of the first thing wrong, naming the field.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
     pub fn validate(&self) -> Result<(), String> {
         if !(self.inner_radius > 0.0 && self.inner_radius < self.outer_radius && self.outer_radius < 1.0) {
             return Err("inner_radius and outer_radius must satisfy 0 < inner_radius < outer_radius < 1".into());

@@ -28,7 +28,7 @@ pub use dense::DenseMlp;
 pub use device::DeviceKind;
 pub use error::ModelError;
 pub use mlp::{Mlp, MlpShape};
-pub use tensors::{matrix, to_rows, to_vec};
+pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{fit, OptimConfig, Progress, Silent, StepLoss, StepRecord};
 pub use vae_training::{train_vae, EpochLosses, PairData, VaeTrainingConfig};
 

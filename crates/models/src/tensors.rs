@@ -18,3 +18,12 @@ pub fn to_rows(tensor: Tensor<2>) -> Vec<Vec<f32>> {
     let cols = tensor.dims()[1];
     to_vec(tensor).chunks(cols.max(1)).map(<[f32]>::to_vec).collect()
 }
+
+/// The rows `rows` of a row-major `[_, width]` slice, row-major: how batches are drawn.
+pub fn gather_rows(data: &[f32], width: usize, rows: &[usize]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(rows.len() * width);
+    for &r in rows {
+        out.extend_from_slice(&data[r * width..(r + 1) * width]);
+    }
+    out
+}

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use tsl_rng::Rng;
 
 use crate::cvae::{vae_loss, ConditionalVae, CvaeShape};
-use crate::tensors::matrix;
+use crate::tensors::{gather_rows, matrix};
 use crate::train::{fit, OptimConfig, Progress, StepLoss, StepRecord};
 use crate::ModelError;
 
@@ -45,14 +45,12 @@ impl PairData<'_> {
         self.len() == 0
     }
 
-    fn gather(&self, rows: &[usize], device: &Device) -> (Tensor<2>, Tensor<2>) {
-        let mut s = Vec::with_capacity(rows.len() * self.state_dim);
-        let mut a = Vec::with_capacity(rows.len() * self.action_dim);
-        for &r in rows {
-            s.extend_from_slice(&self.states[r * self.state_dim..(r + 1) * self.state_dim]);
-            a.extend_from_slice(&self.actions[r * self.action_dim..(r + 1) * self.action_dim]);
-        }
-        (matrix(s, rows.len(), self.state_dim, device), matrix(a, rows.len(), self.action_dim, device))
+    /// The (state, action) rows `rows` as tensors.
+    pub fn gather(&self, rows: &[usize], device: &Device) -> (Tensor<2>, Tensor<2>) {
+        (
+            matrix(gather_rows(self.states, self.state_dim, rows), rows.len(), self.state_dim, device),
+            matrix(gather_rows(self.actions, self.action_dim, rows), rows.len(), self.action_dim, device),
+        )
     }
 }
 

@@ -57,7 +57,7 @@ impl Progress for Bars {
     fn step(&mut self, step: usize, loss: f64) {
         if let Some(bar) = &self.bar {
             bar.set_position(step as u64 + 1);
-            if step % 10 == 0 {
+            if step.is_multiple_of(10) {
                 bar.set_message(format!("{loss:.3e}"));
             }
         }

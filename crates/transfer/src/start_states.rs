@@ -11,6 +11,7 @@
 //!    back onto the teacher's: the noise survives only in the null space, so the student learns
 //!    from postures around its IK posture (those it drifts into when steered) while d_0 stays
 //!    below 1e-6 L.
+//!
 //! Nothing here uses the expert or its data; the student never acts in the task.
 
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,7 @@ use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
 use tsl_kinematics::TensorChain;
-use tsl_models::{fit, matrix, Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord};
+use tsl_models::{fit, gather_rows, matrix, Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord};
 use tsl_rng::Rng;
 
 use crate::start_states::StartPool;
@@ -25,6 +25,7 @@ pub struct TransferConfig {
 }
 
 impl TransferConfig {
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
     pub fn validate(&self) -> Result<(), String> {
         if self.steps == 0 || self.batch == 0 || self.horizon == 0 {
             return Err("steps, batch and horizon must be at least 1".into());
@@ -63,13 +64,7 @@ pub fn train_student(
     let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, ns), device);
     let mut rng = Rng::seed_from(seed);
     let batch = config.batch;
-    let rows = |data: &[f32], dof: usize, idx: &[usize]| -> Tensor<2> {
-        let mut out = Vec::with_capacity(idx.len() * dof);
-        for &i in idx {
-            out.extend_from_slice(&data[i * dof..(i + 1) * dof]);
-        }
-        matrix(out, idx.len(), dof, device)
-    };
+    let rows = |data: &[f32], width: usize, idx: &[usize]| matrix(gather_rows(data, width, idx), idx.len(), width, device);
 
     let loss_at = |student: &Decoder, _step: usize| {
         let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();

@@ -22,16 +22,20 @@ fn random_teacher(seed: u64) -> Decoder {
     Decoder::new(&MlpShape::new(7, &[16, 16], 5), &device)
 }
 
+fn pool(teacher: &DenseMlp, size: usize, burn_in_steps: usize, posture_noise: f64, horizon: usize, seed: u64) -> StartPool {
+    let (task, teacher_arm, student_arm) = arms();
+    let config = PoolConfig { size, burn_in_steps, posture_noise };
+    StartPool::build(&config, &task, &teacher_arm, teacher, &student_arm, horizon, &mut Rng::seed_from(seed)).unwrap()
+}
+
 #[test]
 fn pool_pairs_start_together_with_varied_student_postures() {
-    let (task, teacher_arm, student_arm) = arms();
+    let (_, teacher_arm, student_arm) = arms();
     let teacher = DenseMlp::from_mlp(random_teacher(1).mlp());
-    let config = PoolConfig { size: 64, burn_in_steps: 4, posture_noise: 0.2 };
-    let pool = StartPool::build(&config, &task, &teacher_arm, &teacher, &student_arm, 2, &mut Rng::seed_from(3)).unwrap();
+    let pool = pool(&teacher, 64, 4, 0.2, 2, 3);
     assert_eq!(pool.len(), 64);
     assert_eq!(pool.teacher_path.len(), 64 * 3 * 2);
-    let quiet = PoolConfig { posture_noise: 0.0, ..config.clone() };
-    let same_pool_no_noise = StartPool::build(&quiet, &task, &teacher_arm, &teacher, &student_arm, 2, &mut Rng::seed_from(3)).unwrap();
+    let same_pool_no_noise = super::tests::pool(&teacher, 64, 4, 0.0, 2, 3);
     let mut posture_changes = 0.0;
     for b in 0..64 {
         let qt: Vec<f64> = pool.teacher[b * 5..(b + 1) * 5].iter().map(|&v| v as f64).collect();
@@ -61,8 +65,7 @@ fn a_student_identical_to_the_teacher_does_not_drift() {
 fn tsl_training_reduces_the_drift() {
     let (task, teacher_arm, student_arm) = arms();
     let teacher = DenseMlp::from_mlp(random_teacher(6).mlp());
-    let config = PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05 };
-    let pool = StartPool::build(&config, &task, &teacher_arm, &teacher, &student_arm, 2, &mut Rng::seed_from(7)).unwrap();
+    let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
     let transfer = TransferConfig {
         steps: 150,
         batch: 256,
@@ -90,10 +93,9 @@ fn tsl_training_reduces_the_drift() {
 
 #[test]
 fn a_pool_for_another_horizon_is_refused() {
-    let (task, teacher_arm, student_arm) = arms();
+    let (task, _, student_arm) = arms();
     let teacher = DenseMlp::from_mlp(random_teacher(11).mlp());
-    let config = PoolConfig { size: 8, burn_in_steps: 0, posture_noise: 0.0 };
-    let pool = StartPool::build(&config, &task, &teacher_arm, &teacher, &student_arm, 1, &mut Rng::seed_from(12)).unwrap();
+    let pool = pool(&teacher, 8, 0, 0.0, 1, 12);
     let transfer = TransferConfig { steps: 1, batch: 8, horizon: 3, alpha_task: 1.0, hidden: vec![8], optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0 } };
     let err = train_student(&student_arm, &pool, &transfer, task.dt, &cpu().autodiff(), 1, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("horizon"), "{err}");

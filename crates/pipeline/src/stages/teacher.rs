@@ -89,9 +89,7 @@ fn fit_vae(ctx: &Context, arm: &Arm, data: &Dataset, path: &std::path::Path, tra
 fn latent_means(vae: &ConditionalVae, data: &PairData, batch: usize, seed: u64, device: &burn::tensor::Device) -> Vec<Vec<f32>> {
     let mut rng = tsl_rng::Rng::seed_from(seed ^ 1);
     let rows: Vec<usize> = (0..batch.min(data.len())).map(|_| rng.below(data.len())).collect();
-    let pick = |v: &[f32], d: usize| rows.iter().flat_map(|&r| v[r * d..(r + 1) * d].to_vec()).collect::<Vec<f32>>();
-    let s = tsl_models::matrix(pick(data.states, data.state_dim), rows.len(), data.state_dim, device);
-    let a = tsl_models::matrix(pick(data.actions, data.action_dim), rows.len(), data.action_dim, device);
+    let (s, a) = data.gather(&rows, device);
     let (mean, _) = vae.encode(s, a);
     let latent = mean.dims()[1];
     to_vec(mean).chunks(latent).map(<[f32]>::to_vec).collect()
