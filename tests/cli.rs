@@ -64,7 +64,9 @@ fn run_writes_the_contract_and_is_reproducible() {
     assert!(s["direct_vae_train_s"].as_f64().unwrap() > 0.0);
     assert!(s["mean_travel_ratio"].as_f64().unwrap() > 0.0);
     // Even a tiny transfer beats an untrained decoder by far.
-    assert!(s["distance_ratio"]["p50"].as_f64().unwrap() < 0.5 * s["random_init_distance_ratio"]["p50"].as_f64().unwrap());
+    assert!(
+        s["distance_ratio"]["p50"].as_f64().unwrap() < 0.5 * s["random_init_distance_ratio"]["p50"].as_f64().unwrap()
+    );
 
     let html = std::fs::read_to_string(a.join("report.html")).unwrap();
     for plot in ["teacher_loss", "teacher_latent", "tsl_loss_4r", "distance_4r", "baselines_4r", "arms_4r"] {
@@ -94,7 +96,12 @@ fn stages_run_one_by_one_and_refuse_wrong_inputs() {
     let err = stderr(&o);
     assert!(err.contains("teacher.json") && err.contains("train-teacher"), "{err}");
 
-    for args in [vec!["gen-expert"], vec!["train-teacher"], vec!["transfer", "--student", "4r"], vec!["eval", "--student", "4r"]] {
+    for args in [
+        vec!["gen-expert"],
+        vec!["train-teacher"],
+        vec!["transfer", "--student", "4r"],
+        vec!["eval", "--student", "4r"],
+    ] {
         let mut full = args.clone();
         full.extend(["--config", &cfg, "--out", out_s]);
         let o = tsl(&full);

@@ -122,7 +122,8 @@ mod tests {
         write_json_atomic(&path, &serde_json::json!({"a": 2})).unwrap();
         let back: serde_json::Value = read_json(&path).unwrap();
         assert_eq!(back["a"], 2);
-        let names: Vec<_> = std::fs::read_dir(path.parent().unwrap()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> =
+            std::fs::read_dir(path.parent().unwrap()).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "{names:?}");
     }
 

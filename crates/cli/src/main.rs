@@ -8,10 +8,14 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{stages, Context, LoadedConfig};
+use tsl_pipeline::{Context, LoadedConfig, stages};
 
 #[derive(Parser)]
-#[command(name = "tsl", version, about = "Transfer a learned robot skill to a differently built robot with the Task-Specific Loss")]
+#[command(
+    name = "tsl",
+    version,
+    about = "Transfer a learned robot skill to a differently built robot with the Task-Specific Loss"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -87,7 +91,10 @@ fn main_result() -> Result<()> {
         }
         Command::TrainTeacher(c) => {
             let record = stages::train_teacher(&context(&c)?)?;
-            eprintln!("teacher: reconstruction {:.4}, KL {:.4}, {:.1} s", record.final_reconstruction_loss, record.final_kl, record.seconds);
+            eprintln!(
+                "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
+                record.final_reconstruction_loss, record.final_kl, record.seconds
+            );
         }
         Command::Transfer { common, student } => {
             let record = stages::transfer(&context(&common)?, &student)?;

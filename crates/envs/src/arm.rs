@@ -19,8 +19,15 @@ pub struct Arm {
 impl Arm {
     /// `bend` is the rest angle of every joint but the base; `None` picks the bend whose evenly
     /// curled arm reaches `rest_reach` (so any nR arm gets a sensible posture without tuning).
-    pub fn new(name: &str, links: Vec<f64>, bend: Option<f64>, rest_reach: f64, posture_gain: f64) -> Result<Self, ArmError> {
-        let chain = PlanarChain::new(links).map_err(|source| ArmError::Kinematics { robot: name.to_string(), source })?;
+    pub fn new(
+        name: &str,
+        links: Vec<f64>,
+        bend: Option<f64>,
+        rest_reach: f64,
+        posture_gain: f64,
+    ) -> Result<Self, ArmError> {
+        let chain =
+            PlanarChain::new(links).map_err(|source| ArmError::Kinematics { robot: name.to_string(), source })?;
         let bend = bend.unwrap_or_else(|| bend_for_reach(&chain, rest_reach));
         let posture = Posture::uniform_bend(chain.dof(), bend, posture_gain);
         Ok(Self { name: name.to_string(), chain, posture })

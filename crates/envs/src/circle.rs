@@ -86,7 +86,14 @@ pub struct CircleExpert {
 
 impl Default for CircleExpert {
     fn default() -> Self {
-        Self { speed: 0.3, trajectories: 400, steps_per_trajectory: 128, segment_steps: [10, 40], pure_fraction: 0.5, damping: 1e-3 }
+        Self {
+            speed: 0.3,
+            trajectories: 400,
+            steps_per_trajectory: 128,
+            segment_steps: [10, 40],
+            pure_fraction: 0.5,
+            damping: 1e-3,
+        }
     }
 }
 

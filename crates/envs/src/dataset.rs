@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use tsl_artifacts::{check_field, read_json, write_json_atomic, ArtifactError};
+use tsl_artifacts::{ArtifactError, check_field, read_json, write_json_atomic};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -17,11 +17,7 @@ impl PlanarChain {
         if links.is_empty() {
             return Err(KinematicsError::NoLinks);
         }
-        if let Some((index, &length)) = links
-            .iter()
-            .enumerate()
-            .find(|&(_, &l)| !(l.is_finite() && l > 0.0))
-        {
+        if let Some((index, &length)) = links.iter().enumerate().find(|&(_, &l)| !(l.is_finite() && l > 0.0)) {
             return Err(KinematicsError::BadLink { index, length });
         }
         Ok(Self { links })
@@ -88,22 +84,14 @@ impl PlanarChain {
         if q.len() == self.dof() {
             Ok(())
         } else {
-            Err(KinematicsError::WrongDof {
-                expected: self.dof(),
-                got: q.len(),
-            })
+            Err(KinematicsError::WrongDof { expected: self.dof(), got: q.len() })
         }
     }
 
     /// A wrong length is a programming error inside the workspace, hence a panic.
     pub(crate) fn assert_dof(&self, q: &[f64]) {
         debug_assert_eq!(q.len(), self.dof(), "wrong number of joint values");
-        assert!(
-            q.len() == self.dof(),
-            "expected {} joint values, got {}",
-            self.dof(),
-            q.len()
-        );
+        assert!(q.len() == self.dof(), "expected {} joint values, got {}", self.dof(), q.len());
     }
 }
 
@@ -177,28 +165,13 @@ mod tests {
     fn construction_is_validated() {
         assert_eq!(PlanarChain::new(vec![]), Err(KinematicsError::NoLinks));
         assert_eq!(PlanarChain::uniform(0, 1.0), Err(KinematicsError::NoLinks));
-        assert_eq!(
-            PlanarChain::new(vec![1.0, 0.0]),
-            Err(KinematicsError::BadLink {
-                index: 1,
-                length: 0.0
-            })
-        );
-        assert_eq!(
-            PlanarChain::new(vec![-1.0]),
-            Err(KinematicsError::BadLink {
-                index: 0,
-                length: -1.0
-            })
-        );
+        assert_eq!(PlanarChain::new(vec![1.0, 0.0]), Err(KinematicsError::BadLink { index: 1, length: 0.0 }));
+        assert_eq!(PlanarChain::new(vec![-1.0]), Err(KinematicsError::BadLink { index: 0, length: -1.0 }));
         assert!(matches!(
             PlanarChain::new(vec![1.0, f64::NAN]),
             Err(KinematicsError::BadLink { index: 1, length }) if length.is_nan()
         ));
-        assert!(matches!(
-            PlanarChain::new(vec![f64::INFINITY]),
-            Err(KinematicsError::BadLink { index: 0, .. })
-        ));
+        assert!(matches!(PlanarChain::new(vec![f64::INFINITY]), Err(KinematicsError::BadLink { index: 0, .. })));
         let arm = PlanarChain::uniform(4, 2.0).unwrap();
         assert_eq!(arm.links(), &[0.5; 4]);
         assert_eq!(arm.dof(), 4);
@@ -209,13 +182,7 @@ mod tests {
     fn check_dof_reports_wrong_dof() {
         let arm = PlanarChain::uniform(3, 1.0).unwrap();
         assert_eq!(arm.check_dof(&[0.0; 3]), Ok(()));
-        assert_eq!(
-            arm.check_dof(&[0.0; 2]),
-            Err(KinematicsError::WrongDof {
-                expected: 3,
-                got: 2
-            })
-        );
+        assert_eq!(arm.check_dof(&[0.0; 2]), Err(KinematicsError::WrongDof { expected: 3, got: 2 }));
     }
 
     #[test]

@@ -9,8 +9,6 @@ pub enum KinematicsError {
     BadLink { index: usize, length: f64 },
     #[error("expected {expected} joint values, got {got}")]
     WrongDof { expected: usize, got: usize },
-    #[error(
-        "inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations"
-    )]
+    #[error("inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations")]
     NotConverged { residual: f64, iterations: usize },
 }

@@ -38,11 +38,7 @@ impl Posture {
             rest[0] = 0.0;
             weights[0] = 0.0;
         }
-        Self {
-            rest,
-            weights,
-            gain,
-        }
+        Self { rest, weights, gain }
     }
 
     /// Descent direction gain * W (rest - q) of the posture objective.
@@ -51,11 +47,7 @@ impl Posture {
     /// rest posture, and pulling it back a full turn would drag the arm through
     /// folded (singular) configurations.
     fn step(&self, q: &[f64]) -> Vec<f64> {
-        q.iter()
-            .zip(&self.rest)
-            .zip(&self.weights)
-            .map(|((qi, r), w)| self.gain * w * wrap_angle(r - qi))
-            .collect()
+        q.iter().zip(&self.rest).zip(&self.weights).map(|((qi, r), w)| self.gain * w * wrap_angle(r - qi)).collect()
     }
 
     fn check(&self, dof: usize) -> Result<(), KinematicsError> {
@@ -94,12 +86,7 @@ pub struct IkOptions {
 impl Default for IkOptions {
     /// Damping 1e-2, 200 iterations, tolerance 1e-6, at most 0.2 rad per joint and step.
     fn default() -> Self {
-        Self {
-            damping: 1e-2,
-            max_iterations: 200,
-            tolerance: 1e-6,
-            max_step: 0.2,
-        }
+        Self { damping: 1e-2, max_iterations: 200, tolerance: 1e-6, max_step: 0.2 }
     }
 }
 
@@ -134,19 +121,11 @@ impl PlanarChain {
                 let e = self.effector(q);
                 ([t[0] - e[0], t[1] - e[1]], self.jacobian(q))
             }),
-            IkTarget::Pose {
-                position: t,
-                orientation,
-                orientation_weight: w,
-            } => iterate(q0, posture, options, |q| {
+            IkTarget::Pose { position: t, orientation, orientation_weight: w } => iterate(q0, posture, options, |q| {
                 // Weighting both the error and the Jacobian row keeps them consistent.
                 let e = self.effector(q);
                 let de = wrap_angle(orientation - self.orientation(q));
-                let cols = self
-                    .pose_jacobian(q)
-                    .into_iter()
-                    .map(|[a, b, c]| [a, b, w * c])
-                    .collect();
+                let cols = self.pose_jacobian(q).into_iter().map(|[a, b, c]| [a, b, w * c]).collect();
                 ([t[0] - e[0], t[1] - e[1], w * de], cols)
             }),
         }
@@ -171,10 +150,7 @@ impl PlanarChain {
         match *task_velocity {
             [vx, vy] => rate(&self.jacobian(q), [vx, vy], q, posture, reg),
             [vx, vy, w] => rate(&self.pose_jacobian(q), [vx, vy, w], q, posture, reg),
-            _ => panic!(
-                "task velocity needs 2 or 3 entries, got {}",
-                task_velocity.len()
-            ),
+            _ => panic!("task velocity needs 2 or 3 entries, got {}", task_velocity.len()),
         }
     }
 }
@@ -199,23 +175,13 @@ fn iterate<const M: usize>(
         let settled = norm(&posture_step) < options.tolerance;
         if (residual < options.tolerance && settled) || iterations >= options.max_iterations {
             return if residual < options.tolerance {
-                Ok(IkSolution {
-                    q,
-                    residual,
-                    iterations,
-                })
+                Ok(IkSolution { q, residual, iterations })
             } else {
-                Err(KinematicsError::NotConverged {
-                    residual,
-                    iterations,
-                })
+                Err(KinematicsError::NotConverged { residual, iterations })
             };
         }
         if !residual.is_finite() || q.iter().any(|v| !v.is_finite()) {
-            return Err(KinematicsError::NotConverged {
-                residual: f64::NAN,
-                iterations,
-            });
+            return Err(KinematicsError::NotConverged { residual: f64::NAN, iterations });
         }
         let damping = options.damping * (residual / DAMPING_FADE).min(1.0);
         let reg = (damping * damping).max(MIN_REG);
@@ -224,11 +190,7 @@ fn iterate<const M: usize>(
             *d += p;
         }
         let largest = dq.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        let scale = if largest > options.max_step {
-            options.max_step / largest
-        } else {
-            1.0
-        };
+        let scale = if largest > options.max_step { options.max_step / largest } else { 1.0 };
         for (qi, d) in q.iter_mut().zip(&dq) {
             *qi += scale * d;
         }
@@ -237,13 +199,7 @@ fn iterate<const M: usize>(
 }
 
 /// qdot = J# v + (I - J# J) g with the same damped J# in both terms.
-fn rate<const M: usize>(
-    cols: &[[f64; M]],
-    v: [f64; M],
-    q: &[f64],
-    posture: Option<&Posture>,
-    reg: f64,
-) -> Vec<f64> {
+fn rate<const M: usize>(cols: &[[f64; M]], v: [f64; M], q: &[f64], posture: Option<&Posture>, reg: f64) -> Vec<f64> {
     let mut qdot = pinv_apply(cols, &v, reg);
     if let Some(p) = posture {
         for (d, n) in qdot.iter_mut().zip(null_project(cols, &p.step(q), reg)) {
@@ -288,9 +244,7 @@ fn pinv_apply<const M: usize>(cols: &[[f64; M]], v: &[f64; M], reg: f64) -> Vec<
         row[r] += reg;
     }
     let y = solve(a, *v);
-    cols.iter()
-        .map(|c| c.iter().zip(&y).map(|(a, b)| a * b).sum())
-        .collect()
+    cols.iter().map(|c| c.iter().zip(&y).map(|(a, b)| a * b).sum()).collect()
 }
 
 /// (I - J^T (J J^T + reg I)^-1 J) g: the part of g that (almost) does not move the task.
@@ -304,9 +258,7 @@ fn null_project<const M: usize>(cols: &[[f64; M]], g: &[f64], reg: f64) -> Vec<f
 /// but pivoting costs nothing at this size and tolerates a near-singular one.
 fn solve<const M: usize>(mut a: [[f64; M]; M], mut b: [f64; M]) -> [f64; M] {
     for k in 0..M {
-        let p = (k..M)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap_or(k);
+        let p = (k..M).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs())).unwrap_or(k);
         a.swap(k, p);
         b.swap(k, p);
         if a[k][k] == 0.0 {

@@ -10,18 +10,12 @@ impl PlanarChain {
     pub fn jacobian(&self, q: &[f64]) -> Vec<[f64; 2]> {
         let p = self.joint_positions(q);
         let end = p[p.len() - 1];
-        p[..p.len() - 1]
-            .iter()
-            .map(|pj| [-(end[1] - pj[1]), end[0] - pj[0]])
-            .collect()
+        p[..p.len() - 1].iter().map(|pj| [-(end[1] - pj[1]), end[0] - pj[0]]).collect()
     }
 
     /// Pose Jacobian: position rows and the orientation row (all ones).
     pub fn pose_jacobian(&self, q: &[f64]) -> Vec<[f64; 3]> {
-        self.jacobian(q)
-            .into_iter()
-            .map(|[dx, dy]| [dx, dy, 1.0])
-            .collect()
+        self.jacobian(q).into_iter().map(|[dx, dy]| [dx, dy, 1.0]).collect()
     }
 }
 
@@ -33,10 +27,7 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn angle(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             let u = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
             (2.0 * u - 1.0) * std::f64::consts::PI
         }

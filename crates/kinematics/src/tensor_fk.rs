@@ -116,8 +116,10 @@ mod tests {
             wb[0] * e[0] + wb[1] * e[1] + v * chain.orientation(qb)
         };
 
-        let qt = Tensor::<2>::from_data(TensorData::new(q.iter().map(|&x| x as f32).collect(), [batch, n]), &device).require_grad();
-        let wt = Tensor::<2>::from_data(TensorData::new(weights.iter().map(|&x| x as f32).collect(), [batch, 2]), &device);
+        let qt = Tensor::<2>::from_data(TensorData::new(q.iter().map(|&x| x as f32).collect(), [batch, n]), &device)
+            .require_grad();
+        let wt =
+            Tensor::<2>::from_data(TensorData::new(weights.iter().map(|&x| x as f32).collect(), [batch, 2]), &device);
         let (eff, ori) = tc.pose(qt.clone());
         let loss = (eff * wt).sum() + ori.sum().mul_scalar(v);
         let grads = loss.backward();

@@ -11,11 +11,11 @@ use burn::module::Module;
 use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
-use tsl_artifacts::{check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic, ArtifactError};
+use tsl_artifacts::{ArtifactError, check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic};
 
+use crate::ModelError;
 use crate::cvae::{ConditionalVae, CvaeShape, Decoder};
 use crate::mlp::MlpShape;
-use crate::ModelError;
 
 /// What network a checkpoint holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -58,15 +58,15 @@ fn weights_path(meta_path: &Path) -> PathBuf {
 
 /// Saves `model` next to `meta_path` (weights in `*.safetensors`) and the metadata at `meta_path`.
 /// `weights_file` and `weights_hash` of `meta` are filled in here.
-pub fn save_checkpoint<M: Module>(model: &M, meta_path: &Path, mut meta: CheckpointMeta) -> Result<CheckpointMeta, ModelError> {
+pub fn save_checkpoint<M: Module>(
+    model: &M,
+    meta_path: &Path,
+    mut meta: CheckpointMeta,
+) -> Result<CheckpointMeta, ModelError> {
     let weights = weights_path(meta_path);
     let mut store = SafetensorsStore::from_bytes(None);
-    model
-        .save_into(&mut store)
-        .map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
-    let bytes = store
-        .get_bytes()
-        .map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
+    model.save_into(&mut store).map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
+    let bytes = store.get_bytes().map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
     write_atomic(&weights, &bytes)?;
     meta.weights_file = weights.file_name().unwrap_or_default().to_string_lossy().into_owned();
     meta.weights_hash = content_hash(&bytes);
@@ -107,7 +107,11 @@ fn apply_weights<M: Module>(mut model: M, bytes: Vec<u8>, path: &Path) -> Result
 }
 
 /// Loads a whole conditional VAE.
-pub fn load_cvae(meta_path: &Path, expect: &Expectation, device: &Device) -> Result<(ConditionalVae, CheckpointMeta), ModelError> {
+pub fn load_cvae(
+    meta_path: &Path,
+    expect: &Expectation,
+    device: &Device,
+) -> Result<(ConditionalVae, CheckpointMeta), ModelError> {
     let (meta, bytes) = read_checked(meta_path, expect)?;
     let Architecture::Cvae(shape) = &meta.architecture else {
         return Err(ArtifactError::invalid(meta_path, "architecture", "holds a decoder, expected a whole VAE").into());
@@ -117,10 +121,16 @@ pub fn load_cvae(meta_path: &Path, expect: &Expectation, device: &Device) -> Res
 }
 
 /// Loads a decoder: a student's, or the decoder part of a VAE checkpoint (a teacher).
-pub fn load_decoder(meta_path: &Path, expect: &Expectation, device: &Device) -> Result<(Decoder, CheckpointMeta), ModelError> {
+pub fn load_decoder(
+    meta_path: &Path,
+    expect: &Expectation,
+    device: &Device,
+) -> Result<(Decoder, CheckpointMeta), ModelError> {
     let (meta, bytes) = read_checked(meta_path, expect)?;
     let decoder = match &meta.architecture {
-        Architecture::Cvae(shape) => apply_weights(ConditionalVae::new(shape, device), bytes, meta_path)?.into_decoder(),
+        Architecture::Cvae(shape) => {
+            apply_weights(ConditionalVae::new(shape, device), bytes, meta_path)?.into_decoder()
+        }
         Architecture::Decoder(shape) => apply_weights(Decoder::new(shape, device), bytes, meta_path)?,
     };
     Ok((decoder, meta))

@@ -10,7 +10,7 @@ use burn::nn::{Initializer, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
-use crate::mlp::{tanh, Mlp, MlpShape};
+use crate::mlp::{Mlp, MlpShape, tanh};
 
 /// Sizes of a conditional VAE: state, action and code widths and the hidden widths.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -127,18 +127,10 @@ pub struct VaeLoss {
 /// variance and drops the factor 0.5), averaged over the batch.
 pub fn vae_loss(out: &CvaeOutput, target_action: Tensor<2>, kl_weight: f64) -> VaeLoss {
     // The small constant keeps the gradient of the norm finite at a perfect reconstruction.
-    let reconstruction = (out.action.clone() - target_action)
-        .square()
-        .sum_dim(1)
-        .add_scalar(1e-12)
-        .sqrt()
-        .mean();
+    let reconstruction = (out.action.clone() - target_action).square().sum_dim(1).add_scalar(1e-12).sqrt().mean();
     let log_var = out.log_std.clone().mul_scalar(2.0);
-    let kl = (log_var.clone().exp() + out.mean.clone().square() - log_var)
-        .sub_scalar(1.0)
-        .sum_dim(1)
-        .mean()
-        .mul_scalar(0.5);
+    let kl =
+        (log_var.clone().exp() + out.mean.clone().square() - log_var).sub_scalar(1.0).sum_dim(1).mean().mul_scalar(0.5);
     let total = reconstruction.clone() + kl.clone().mul_scalar(kl_weight);
     VaeLoss { total, reconstruction, kl }
 }

@@ -22,15 +22,15 @@ mod tensors;
 mod train;
 mod vae_training;
 
-pub use checkpoint::{load_cvae, load_decoder, save_checkpoint, Architecture, CheckpointMeta, Expectation};
-pub use cvae::{vae_loss, ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss};
+pub use checkpoint::{Architecture, CheckpointMeta, Expectation, load_cvae, load_decoder, save_checkpoint};
+pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 pub use dense::DenseMlp;
 pub use device::DeviceKind;
 pub use error::ModelError;
 pub use mlp::{Mlp, MlpShape};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{fit, OptimConfig, Progress, Silent, StepLoss, StepRecord};
-pub use vae_training::{train_vae, EpochLosses, PairData, VaeTrainingConfig};
+pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, fit};
+pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_vae};
 
 #[cfg(test)]
 mod tests;

@@ -38,9 +38,7 @@ impl Mlp {
             .0
             .windows(2)
             .map(|w| {
-                LinearConfig::new(w[0], w[1])
-                    .with_initializer(Initializer::XavierUniform { gain: 1.0 })
-                    .init(device)
+                LinearConfig::new(w[0], w[1]).with_initializer(Initializer::XavierUniform { gain: 1.0 }).init(device)
             })
             .collect();
         Self { layers }

@@ -5,10 +5,10 @@ use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 use tsl_rng::Rng;
 
-use crate::cvae::{vae_loss, ConditionalVae, CvaeShape};
-use crate::tensors::{gather_rows, matrix};
-use crate::train::{fit, OptimConfig, Progress, StepLoss, StepRecord};
 use crate::ModelError;
+use crate::cvae::{ConditionalVae, CvaeShape, vae_loss};
+use crate::tensors::{gather_rows, matrix};
+use crate::train::{OptimConfig, Progress, StepLoss, StepRecord, fit};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,10 +90,7 @@ pub fn train_vae(
 
 fn epoch_means(history: &[StepRecord], per_epoch: usize) -> EpochLosses {
     let mean_of = |part: usize| {
-        history
-            .chunks(per_epoch)
-            .map(|c| c.iter().map(|r| r.parts[part]).sum::<f64>() / c.len() as f64)
-            .collect()
+        history.chunks(per_epoch).map(|c| c.iter().map(|r| r.parts[part]).sum::<f64>() / c.len() as f64).collect()
     };
     EpochLosses { reconstruction: mean_of(0), kl: mean_of(1) }
 }

@@ -10,8 +10,11 @@ use std::time::Instant;
 use anyhow::Result;
 use serde::Serialize;
 use tsl_envs::{Arm, CircleTask};
-use tsl_models::{matrix, train_vae, CvaeShape, Decoder, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, Progress, VaeTrainingConfig};
-use tsl_transfer::{train_student, PoolConfig, StartPool, TransferConfig};
+use tsl_models::{
+    CvaeShape, Decoder, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, Progress, VaeTrainingConfig,
+    matrix, train_vae,
+};
+use tsl_transfer::{PoolConfig, StartPool, TransferConfig, train_student};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
@@ -56,7 +59,8 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     let actions: Vec<f32> = (0..batch * 5).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
     let data = PairData { states: &states, actions: &actions, state_dim: 5, action_dim: 5 };
     let optim = OptimConfig { lr: 1e-3, weight_decay: 1e-3, lr_final_ratio: 1.0 };
-    let vae_cfg = VaeTrainingConfig { epochs: warmup + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
+    let vae_cfg =
+        VaeTrainingConfig { epochs: warmup + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
     let mut clock = StepClock { ends: Vec::new() };
     train_vae(&data, &CvaeShape::paper(5, 5, 2), &vae_cfg, &ad, 1, "bench cvae", &mut clock)?;
     let cvae_step_ms = median_step_ms(&clock, warmup);
@@ -68,8 +72,17 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     device.seed(2);
     let teacher = Decoder::new(&MlpShape::new(7, &[64, 64], 5), &ad);
     let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0 };
-    let pool = StartPool::build(&pool_cfg, &task, &teacher_arm, &DenseMlp::from_mlp(teacher.mlp()), &student_arm, 1, &mut rng)?;
-    let tsl_cfg = TransferConfig { steps: warmup + steps, batch, horizon: 1, alpha_task: 10.0, hidden: vec![64, 64], optim };
+    let pool = StartPool::build(
+        &pool_cfg,
+        &task,
+        &teacher_arm,
+        &DenseMlp::from_mlp(teacher.mlp()),
+        &student_arm,
+        1,
+        &mut rng,
+    )?;
+    let tsl_cfg =
+        TransferConfig { steps: warmup + steps, batch, horizon: 1, alpha_task: 10.0, hidden: vec![64, 64], optim };
     let mut clock = StepClock { ends: Vec::new() };
     train_student(&student_arm, &pool, &tsl_cfg, task.dt, &ad, 3, &mut clock)?;
     let tsl_step_ms = median_step_ms(&clock, warmup);

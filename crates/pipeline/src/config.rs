@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, CircleExpert, CircleTask};
 use tsl_models::{DeviceKind, VaeTrainingConfig};
@@ -100,7 +100,8 @@ pub struct LoadedConfig {
 
 impl LoadedConfig {
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))?;
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))?;
         Self::parse(&text, path)
     }
 
@@ -114,7 +115,8 @@ impl LoadedConfig {
 
 /// Deserialises with the key path in the error: `file:line: key.path: message`.
 fn parse_toml(text: &str, path: &Path) -> Result<Config> {
-    let line_of = |span: Option<std::ops::Range<usize>>| span.map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+    let line_of =
+        |span: Option<std::ops::Range<usize>>| span.map(|s| text[..s.start.min(text.len())].lines().count().max(1));
     let deserializer = toml::Deserializer::parse(text).map_err(|e| {
         let line = line_of(e.span()).map(|l| format!(":{l}")).unwrap_or_default();
         anyhow::anyhow!("{}{line}: {}", path.display(), e.message().trim())
@@ -156,8 +158,14 @@ impl Config {
     }
 
     fn arm(&self, name: &str, body: &RobotConfig, table: &str) -> Result<Arm> {
-        Arm::new(name, body.links.clone(), body.posture_bend, self.circle.middle_radius() * body.links.iter().sum::<f64>(), body.posture_gain)
-            .map_err(|e| anyhow::anyhow!("[{table}] `links`: {e}"))
+        Arm::new(
+            name,
+            body.links.clone(),
+            body.posture_bend,
+            self.circle.middle_radius() * body.links.iter().sum::<f64>(),
+            body.posture_gain,
+        )
+        .map_err(|e| anyhow::anyhow!("[{table}] `links`: {e}"))
     }
 
     pub fn teacher_arm(&self) -> Result<Arm> {

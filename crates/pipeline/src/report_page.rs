@@ -8,7 +8,13 @@ use crate::stages::Context;
 use crate::summary::Summary;
 
 fn row(label: &str, p: &Percentiles) -> Vec<String> {
-    vec![label.to_string(), format!("{:.5}", p.p50), format!("{:.5}", p.p90), format!("{:.5}", p.p99), format!("{:.5}", p.max)]
+    vec![
+        label.to_string(),
+        format!("{:.5}", p.p50),
+        format!("{:.5}", p.p90),
+        format!("{:.5}", p.p99),
+        format!("{:.5}", p.max),
+    ]
 }
 
 pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()> {
@@ -23,7 +29,8 @@ pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()>
         cfg.teacher.robot
     ));
     let t = &summary.timings_s;
-    let mut times = vec![vec!["expert".into(), format!("{:.2}", t.expert)], vec!["teacher".into(), format!("{:.2}", t.teacher)]];
+    let mut times =
+        vec![vec!["expert".into(), format!("{:.2}", t.expert)], vec!["teacher".into(), format!("{:.2}", t.teacher)]];
     for (name, s) in &t.transfer {
         times.push(vec![format!("transfer {name}"), format!("{s:.2}")]);
     }
@@ -41,7 +48,10 @@ pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()>
         }
         page.table(&["decoder", "p50", "p90", "p99", "max"], &rows);
         if let Some(secs) = s.direct_vae_train_s {
-            page.paragraph(&format!("Direct VAE route (own expert data + VAE training): {secs:.2} s; TSL transfer: {:.2} s.", t.transfer.get(name).copied().unwrap_or(f64::NAN)));
+            page.paragraph(&format!(
+                "Direct VAE route (own expert data + VAE training): {secs:.2} s; TSL transfer: {:.2} s.",
+                t.transfer.get(name).copied().unwrap_or(f64::NAN)
+            ));
         }
     }
     page.heading("Figures");

@@ -79,14 +79,8 @@ pub fn arm_grid_with_arcs(
     // Plotting area of a panel: equal aspect, at most 260 px wide and 420 px high.
     let aspect = (y1 - y0) / (x1 - x0);
     let plot_w = 260.0_f64.min(420.0 / aspect);
-    let (plot_w, plot_h) = (
-        plot_w.round() as u32,
-        (plot_w * aspect).round().max(1.0) as u32,
-    );
-    let cell = (
-        plot_w + PANEL_Y_AREA + 2 * MARGIN,
-        TITLE_H + plot_h + PANEL_X_AREA + 2 * MARGIN,
-    );
+    let (plot_w, plot_h) = (plot_w.round() as u32, (plot_w * aspect).round().max(1.0) as u32);
+    let cell = (plot_w + PANEL_Y_AREA + 2 * MARGIN, TITLE_H + plot_h + PANEL_X_AREA + 2 * MARGIN);
     let width = (cell.0 * cols as u32).max(360);
     let entries = legend_entries(legend);
     let legend_rows = layout_legend(&entries, width).last().map_or(1, |e| e.1 + 1);
@@ -97,12 +91,8 @@ pub fn arm_grid_with_arcs(
         let (grid, legend_area) = rest.split_vertically(cell.1 * rows as u32);
         let font = ("sans-serif", 22, FontStyle::Bold).into_text_style(&top);
         let at = ((width / 2) as i32, (FIG_TITLE_H / 2) as i32);
-        top.draw(&Text::new(
-            title.to_string(),
-            at,
-            font.pos(Pos::new(HPos::Center, VPos::Center)),
-        ))
-        .map_err(draw_err(&what))?;
+        top.draw(&Text::new(title.to_string(), at, font.pos(Pos::new(HPos::Center, VPos::Center))))
+            .map_err(draw_err(&what))?;
         let grid = grid.margin(0, 0, 0, width - cell.0 * cols as u32);
         let cells = grid.split_evenly((rows, cols));
         for (panel, area) in panels.iter().zip(&cells) {
@@ -112,61 +102,28 @@ pub fn arm_grid_with_arcs(
     })
 }
 
-fn draw_panel(
-    area: &Area,
-    panel: &ArmPanel,
-    window: [f64; 4],
-    arcs: &[Arc],
-    what: &str,
-) -> Result<(), ReportError> {
+fn draw_panel(area: &Area, panel: &ArmPanel, window: [f64; 4], arcs: &[Arc], what: &str) -> Result<(), ReportError> {
     let [x0, x1, y0, y1] = window;
-    let axes = Axes {
-        x_labels: 5,
-        y_labels: 5,
-        x_area: PANEL_X_AREA,
-        y_area: PANEL_Y_AREA,
-        ..Axes::numeric("", "")
-    };
+    let axes = Axes { x_labels: 5, y_labels: 5, x_area: PANEL_X_AREA, y_area: PANEL_Y_AREA, ..Axes::numeric("", "") };
     let mut chart = chart_frame(area, &panel.title, &axes, x0..x1, y0..y1)?;
     // Plotters does not clip to the plotting area: clip every polyline to the window.
     let mut draw = |points: Vec<(f64, f64)>, style: ShapeStyle| {
-        let pieces = clip_polyline(&points, window)
-            .into_iter()
-            .map(|piece| PathElement::new(piece, style));
-        chart
-            .draw_series(pieces)
-            .map(|_| ())
-            .map_err(draw_err(what))
+        let pieces = clip_polyline(&points, window).into_iter().map(|piece| PathElement::new(piece, style));
+        chart.draw_series(pieces).map(|_| ()).map_err(draw_err(what))
     };
     for arc in arcs {
-        let n = ((arc.to - arc.from).abs() / std::f64::consts::TAU * 180.0)
-            .ceil()
-            .max(8.0) as usize;
+        let n = ((arc.to - arc.from).abs() / std::f64::consts::TAU * 180.0).ceil().max(8.0) as usize;
         let point = |k: usize| {
             let t = arc.from + (arc.to - arc.from) * k as f64 / n as f64;
-            (
-                arc.centre[0] + arc.radius * t.cos(),
-                arc.centre[1] + arc.radius * t.sin(),
-            )
+            (arc.centre[0] + arc.radius * t.cos(), arc.centre[1] + arc.radius * t.sin())
         };
-        draw(
-            (0..=n).map(point).collect(),
-            BLACK.mix(0.35).stroke_width(1),
-        )?;
+        draw((0..=n).map(point).collect(), BLACK.mix(0.35).stroke_width(1))?;
     }
     for (path, c) in &panel.paths {
-        draw(
-            path.iter().map(|p| (p[0], p[1])).collect(),
-            colour(*c).mix(0.6).stroke_width(1),
-        )?;
+        draw(path.iter().map(|p| (p[0], p[1])).collect(), colour(*c).mix(0.6).stroke_width(1))?;
     }
     // Start poses first so that the end poses lie on top.
-    for arm in panel
-        .arms
-        .iter()
-        .filter(|a| a.faded)
-        .chain(panel.arms.iter().filter(|a| !a.faded))
-    {
+    for arm in panel.arms.iter().filter(|a| a.faded).chain(panel.arms.iter().filter(|a| !a.faded)) {
         draw_arm(&mut chart, arm, window, what)?;
     }
     Ok(())
@@ -179,38 +136,23 @@ fn draw_arm(
     what: &str,
 ) -> Result<(), ReportError> {
     let c = colour(arm.colour);
-    let (line, width, fill) = if arm.faded {
-        (c.mix(0.4), 2, WHITE.to_rgba())
-    } else {
-        (c.to_rgba(), 3, c.to_rgba())
-    };
+    let (line, width, fill) = if arm.faded { (c.mix(0.4), 2, WHITE.to_rgba()) } else { (c.to_rgba(), 3, c.to_rgba()) };
     let points: Vec<(f64, f64)> = arm.joints.iter().map(|p| (p[0], p[1])).collect();
-    let inside = |p: &&(f64, f64)| {
-        window[0] <= p.0 && p.0 <= window[1] && window[2] <= p.1 && p.1 <= window[3]
-    };
+    let inside = |p: &&(f64, f64)| window[0] <= p.0 && p.0 <= window[1] && window[2] <= p.1 && p.1 <= window[3];
     let base = points.iter().take(1).filter(inside);
-    let base = base.map(|&p| {
-        EmptyElement::at(p) + Rectangle::new([(-6, -6), (6, 6)], BLACK.mix(0.55).filled())
-    });
+    let base = base.map(|&p| EmptyElement::at(p) + Rectangle::new([(-6, -6), (6, 6)], BLACK.mix(0.55).filled()));
     chart.draw_series(base).map_err(draw_err(what))?;
-    let links = clip_polyline(&points, window)
-        .into_iter()
-        .map(|piece| PathElement::new(piece, line.stroke_width(width)));
+    let links =
+        clip_polyline(&points, window).into_iter().map(|piece| PathElement::new(piece, line.stroke_width(width)));
     chart.draw_series(links).map_err(draw_err(what))?;
     let joints = points.iter().filter(inside).map(|&p| {
-        EmptyElement::at(p)
-            + Circle::new((0, 0), 3, fill.filled())
-            + Circle::new((0, 0), 3, line.stroke_width(1))
+        EmptyElement::at(p) + Circle::new((0, 0), 3, fill.filled()) + Circle::new((0, 0), 3, line.stroke_width(1))
     });
     chart.draw_series(joints).map_err(draw_err(what))?;
     if let Some(label) = &arm.label {
-        let font = ("sans-serif", 13)
-            .into_font()
-            .color(&line)
-            .pos(Pos::new(HPos::Left, VPos::Bottom));
+        let font = ("sans-serif", 13).into_font().color(&line).pos(Pos::new(HPos::Left, VPos::Bottom));
         let effector = points.iter().skip(points.len() - 1).filter(inside);
-        let text = effector
-            .map(|&p| EmptyElement::at(p) + Text::new(label.clone(), (6, -5), font.clone()));
+        let text = effector.map(|&p| EmptyElement::at(p) + Text::new(label.clone(), (6, -5), font.clone()));
         chart.draw_series(text).map_err(draw_err(what))?;
     }
     Ok(())
@@ -249,17 +191,10 @@ mod tests {
                     faded,
                     label: (!faded).then(|| "S".to_string()),
                 };
-                let path = (0..20)
-                    .map(|i| [1.0 + 0.02 * i as f64, 0.5 + t * 0.1 * i as f64 / 20.0])
-                    .collect();
+                let path = (0..20).map(|i| [1.0 + 0.02 * i as f64, 0.5 + t * 0.1 * i as f64 / 20.0]).collect();
                 ArmPanel {
                     title: format!("trial {k}"),
-                    arms: vec![
-                        teacher(true, t),
-                        student(true, t),
-                        teacher(false, t + 0.6),
-                        student(false, t + 0.6),
-                    ],
+                    arms: vec![teacher(true, t), student(true, t), teacher(false, t + 0.6), student(false, t + 0.6)],
                     paths: vec![(path, 2)],
                 }
             })
@@ -273,52 +208,17 @@ mod tests {
     #[test]
     fn one_polyline_per_arm_and_legend_names() {
         let panels = panels();
-        let arcs = [Arc {
-            centre: [0.0, 0.0],
-            radius: 1.5,
-            from: -1.0,
-            to: 2.5,
-        }];
-        let svg = arm_grid_with_arcs(
-            "Teacher and student",
-            &panels,
-            2,
-            [-1.0, 2.0, -0.6, 1.9],
-            &legend(),
-            &arcs,
-        )
-        .unwrap();
+        let arcs = [Arc { centre: [0.0, 0.0], radius: 1.5, from: -1.0, to: 2.5 }];
+        let svg =
+            arm_grid_with_arcs("Teacher and student", &panels, 2, [-1.0, 2.0, -0.6, 1.9], &legend(), &arcs).unwrap();
         save_example("arm_grid.svg", &svg);
-        let bare: Vec<ArmPanel> = panels
-            .iter()
-            .map(|p| ArmPanel {
-                arms: vec![],
-                ..p.clone()
-            })
-            .collect();
-        let without = arm_grid_with_arcs(
-            "Teacher and student",
-            &bare,
-            2,
-            [-1.0, 2.0, -0.6, 1.9],
-            &legend(),
-            &arcs,
-        )
-        .unwrap();
+        let bare: Vec<ArmPanel> = panels.iter().map(|p| ArmPanel { arms: vec![], ..p.clone() }).collect();
+        let without =
+            arm_grid_with_arcs("Teacher and student", &bare, 2, [-1.0, 2.0, -0.6, 1.9], &legend(), &arcs).unwrap();
         let n_arms: usize = panels.iter().map(|p| p.arms.len()).sum();
-        assert_eq!(
-            svg.matches("<polyline").count() - without.matches("<polyline").count(),
-            n_arms
-        );
-        for word in [
-            "Teacher and student",
-            "teacher 5R",
-            "student 4R",
-            "trial 3",
-            "start pose",
-            "end pose",
-            ">\nS\n<",
-        ] {
+        assert_eq!(svg.matches("<polyline").count() - without.matches("<polyline").count(), n_arms);
+        for word in ["Teacher and student", "teacher 5R", "student 4R", "trial 3", "start pose", "end pose", ">\nS\n<"]
+        {
             assert!(svg.contains(word), "{word:?} missing");
         }
         assert!(svg.starts_with("<svg"));
@@ -326,18 +226,8 @@ mod tests {
 
     /// The pixel points of the first polyline drawn in `stroke` colour.
     fn polyline_points(svg: &str, stroke: &str) -> Vec<(f64, f64)> {
-        let tag = svg
-            .split("<polyline")
-            .skip(1)
-            .find(|t| t.contains(stroke))
-            .expect("polyline");
-        let points = tag
-            .split("points=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap();
+        let tag = svg.split("<polyline").skip(1).find(|t| t.contains(stroke)).expect("polyline");
+        let points = tag.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
         points
             .split_whitespace()
             .map(|p| p.split_once(',').unwrap())
@@ -347,49 +237,29 @@ mod tests {
 
     #[test]
     fn equal_aspect_in_a_wide_window() {
-        let unit = |joints, colour| ArmDrawing {
-            joints,
-            colour,
-            faded: false,
-            label: None,
-        };
+        let unit = |joints, colour| ArmDrawing { joints, colour, faded: false, label: None };
         let panel = ArmPanel {
             title: "p".into(),
-            arms: vec![
-                unit(vec![[0.0, 0.0], [1.0, 0.0]], 2),
-                unit(vec![[0.0, 0.0], [0.0, 1.0]], 3),
-            ],
+            arms: vec![unit(vec![[0.0, 0.0], [1.0, 0.0]], 2), unit(vec![[0.0, 0.0], [0.0, 1.0]], 3)],
             paths: vec![],
         };
         let svg = arm_grid("Aspect", &[panel], 3, [-1.0, 3.0, -0.5, 1.5], &[]).unwrap();
         let h = polyline_points(&svg, "#2CA02C");
         let v = polyline_points(&svg, "#D62728");
         let (dx, dy) = ((h[1].0 - h[0].0).abs(), (v[1].1 - v[0].1).abs());
-        assert!(
-            dx > 50.0 && (dx - dy).abs() <= 2.0,
-            "1 m is {dx} px across and {dy} px up"
-        );
+        assert!(dx > 50.0 && (dx - dy).abs() <= 2.0, "1 m is {dx} px across and {dy} px up");
     }
 
     #[test]
     fn bad_inputs_are_errors() {
         let panels = panels();
-        assert!(matches!(
-            arm_grid("t", &[], 2, [0.0, 1.0, 0.0, 1.0], &[]),
-            Err(ReportError::Empty(_))
-        ));
+        assert!(matches!(arm_grid("t", &[], 2, [0.0, 1.0, 0.0, 1.0], &[]), Err(ReportError::Empty(_))));
         assert!(arm_grid("t", &panels, 0, [0.0, 1.0, 0.0, 1.0], &[]).is_err());
         assert!(arm_grid("t", &panels, 2, [1.0, 1.0, 0.0, 1.0], &[]).is_err());
-        let empty_arm = ArmPanel {
-            arms: vec![ArmDrawing::default()],
-            ..ArmPanel::default()
-        };
+        let empty_arm = ArmPanel { arms: vec![ArmDrawing::default()], ..ArmPanel::default() };
         assert!(arm_grid("t", &[empty_arm], 1, [0.0, 1.0, 0.0, 1.0], &[]).is_err());
         let nan_arm = ArmPanel {
-            arms: vec![ArmDrawing {
-                joints: vec![[f64::NAN, 0.0]],
-                ..ArmDrawing::default()
-            }],
+            arms: vec![ArmDrawing { joints: vec![[f64::NAN, 0.0]], ..ArmDrawing::default() }],
             ..ArmPanel::default()
         };
         assert!(arm_grid("t", &[nan_arm], 1, [0.0, 1.0, 0.0, 1.0], &[]).is_err());

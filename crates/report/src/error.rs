@@ -16,8 +16,5 @@ pub enum ReportError {
 
 /// Maps any displayable backend error to [`ReportError::Draw`] for `what`.
 pub(crate) fn draw_err<E: std::fmt::Display>(what: &str) -> impl Fn(E) -> ReportError + '_ {
-    move |e| ReportError::Draw {
-        what: what.to_string(),
-        reason: e.to_string(),
-    }
+    move |e| ReportError::Draw { what: what.to_string(), reason: e.to_string() }
 }

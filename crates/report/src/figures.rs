@@ -8,8 +8,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{ReportError, draw_err};
 use crate::frame::{
-    Axes, Chart, MARGIN, SIZE, TITLE_H, chart_frame, colour, draw_legend, fmt_num, fmt_tick,
-    min_max, padded, svg_document,
+    Axes, Chart, MARGIN, SIZE, TITLE_H, chart_frame, colour, draw_legend, fmt_num, fmt_tick, min_max, padded,
+    svg_document,
 };
 
 mod histogram;
@@ -40,20 +40,14 @@ pub fn line_chart(
         })
         .collect();
     let all = || kept.iter().flatten();
-    let (Some((x0, x1)), Some((y0, y1))) =
-        (min_max(all().map(|p| p.0)), min_max(all().map(|p| p.1)))
-    else {
+    let (Some((x0, x1)), Some((y0, y1))) = (min_max(all().map(|p| p.0)), min_max(all().map(|p| p.1))) else {
         return Err(ReportError::Empty(what));
     };
     let x = padded(x0, x1, 0.0);
     svg_document(&what, SIZE, |root| {
         let axes = Axes::numeric(x_label, y_label);
         if log_y {
-            let (lo, hi) = if y1 > y0 {
-                (y0 / 1.3, y1 * 1.3)
-            } else {
-                (y0 / 2.0, y1 * 2.0)
-            };
+            let (lo, hi) = if y1 > y0 { (y0 / 1.3, y1 * 1.3) } else { (y0 / 2.0, y1 * 2.0) };
             let mut chart = chart_frame(root, title, &axes, x, (lo..hi).log_scale())?;
             draw_lines(&mut chart, series, &kept, &what)
         } else {
@@ -72,9 +66,7 @@ fn draw_lines<Y: Ranged<ValueType = f64>>(
     for (i, (s, points)) in series.iter().zip(kept).enumerate() {
         let c = colour(i);
         if points.len() == 1 {
-            chart
-                .draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                .map_err(draw_err(what))?;
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(draw_err(what))?;
         }
         chart
             .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2)))
@@ -87,18 +79,9 @@ fn draw_lines<Y: Ranged<ValueType = f64>>(
 
 /// A 2-D point cloud with the same range on both axes, drawn on a square plotting area, as
 /// small semi-transparent dots. Non-finite points are skipped; no point left is an error.
-pub fn scatter(
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    points: &[(f64, f64)],
-) -> Result<String, ReportError> {
+pub fn scatter(title: &str, x_label: &str, y_label: &str, points: &[(f64, f64)]) -> Result<String, ReportError> {
     let what = format!("scatter plot '{title}'");
-    let kept: Vec<(f64, f64)> = points
-        .iter()
-        .copied()
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .collect();
+    let kept: Vec<(f64, f64)> = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
     let Some((lo, hi)) = min_max(kept.iter().flat_map(|&(x, y)| [x, y])) else {
         return Err(ReportError::Empty(what));
     };
@@ -111,20 +94,14 @@ pub fn scatter(
         let area = root.margin(0, 0, side, side);
         let mut chart = chart_frame(&area, title, &axes, range.clone(), range)?;
         let dot = colour(0).mix(0.35).filled();
-        chart
-            .draw_series(kept.iter().map(|&p| Circle::new(p, 2, dot)))
-            .map_err(draw_err(&what))?;
+        chart.draw_series(kept.iter().map(|&p| Circle::new(p, 2, dot))).map_err(draw_err(&what))?;
         Ok(())
     })
 }
 
 /// A bar chart, one bar per `(label, value, error)`, with optional error bars (value ± err)
 /// and the value written above each bar. Bars with a non-finite value are left out.
-pub fn bar_chart(
-    title: &str,
-    y_label: &str,
-    bars: &[(String, f64, Option<f64>)],
-) -> Result<String, ReportError> {
+pub fn bar_chart(title: &str, y_label: &str, bars: &[(String, f64, Option<f64>)]) -> Result<String, ReportError> {
     let what = format!("bar chart '{title}'");
     let err = |e: Option<f64>| e.filter(|e| e.is_finite()).map_or(0.0, f64::abs);
     let finite = || bars.iter().filter(|b| b.1.is_finite());
@@ -139,17 +116,11 @@ pub fn bar_chart(
             SegmentValue::CenterOf(i) => bars.get(*i).map(|b| b.0.clone()).unwrap_or_default(),
             _ => String::new(),
         };
-        let axes = Axes {
-            x_labels: bars.len(),
-            ..Axes::new("", y_label, &label_of, &fmt_tick)
-        };
+        let axes = Axes { x_labels: bars.len(), ..Axes::new("", y_label, &label_of, &fmt_tick) };
         // An integer range includes its end: 0..n-1 gives n segments.
         let x = (0..bars.len() - 1).into_segmented();
         let mut chart = chart_frame(root, title, &axes, x, y)?;
-        let font = ("sans-serif", 13)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Bottom));
+        let font = ("sans-serif", 13).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Bottom));
         for (i, (_, v, e)) in bars.iter().enumerate().filter(|b| b.1.1.is_finite()) {
             let (v, e) = (*v, err(*e));
             let (a, b) = (SegmentValue::Exact(i), SegmentValue::Exact(i + 1));
@@ -160,17 +131,11 @@ pub fn bar_chart(
             if e > 0.0 {
                 let style = BLACK.stroke_width(2);
                 let cap = |y| EmptyElement::at(at(y)) + PathElement::new([(-7, 0), (7, 0)], style);
-                chart
-                    .draw_series([PathElement::new([at(v - e), at(v + e)], style)])
-                    .map_err(draw_err(&what))?;
-                chart
-                    .draw_series([cap(v - e), cap(v + e)])
-                    .map_err(draw_err(&what))?;
+                chart.draw_series([PathElement::new([at(v - e), at(v + e)], style)]).map_err(draw_err(&what))?;
+                chart.draw_series([cap(v - e), cap(v + e)]).map_err(draw_err(&what))?;
             }
             let text = Text::new(fmt_num(v), (0, -4), font.clone());
-            chart
-                .draw_series([EmptyElement::at(at(v.max(0.0) + e)) + text])
-                .map_err(draw_err(&what))?;
+            chart.draw_series([EmptyElement::at(at(v.max(0.0) + e)) + text]).map_err(draw_err(&what))?;
         }
         Ok(())
     })
@@ -183,58 +148,27 @@ mod tests {
 
     #[test]
     fn line_chart_has_title_legend_and_handles_log() {
-        let curve = |k: f64| {
-            (0..200)
-                .map(|i| (i as f64, (-(i as f64) / k).exp() + 1e-4))
-                .collect()
-        };
+        let curve = |k: f64| (0..200).map(|i| (i as f64, (-(i as f64) / k).exp() + 1e-4)).collect();
         let series = [
-            Series {
-                name: "teacher 5R".into(),
-                points: curve(30.0),
-            },
-            Series {
-                name: "student 4R".into(),
-                points: curve(60.0),
-            },
+            Series { name: "teacher 5R".into(), points: curve(30.0) },
+            Series { name: "student 4R".into(), points: curve(60.0) },
         ];
         let svg = line_chart("Training loss", "epoch", "loss", &series, true).unwrap();
-        assert_svg_with(
-            &svg,
-            &["Training loss", "teacher 5R", "student 4R", "epoch", "loss"],
-        );
+        assert_svg_with(&svg, &["Training loss", "teacher 5R", "student 4R", "epoch", "loss"]);
         save_example("line_chart.svg", &svg);
         let lin = line_chart("Linear", "x", "y", &series[..1], false).unwrap();
         assert_svg_with(&lin, &["Linear", "teacher 5R"]);
-        let bad = [Series {
-            name: "neg".into(),
-            points: vec![(0.0, -1.0), (1.0, 0.0)],
-        }];
-        assert!(matches!(
-            line_chart("t", "x", "y", &bad, true),
-            Err(ReportError::Empty(_))
-        ));
+        let bad = [Series { name: "neg".into(), points: vec![(0.0, -1.0), (1.0, 0.0)] }];
+        assert!(matches!(line_chart("t", "x", "y", &bad, true), Err(ReportError::Empty(_))));
         assert!(line_chart("t", "x", "y", &[], false).is_err());
-        let one = [Series {
-            name: "dot".into(),
-            points: vec![(1.0, 2.0)],
-        }];
-        assert_svg_with(
-            &line_chart("One", "x", "y", &one, false).unwrap(),
-            &["One", "dot"],
-        );
+        let one = [Series { name: "dot".into(), points: vec![(1.0, 2.0)] }];
+        assert_svg_with(&line_chart("One", "x", "y", &one, false).unwrap(), &["One", "dot"]);
     }
 
     #[test]
     fn scatter_has_title_and_dots() {
-        let points: Vec<(f64, f64)> = (0..300)
-            .map(|i| {
-                (
-                    (i as f64 * 0.37).sin() * (i as f64 / 300.0),
-                    (i as f64 * 0.37).cos() * 0.5,
-                )
-            })
-            .collect();
+        let points: Vec<(f64, f64)> =
+            (0..300).map(|i| ((i as f64 * 0.37).sin() * (i as f64 / 300.0), (i as f64 * 0.37).cos() * 0.5)).collect();
         let svg = scatter("Latent code z", "z1", "z2", &points).unwrap();
         assert_svg_with(&svg, &["Latent code z", "z1", "z2"]);
         assert_eq!(svg.matches("<circle").count(), 300);
@@ -251,25 +185,11 @@ mod tests {
             ("retrained".to_string(), 0.009, None),
         ];
         let svg = bar_chart("Mean effector error", "error [m]", &bars).unwrap();
-        assert_svg_with(
-            &svg,
-            &[
-                "Mean effector error",
-                "direct",
-                "transfer",
-                "retrained",
-                "error [m]",
-            ],
-        );
+        assert_svg_with(&svg, &["Mean effector error", "direct", "transfer", "retrained", "error [m]"]);
         save_example("bar_chart.svg", &svg);
         assert!(bar_chart("t", "y", &[]).is_err());
         assert!(bar_chart("t", "y", &[("nan".into(), f64::NAN, None)]).is_err());
-        let neg = bar_chart(
-            "Signed",
-            "v",
-            &[("a".into(), -2.0, Some(1.0)), ("b".into(), 3.0, None)],
-        )
-        .unwrap();
+        let neg = bar_chart("Signed", "v", &[("a".into(), -2.0, Some(1.0)), ("b".into(), 3.0, None)]).unwrap();
         assert_svg_with(&neg, &["Signed", "a", "b"]);
         let one = bar_chart("Single", "v", &[("only".into(), 1.5, None)]).unwrap();
         assert_svg_with(&one, &["Single", "only"]);

@@ -44,11 +44,7 @@ pub(crate) fn colour(i: usize) -> RGBColor {
 pub(crate) fn fmt_num(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 || !v.is_finite() {
-        return if v.is_finite() {
-            "0".into()
-        } else {
-            v.to_string()
-        };
+        return if v.is_finite() { "0".into() } else { v.to_string() };
     }
     if !(1e-3..1e5).contains(&a) {
         let s = format!("{v:.1e}");
@@ -56,11 +52,7 @@ pub(crate) fn fmt_num(v: f64) -> String {
     }
     let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
     let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
 pub(crate) fn fmt_tick(v: &f64) -> String {
@@ -89,16 +81,7 @@ impl<'f, XV, YV> Axes<'f, XV, YV> {
         x_fmt: &'f dyn Fn(&XV) -> String,
         y_fmt: &'f dyn Fn(&YV) -> String,
     ) -> Self {
-        Axes {
-            x_label,
-            y_label,
-            x_fmt,
-            y_fmt,
-            x_labels: 8,
-            y_labels: 7,
-            x_area: 46,
-            y_area: 66,
-        }
+        Axes { x_label, y_label, x_fmt, y_fmt, x_labels: 8, y_labels: 7, x_area: 46, y_area: 66 }
     }
 }
 
@@ -127,15 +110,10 @@ where
     let what = format!("chart '{title}'");
     let (top, body) = area.split_vertically(TITLE_H);
     let (w, _) = top.dim_in_pixel();
-    let title_style = ("sans-serif", 20, FontStyle::Bold)
-        .into_text_style(&top)
-        .pos(Pos::new(HPos::Center, VPos::Center));
-    top.draw(&Text::new(
-        title.to_string(),
-        ((w / 2) as i32, (TITLE_H / 2) as i32),
-        title_style,
-    ))
-    .map_err(draw_err(&what))?;
+    let title_style =
+        ("sans-serif", 20, FontStyle::Bold).into_text_style(&top).pos(Pos::new(HPos::Center, VPos::Center));
+    top.draw(&Text::new(title.to_string(), ((w / 2) as i32, (TITLE_H / 2) as i32), title_style))
+        .map_err(draw_err(&what))?;
     let mut chart = ChartBuilder::on(&body)
         .margin(MARGIN)
         .x_label_area_size(axes.x_area)
@@ -196,10 +174,7 @@ pub(crate) fn min_max(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     })
 }
 
-pub(crate) fn draw_legend<X: Ranged, Y: Ranged>(
-    chart: &mut Chart<'_, X, Y>,
-    what: &str,
-) -> Result<(), ReportError> {
+pub(crate) fn draw_legend<X: Ranged, Y: Ranged>(chart: &mut Chart<'_, X, Y>, what: &str) -> Result<(), ReportError> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -228,17 +203,10 @@ pub(crate) mod testing {
     }
 
     pub(crate) fn assert_svg_with(svg: &str, words: &[&str]) {
-        assert!(
-            svg.starts_with("<svg") || svg.starts_with("<?xml"),
-            "{}",
-            &svg[..80.min(svg.len())]
-        );
+        assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{}", &svg[..80.min(svg.len())]);
         let texts = texts(svg);
         for w in words {
-            assert!(
-                texts.iter().any(|t| t.contains(w)),
-                "no <text> with {w:?} in {texts:?}"
-            );
+            assert!(texts.iter().any(|t| t.contains(w)), "no <text> with {w:?} in {texts:?}");
         }
     }
 }

@@ -25,10 +25,7 @@ pre { background: #f7f7f7; border: 1px solid #e4e4e4; padding: .8rem; overflow-x
 impl Report {
     /// An empty report; `title` is the page title and the top heading.
     pub fn new(title: &str) -> Self {
-        Report {
-            title: title.to_string(),
-            blocks: Vec::new(),
-        }
+        Report { title: title.to_string(), blocks: Vec::new() }
     }
 
     /// A paragraph of plain text (escaped).
@@ -44,18 +41,12 @@ impl Report {
     /// A table: a header row and rows of already formatted cells, all escaped.
     pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) -> &mut Self {
         let cells = |tag: &str, row: &mut dyn Iterator<Item = &str>| {
-            row.map(|c| format!("<{tag}>{}</{tag}>", escape_html(c)))
-                .collect::<String>()
+            row.map(|c| format!("<{tag}>{}</{tag}>", escape_html(c))).collect::<String>()
         };
-        let mut html = format!(
-            "<table>\n<thead><tr>{}</tr></thead>\n<tbody>\n",
-            cells("th", &mut header.iter().copied())
-        );
+        let mut html =
+            format!("<table>\n<thead><tr>{}</tr></thead>\n<tbody>\n", cells("th", &mut header.iter().copied()));
         for row in rows {
-            html += &format!(
-                "<tr>{}</tr>\n",
-                cells("td", &mut row.iter().map(String::as_str))
-            );
+            html += &format!("<tr>{}</tr>\n", cells("td", &mut row.iter().map(String::as_str)));
         }
         html += "</tbody>\n</table>";
         self.push(html)
@@ -65,17 +56,16 @@ impl Report {
     /// with a caption.
     pub fn figure(&mut self, path: &str, caption: &str) -> &mut Self {
         let (path, caption) = (escape_html(path), escape_html(caption));
-        self.push(format!("<figure>\n<img src=\"{path}\" alt=\"{caption}\">\n<figcaption>{caption}</figcaption>\n</figure>"))
+        self.push(format!(
+            "<figure>\n<img src=\"{path}\" alt=\"{caption}\">\n<figcaption>{caption}</figcaption>\n</figure>"
+        ))
     }
 
     /// A pretty-printed JSON value in a `<pre>` block, with a caption.
     pub fn json(&mut self, caption: &str, value: &serde_json::Value) -> &mut Self {
-        let text = serde_json::to_string_pretty(value)
-            .unwrap_or_else(|e| format!("(cannot print JSON: {e})"));
+        let text = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("(cannot print JSON: {e})"));
         let (caption, text) = (escape_html(caption), escape_html(&text));
-        self.push(format!(
-            "<figure>\n<figcaption>{caption}</figcaption>\n<pre>{text}</pre>\n</figure>"
-        ))
+        self.push(format!("<figure>\n<figcaption>{caption}</figcaption>\n<pre>{text}</pre>\n</figure>"))
     }
 
     /// The full HTML5 document.
@@ -126,15 +116,9 @@ mod tests {
         report
             .heading("Results & errors")
             .paragraph("<script>alert(1)</script>")
-            .table(
-                &["arm", "p50"],
-                &[vec!["<script>x</script>".into(), "0.004".into()]],
-            )
+            .table(&["arm", "p50"], &[vec!["<script>x</script>".into(), "0.004".into()]])
             .figure("plots/teacher_loss.svg", "Teacher \"loss\"")
-            .json(
-                "summary.json",
-                &serde_json::json!({ "p50": 0.004, "arm": "5R" }),
-            );
+            .json("summary.json", &serde_json::json!({ "p50": 0.004, "arm": "5R" }));
         let html = report.render();
         assert!(html.starts_with("<!DOCTYPE html>"));
         assert!(html.trim_end().ends_with("</html>"));

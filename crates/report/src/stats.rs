@@ -20,9 +20,7 @@ pub fn percentiles(values: &[f64]) -> Result<Percentiles, ReportError> {
         return Err(ReportError::Empty("percentiles".into()));
     }
     if values.iter().any(|v| v.is_nan()) {
-        return Err(ReportError::Invalid(
-            "percentiles: NaN among the values".into(),
-        ));
+        return Err(ReportError::Invalid("percentiles: NaN among the values".into()));
     }
     let sorted = sorted_copy(values);
     Ok(Percentiles {
@@ -44,11 +42,7 @@ pub fn quantile(sorted: &[f64], q: f64) -> f64 {
     let lo = h.floor() as usize;
     let hi = (lo + 1).min(sorted.len() - 1);
     let frac = h - lo as f64;
-    if frac == 0.0 {
-        sorted[lo]
-    } else {
-        sorted[lo] + frac * (sorted[hi] - sorted[lo])
-    }
+    if frac == 0.0 { sorted[lo] } else { sorted[lo] + frac * (sorted[hi] - sorted[lo]) }
 }
 
 /// Arithmetic mean; NaN for an empty slice.

@@ -23,12 +23,7 @@ impl Rng {
     /// A generator whose whole stream is fixed by `seed`.
     pub fn seed_from(seed: u64) -> Self {
         let mut x = seed;
-        let state = [
-            splitmix64(&mut x),
-            splitmix64(&mut x),
-            splitmix64(&mut x),
-            splitmix64(&mut x),
-        ];
+        let state = [splitmix64(&mut x), splitmix64(&mut x), splitmix64(&mut x), splitmix64(&mut x)];
         Self { state }
     }
 

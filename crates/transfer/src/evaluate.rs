@@ -6,8 +6,8 @@ use tsl_envs::{Arm, CircleTask};
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 
-use crate::rollout::decode_rollout;
 use crate::TransferError;
+use crate::rollout::decode_rollout;
 
 /// One evaluated pair, kept for drawing: joint angles at every step.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,7 +67,9 @@ pub fn evaluate_drift(
     let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.dt);
     let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.dt);
     let length = teacher_arm.total_length();
-    let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| arm.chain.effector(&path[step][b * n..(b + 1) * n]);
+    let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| {
+        arm.chain.effector(&path[step][b * n..(b + 1) * n])
+    };
     let mut report = DriftReport { distance_ratio: Vec::new(), travel_ratio: Vec::new(), examples: Vec::new() };
     for b in 0..samples {
         let (et, es) = (effector(teacher_arm, &tp, nt, steps, b), effector(student_arm, &sp, ns, steps, b));

@@ -18,10 +18,10 @@ mod start_states;
 mod student;
 mod tsl_loss;
 
-pub use evaluate::{evaluate_drift, DriftExample, DriftReport};
+pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
 pub use rollout::decode_rollout;
 pub use start_states::{PoolConfig, StartPool};
-pub use student::{train_student, TransferConfig};
+pub use student::{TransferConfig, train_student};
 pub use tsl_loss::{effector_distance, tsl_loss};
 
 #[derive(Debug, thiserror::Error)]

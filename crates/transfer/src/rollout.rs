@@ -5,7 +5,14 @@ use tsl_models::DenseMlp;
 /// Rolls `starts` (row-major `[batch, dof]`) forward `steps` times under `decoder` with the codes
 /// `codes` (`[batch, latent]`, held for the whole rollout). Returns every state, step 0 first:
 /// `steps + 1` row-major `[batch, dof]` blocks.
-pub fn decode_rollout(decoder: &DenseMlp, starts: &[f64], codes: &[f32], dof: usize, steps: usize, dt: f64) -> Vec<Vec<f64>> {
+pub fn decode_rollout(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    codes: &[f32],
+    dof: usize,
+    steps: usize,
+    dt: f64,
+) -> Vec<Vec<f64>> {
     let batch = starts.len() / dof;
     let latent = decoder.input_dim() - dof;
     assert_eq!(codes.len(), batch * latent, "one code per start");

@@ -19,8 +19,8 @@ use tsl_envs::{Arm, CircleTask};
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 
-use crate::rollout::decode_rollout;
 use crate::TransferError;
+use crate::rollout::decode_rollout;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -66,7 +66,8 @@ impl StartPool {
     ) -> Result<Self, TransferError> {
         let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
         let latent = teacher.input_dim() - nt;
-        let points: Vec<[f64; 2]> = (0..config.size).map(|_| task.sample_point(teacher_arm.total_length(), rng)).collect();
+        let points: Vec<[f64; 2]> =
+            (0..config.size).map(|_| task.sample_point(teacher_arm.total_length(), rng)).collect();
         let starts: Vec<f64> = parallel_map(&points, |_, p| teacher_arm.reach(*p))?.concat();
         let codes = rng.normals_f32(config.size * latent);
         let path = parallel_rollout(teacher, &starts, &codes, nt, latent, config.burn_in_steps + horizon, task.dt);
@@ -106,7 +107,15 @@ impl StartPool {
 }
 
 /// [`decode_rollout`] split over the cores by rows.
-fn parallel_rollout(decoder: &DenseMlp, starts: &[f64], codes: &[f32], dof: usize, latent: usize, steps: usize, dt: f64) -> Vec<Vec<f64>> {
+fn parallel_rollout(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    codes: &[f32],
+    dof: usize,
+    latent: usize,
+    steps: usize,
+    dt: f64,
+) -> Vec<Vec<f64>> {
     let rows: Vec<usize> = (0..starts.len() / dof).collect();
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).max(1);
     let chunk = rows.len().div_ceil(workers).max(1);
@@ -120,7 +129,10 @@ fn parallel_rollout(decoder: &DenseMlp, starts: &[f64], codes: &[f32], dof: usiz
 }
 
 /// Maps `f` over `items` on every core, keeping order; the first error wins.
-fn parallel_map<T: Sync, R: Send, E: Send>(items: &[T], f: impl Fn(usize, &T) -> Result<R, E> + Sync) -> Result<Vec<R>, E> {
+fn parallel_map<T: Sync, R: Send, E: Send>(
+    items: &[T],
+    f: impl Fn(usize, &T) -> Result<R, E> + Sync,
+) -> Result<Vec<R>, E> {
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).max(1);
     let chunk = items.len().div_ceil(workers).max(1);
     std::thread::scope(|scope| {
@@ -129,7 +141,9 @@ fn parallel_map<T: Sync, R: Send, E: Send>(items: &[T], f: impl Fn(usize, &T) ->
             .enumerate()
             .map(|(c, part)| {
                 let f = &f;
-                scope.spawn(move || part.iter().enumerate().map(|(i, t)| f(c * chunk + i, t)).collect::<Result<Vec<R>, E>>())
+                scope.spawn(move || {
+                    part.iter().enumerate().map(|(i, t)| f(c * chunk + i, t)).collect::<Result<Vec<R>, E>>()
+                })
             })
             .collect();
         let mut out = Vec::with_capacity(items.len());

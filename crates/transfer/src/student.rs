@@ -4,12 +4,12 @@ use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
 use tsl_kinematics::TensorChain;
-use tsl_models::{fit, gather_rows, matrix, Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord};
+use tsl_models::{Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord, fit, gather_rows, matrix};
 use tsl_rng::Rng;
 
+use crate::TransferError;
 use crate::start_states::StartPool;
 use crate::tsl_loss::{effector_distance, tsl_loss};
-use crate::TransferError;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -64,13 +64,15 @@ pub fn train_student(
     let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, ns), device);
     let mut rng = Rng::seed_from(seed);
     let batch = config.batch;
-    let rows = |data: &[f32], width: usize, idx: &[usize]| matrix(gather_rows(data, width, idx), idx.len(), width, device);
+    let rows =
+        |data: &[f32], width: usize, idx: &[usize]| matrix(gather_rows(data, width, idx), idx.len(), width, device);
 
     let loss_at = |student: &Decoder, _step: usize| {
         let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();
         let z = rows(&pool.codes, latent, &idx);
         let path = rows(&pool.teacher_path, 2 * (horizon + 1), &idx);
-        let teacher_path: Vec<Tensor<2>> = (0..=horizon).map(|i| path.clone().slice([0..batch, 2 * i..2 * i + 2])).collect();
+        let teacher_path: Vec<Tensor<2>> =
+            (0..=horizon).map(|i| path.clone().slice([0..batch, 2 * i..2 * i + 2])).collect();
         let mut qs = rows(&pool.student, ns, &idx);
         let mut distances = vec![effector_distance(student_fk.effector(qs.clone()), teacher_path[0].clone())];
         for target in &teacher_path[1..] {

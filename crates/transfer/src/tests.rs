@@ -22,7 +22,14 @@ fn random_teacher(seed: u64) -> Decoder {
     Decoder::new(&MlpShape::new(7, &[16, 16], 5), &device)
 }
 
-fn pool(teacher: &DenseMlp, size: usize, burn_in_steps: usize, posture_noise: f64, horizon: usize, seed: u64) -> StartPool {
+fn pool(
+    teacher: &DenseMlp,
+    size: usize,
+    burn_in_steps: usize,
+    posture_noise: f64,
+    horizon: usize,
+    seed: u64,
+) -> StartPool {
     let (task, teacher_arm, student_arm) = arms();
     let config = PoolConfig { size, burn_in_steps, posture_noise };
     StartPool::build(&config, &task, &teacher_arm, teacher, &student_arm, horizon, &mut Rng::seed_from(seed)).unwrap()
@@ -79,10 +86,14 @@ fn tsl_training_reduces_the_drift() {
     let early: f64 = history[..10].iter().map(|r| r.parts[0]).sum::<f64>() / 10.0;
     let late: f64 = history[140..].iter().map(|r| r.parts[0]).sum::<f64>() / 10.0;
     assert!(late < 0.3 * early, "training distance {early} -> {late}");
-    let trained = evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(student.mlp()), &student_arm, &task, 100, 5, 9, 0).unwrap();
+    let trained =
+        evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(student.mlp()), &student_arm, &task, 100, 5, 9, 0)
+            .unwrap();
     device.seed(10);
     let untrained = Decoder::new(&student.shape(), &device);
-    let baseline = evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(untrained.mlp()), &student_arm, &task, 100, 5, 9, 0).unwrap();
+    let baseline =
+        evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(untrained.mlp()), &student_arm, &task, 100, 5, 9, 0)
+            .unwrap();
     let median = |v: &[f64]| {
         let mut s = v.to_vec();
         s.sort_by(f64::total_cmp);
@@ -96,7 +107,16 @@ fn a_pool_for_another_horizon_is_refused() {
     let (task, _, student_arm) = arms();
     let teacher = DenseMlp::from_mlp(random_teacher(11).mlp());
     let pool = pool(&teacher, 8, 0, 0.0, 1, 12);
-    let transfer = TransferConfig { steps: 1, batch: 8, horizon: 3, alpha_task: 1.0, hidden: vec![8], optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0 } };
-    let err = train_student(&student_arm, &pool, &transfer, task.dt, &cpu().autodiff(), 1, &mut Silent).unwrap_err().to_string();
+    let transfer = TransferConfig {
+        steps: 1,
+        batch: 8,
+        horizon: 3,
+        alpha_task: 1.0,
+        hidden: vec![8],
+        optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0 },
+    };
+    let err = train_student(&student_arm, &pool, &transfer, task.dt, &cpu().autodiff(), 1, &mut Silent)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("horizon"), "{err}");
 }

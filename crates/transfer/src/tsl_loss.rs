@@ -36,7 +36,7 @@ pub fn tsl_loss(distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
 mod tests {
     use super::*;
     use burn::tensor::Device;
-    use tsl_models::{matrix, to_vec, DeviceKind};
+    use tsl_models::{DeviceKind, matrix, to_vec};
 
     fn device() -> Device {
         DeviceKind::Ndarray.device().unwrap()

@@ -4,10 +4,7 @@ use super::*;
 struct Lcg(u64);
 impl Lcg {
     fn unit(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
@@ -33,12 +30,7 @@ fn postures(n: usize) -> [Option<Posture>; 2] {
 fn assert_reaches(arm: &PlanarChain, target: [f64; 2], q0: &[f64], posture: Option<&Posture>) {
     let tol = 1e-4 * arm.total_length();
     let sol = arm
-        .solve_ik(
-            IkTarget::Position(target),
-            q0,
-            posture,
-            &IkOptions::default(),
-        )
+        .solve_ik(IkTarget::Position(target), q0, posture, &IkOptions::default())
         .unwrap_or_else(|e| panic!("target {target:?} from {q0:?}: {e}"));
     assert!(sol.residual < tol);
     let err = dist(arm.effector(&sol.q), target);
@@ -72,9 +64,7 @@ fn round_trips_from_fixed_bent_start() {
     let mut rng = Lcg(11);
     for arm in &arms() {
         let l = arm.total_length();
-        let q0: Vec<f64> = (0..arm.dof())
-            .map(|j| if j == 0 { 0.0 } else { 0.5 })
-            .collect();
+        let q0: Vec<f64> = (0..arm.dof()).map(|j| if j == 0 { 0.0 } else { 0.5 }).collect();
         for _ in 0..60 {
             let (r, a) = (rng.range(0.3 * l, 0.9 * l), rng.range(-PI, PI));
             let target = [r * a.cos(), r * a.sin()];
@@ -100,14 +90,8 @@ fn pose_targets_on_five_links() {
         let orientation = arm.orientation(&q_true) + 2.0 * PI;
         let q0: Vec<f64> = q_true.iter().map(|q| q - 0.3).collect();
         for posture in &postures(5) {
-            let target = IkTarget::Pose {
-                position,
-                orientation,
-                orientation_weight: 0.5,
-            };
-            let sol = arm
-                .solve_ik(target, &q0, posture.as_ref(), &IkOptions::default())
-                .unwrap();
+            let target = IkTarget::Pose { position, orientation, orientation_weight: 0.5 };
+            let sol = arm.solve_ik(target, &q0, posture.as_ref(), &IkOptions::default()).unwrap();
             assert!(sol.residual < 1e-4);
             assert!(dist(arm.effector(&sol.q), position) < 1e-4);
             assert!(wrap_angle(arm.orientation(&sol.q) - orientation).abs() < 1e-4);
@@ -125,23 +109,13 @@ fn posture_makes_the_solution_unique() {
     let options = IkOptions::default();
     let starts = [[0.0, 0.5, 0.5, 0.5], [1.5, 0.1, 0.9, 0.2]];
     for target in [[0.6, 0.2], [-0.3, 0.5], [0.1, -0.7], [-0.5, -0.4]] {
-        let [a, b] = starts.map(|q0| {
-            arm.solve_ik(IkTarget::Position(target), &q0, Some(&posture), &options)
-                .unwrap()
-        });
+        let [a, b] = starts.map(|q0| arm.solve_ik(IkTarget::Position(target), &q0, Some(&posture), &options).unwrap());
         for (x, y) in a.q.iter().zip(&b.q) {
             assert!(wrap_angle(x - y).abs() < 1e-3, "{:?} vs {:?}", a.q, b.q);
         }
         // Without the posture term the two starts end in different postures.
-        let [c, d] = starts.map(|q0| {
-            arm.solve_ik(IkTarget::Position(target), &q0, None, &options)
-                .unwrap()
-        });
-        assert!(
-            c.q.iter()
-                .zip(&d.q)
-                .any(|(x, y)| wrap_angle(x - y).abs() > 1e-2)
-        );
+        let [c, d] = starts.map(|q0| arm.solve_ik(IkTarget::Position(target), &q0, None, &options).unwrap());
+        assert!(c.q.iter().zip(&d.q).any(|(x, y)| wrap_angle(x - y).abs() > 1e-2));
     }
 }
 
@@ -151,10 +125,7 @@ fn unreachable_target_is_reported() {
     let options = IkOptions::default();
     let result = arm.solve_ik(IkTarget::Position([1.5, 0.0]), &[0.1; 4], None, &options);
     match result {
-        Err(KinematicsError::NotConverged {
-            residual,
-            iterations,
-        }) => {
+        Err(KinematicsError::NotConverged { residual, iterations }) => {
             assert!(residual > 0.4);
             assert_eq!(iterations, options.max_iterations);
         }
@@ -167,20 +138,11 @@ fn bad_sizes_are_reported() {
     let arm = PlanarChain::uniform(4, 1.0).unwrap();
     let target = IkTarget::Position([0.5, 0.0]);
     let options = IkOptions::default();
-    assert_eq!(
-        arm.solve_ik(target, &[0.0; 3], None, &options),
-        Err(KinematicsError::WrongDof {
-            expected: 4,
-            got: 3
-        })
-    );
+    assert_eq!(arm.solve_ik(target, &[0.0; 3], None, &options), Err(KinematicsError::WrongDof { expected: 4, got: 3 }));
     let posture = Posture::uniform_bend(5, 0.3, 0.5);
     assert_eq!(
         arm.solve_ik(target, &[0.0; 4], Some(&posture), &options),
-        Err(KinematicsError::WrongDof {
-            expected: 4,
-            got: 5
-        })
+        Err(KinematicsError::WrongDof { expected: 4, got: 5 })
     );
 }
 

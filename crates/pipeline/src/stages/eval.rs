@@ -5,13 +5,13 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use tsl_models::{load_decoder, Decoder, DenseMlp, Expectation};
+use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_report::percentiles;
-use tsl_transfer::{evaluate_drift, DriftReport};
+use tsl_transfer::{DriftReport, evaluate_drift};
 
 use super::teacher::{ExpertRecord, VaeRecord};
-use super::transfer::{load_teacher, require, TransferRecord};
-use super::{seconds, Context};
+use super::transfer::{TransferRecord, load_teacher, require};
+use super::{Context, seconds};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
 
 /// The drift of one student and of its baselines, on identical starts and codes.
@@ -34,7 +34,17 @@ fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEv
         let arm = cfg.student_arm(name)?;
         let expect = Expectation { task: Some(&cfg.task), robot: Some(name), links: Some(arm.chain.links()) };
         let drift = |student: &DenseMlp, keep: usize| {
-            evaluate_drift(&teacher, &teacher_arm, student, &arm, &cfg.circle, cfg.eval.samples, cfg.eval.steps, eval_seed, keep)
+            evaluate_drift(
+                &teacher,
+                &teacher_arm,
+                student,
+                &arm,
+                &cfg.circle,
+                cfg.eval.samples,
+                cfg.eval.steps,
+                eval_seed,
+                keep,
+            )
         };
         let path = ctx.dir.student(name);
         require(&path, &format!("transfer --student {name}"))?;
@@ -70,10 +80,12 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
     let mut transfers = BTreeMap::new();
     let mut directs = BTreeMap::new();
     for e in &evals {
-        let record: TransferRecord = ctx.load_record(&format!("transfer_{}", e.name), &format!("transfer --student {}", e.name))?;
+        let record: TransferRecord =
+            ctx.load_record(&format!("transfer_{}", e.name), &format!("transfer --student {}", e.name))?;
         let direct: Option<VaeRecord> = ctx.load_record(&format!("direct_{}", e.name), "run").ok();
         transfer_times.insert(e.name.clone(), record.seconds);
-        let stats = |r: &DriftReport| percentiles(&r.distance_ratio).with_context(|| format!("evaluating student {}", e.name));
+        let stats =
+            |r: &DriftReport| percentiles(&r.distance_ratio).with_context(|| format!("evaluating student {}", e.name));
         summaries.insert(
             e.name.clone(),
             StudentSummary {
@@ -96,8 +108,16 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
         task: ctx.config.config.task.clone(),
         device: ctx.device_kind.to_string(),
         seed: ctx.seed,
-        timings_s: Timings { expert: expert.seconds, teacher: teacher.seconds, transfer: transfer_times, eval: eval_seconds },
-        teacher: TeacherSummary { final_reconstruction_loss: teacher.final_reconstruction_loss, final_kl: teacher.final_kl },
+        timings_s: Timings {
+            expert: expert.seconds,
+            teacher: teacher.seconds,
+            transfer: transfer_times,
+            eval: eval_seconds,
+        },
+        teacher: TeacherSummary {
+            final_reconstruction_loss: teacher.final_reconstruction_loss,
+            final_kl: teacher.final_kl,
+        },
         students: summaries,
     };
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;

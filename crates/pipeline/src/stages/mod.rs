@@ -11,11 +11,11 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use burn::tensor::Device;
-use serde::{de::DeserializeOwned, Serialize};
+use serde::{Serialize, de::DeserializeOwned};
 
-pub use eval::{eval, StudentEval};
-pub use teacher::{direct_vae, gen_expert, train_teacher, ExpertRecord, VaeRecord};
-pub use transfer::{transfer, TransferRecord};
+pub use eval::{StudentEval, eval};
+pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
+pub use transfer::{TransferRecord, transfer};
 
 use crate::config::LoadedConfig;
 use crate::layout::RunDir;
@@ -47,7 +47,10 @@ impl Context {
 
     /// An independent seed per stage and robot, fixed by the run's seed.
     pub fn seed_for(&self, what: &str) -> u64 {
-        tsl_rng::Rng::seed_from(self.seed ^ u64::from_str_radix(&tsl_artifacts::content_hash(what.as_bytes()), 16).unwrap_or(0)).next_u64()
+        tsl_rng::Rng::seed_from(
+            self.seed ^ u64::from_str_radix(&tsl_artifacts::content_hash(what.as_bytes()), 16).unwrap_or(0),
+        )
+        .next_u64()
     }
 
     pub(crate) fn save_record<T: Serialize>(&self, stage: &str, record: &T) -> Result<()> {

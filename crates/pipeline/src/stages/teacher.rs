@@ -7,9 +7,11 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, Dataset};
-use tsl_models::{save_checkpoint, to_vec, train_vae, Architecture, CheckpointMeta, ConditionalVae, CvaeShape, EpochLosses, PairData};
+use tsl_models::{
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, EpochLosses, PairData, save_checkpoint, to_vec, train_vae,
+};
 
-use super::{seconds, Context};
+use super::{Context, seconds};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ExpertRecord {
@@ -86,7 +88,13 @@ fn fit_vae(ctx: &Context, arm: &Arm, data: &Dataset, path: &std::path::Path, tra
     })
 }
 
-fn latent_means(vae: &ConditionalVae, data: &PairData, batch: usize, seed: u64, device: &burn::tensor::Device) -> Vec<Vec<f32>> {
+fn latent_means(
+    vae: &ConditionalVae,
+    data: &PairData,
+    batch: usize,
+    seed: u64,
+    device: &burn::tensor::Device,
+) -> Vec<Vec<f32>> {
     let mut rng = tsl_rng::Rng::seed_from(seed ^ 1);
     let rows: Vec<usize> = (0..batch.min(data.len())).map(|_| rng.below(data.len())).collect();
     let (s, a) = data.gather(&rows, device);

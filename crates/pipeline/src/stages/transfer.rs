@@ -3,13 +3,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{bail, Result};
+use anyhow::{Result, bail};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use tsl_models::{load_decoder, save_checkpoint, Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation};
-use tsl_transfer::{train_student, StartPool};
+use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
+use tsl_transfer::{StartPool, train_student};
 
-use super::{seconds, Context};
+use super::{Context, seconds};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TransferRecord {
@@ -30,7 +30,8 @@ pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Resu
     let cfg = &ctx.config.config;
     let path = ctx.dir.teacher();
     require(&path, "train-teacher")?;
-    let expect = Expectation { task: Some(&cfg.task), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
+    let expect =
+        Expectation { task: Some(&cfg.task), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
     Ok(load_decoder(&path, &expect, device)?.0)
 }
 

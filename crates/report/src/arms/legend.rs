@@ -15,10 +15,7 @@ pub(super) type Entry = (Option<usize>, bool, String);
 
 /// Legend entries: (colour, faded, name); the palette entries, then the pose styles in grey.
 pub(super) fn legend_entries(legend: &[(usize, String)]) -> Vec<Entry> {
-    let mut entries: Vec<_> = legend
-        .iter()
-        .map(|(c, name)| (Some(*c), false, name.clone()))
-        .collect();
+    let mut entries: Vec<_> = legend.iter().map(|(c, name)| (Some(*c), false, name.clone())).collect();
     entries.push((None, true, "start pose".into()));
     entries.push((None, false, "end pose".into()));
     entries
@@ -46,34 +43,14 @@ pub(super) fn layout_legend(entries: &[Entry], width: u32) -> Vec<(u32, usize)> 
         .collect()
 }
 
-pub(super) fn draw_legend_strip(
-    area: &Area,
-    entries: &[Entry],
-    width: u32,
-    what: &str,
-) -> Result<(), ReportError> {
+pub(super) fn draw_legend_strip(area: &Area, entries: &[Entry], width: u32, what: &str) -> Result<(), ReportError> {
     for (entry, (x, row)) in entries.iter().zip(layout_legend(entries, width)) {
-        let (x, y) = (
-            x as i32,
-            (row as u32 * LEGEND_ROW_H + LEGEND_ROW_H / 2) as i32,
-        );
+        let (x, y) = (x as i32, (row as u32 * LEGEND_ROW_H + LEGEND_ROW_H / 2) as i32);
         let c = entry.0.map_or(RGBColor(90, 90, 90), colour);
-        let (line, w) = if entry.1 {
-            (c.mix(0.4), 2)
-        } else {
-            (c.to_rgba(), 3)
-        };
-        area.draw(&PathElement::new(
-            [(x, y), (x + 28, y)],
-            line.stroke_width(w),
-        ))
-        .map_err(draw_err(what))?;
-        let font = ("sans-serif", LEGEND_FONT)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw(&Text::new(entry.2.clone(), (x + 36, y), font))
-            .map_err(draw_err(what))?;
+        let (line, w) = if entry.1 { (c.mix(0.4), 2) } else { (c.to_rgba(), 3) };
+        area.draw(&PathElement::new([(x, y), (x + 28, y)], line.stroke_width(w))).map_err(draw_err(what))?;
+        let font = ("sans-serif", LEGEND_FONT).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(entry.2.clone(), (x + 36, y), font)).map_err(draw_err(what))?;
     }
     Ok(())
 }
