@@ -3,13 +3,18 @@
 //! - [`Arm`]: a named planar robot with the posture its IK keeps.
 //! - [`CircleTask`] (Sect. 5.1 of the paper): move the effector along and between two quarter
 //!   circles; its IK expert writes a [`Dataset`] of (state, action) pairs.
+//! - [`VecEnv`]: N games stepped together, the interface reinforcement learning trains on.
 //!
 //! Depends on the `kinematics`, `rng` and `artifacts` crates; knows nothing of training.
 
 mod arm;
 mod circle;
 mod dataset;
+mod env;
+pub mod pendulum;
+pub mod tennis;
 
 pub use arm::{Arm, ArmError};
 pub use circle::{CircleExpert, CircleTask};
 pub use dataset::{Dataset, DatasetMeta};
+pub use env::{StepOutput, VecEnv};

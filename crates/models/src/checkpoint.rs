@@ -56,6 +56,31 @@ fn weights_path(meta_path: &Path) -> PathBuf {
     meta_path.with_extension("safetensors")
 }
 
+/// Writes `model`'s weights atomically to `meta_path`'s `.safetensors` sibling; returns that
+/// file's name and content hash, for the caller's metadata.
+pub fn save_weights<M: Module>(model: &M, meta_path: &Path) -> Result<(String, String), ModelError> {
+    let weights = weights_path(meta_path);
+    let error = |e: &dyn std::fmt::Display| ModelError::Weights { path: weights.clone(), message: e.to_string() };
+    let mut store = SafetensorsStore::from_bytes(None);
+    model.save_into(&mut store).map_err(|e| error(&e))?;
+    let bytes = store.get_bytes().map_err(|e| error(&e))?;
+    write_atomic(&weights, &bytes)?;
+    Ok((weights.file_name().unwrap_or_default().to_string_lossy().into_owned(), content_hash(&bytes)))
+}
+
+/// Reads the weights file `weights_file` next to `meta_path`, checks it against `weights_hash`
+/// and loads it into `model`, refusing weights that do not fit its architecture.
+pub fn load_weights<M: Module>(
+    model: M,
+    meta_path: &Path,
+    weights_file: &str,
+    weights_hash: &str,
+) -> Result<M, ModelError> {
+    let bytes = read_bytes(&meta_path.with_file_name(weights_file))?;
+    check_field(meta_path, "weights_hash", &content_hash(&bytes).as_str(), &weights_hash)?;
+    apply_weights(model, bytes, meta_path)
+}
+
 /// Saves `model` next to `meta_path` (weights in `*.safetensors`) and the metadata at `meta_path`.
 /// `weights_file` and `weights_hash` of `meta` are filled in here.
 pub fn save_checkpoint<M: Module>(
@@ -63,19 +88,13 @@ pub fn save_checkpoint<M: Module>(
     meta_path: &Path,
     mut meta: CheckpointMeta,
 ) -> Result<CheckpointMeta, ModelError> {
-    let weights = weights_path(meta_path);
-    let mut store = SafetensorsStore::from_bytes(None);
-    model.save_into(&mut store).map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
-    let bytes = store.get_bytes().map_err(|e| ModelError::Weights { path: weights.clone(), message: e.to_string() })?;
-    write_atomic(&weights, &bytes)?;
-    meta.weights_file = weights.file_name().unwrap_or_default().to_string_lossy().into_owned();
-    meta.weights_hash = content_hash(&bytes);
+    (meta.weights_file, meta.weights_hash) = save_weights(model, meta_path)?;
     write_json_atomic(meta_path, &meta)?;
     Ok(meta)
 }
 
-/// Reads and checks the metadata and returns it with the verified weight bytes.
-fn read_checked(meta_path: &Path, expect: &Expectation) -> Result<(CheckpointMeta, Vec<u8>), ModelError> {
+/// Reads the metadata and checks it against what the caller expects.
+fn read_checked(meta_path: &Path, expect: &Expectation) -> Result<CheckpointMeta, ModelError> {
     let meta: CheckpointMeta = read_json(meta_path)?;
     if let Some(task) = expect.task {
         check_field(meta_path, "task", &meta.task.as_str(), &task)?;
@@ -86,10 +105,7 @@ fn read_checked(meta_path: &Path, expect: &Expectation) -> Result<(CheckpointMet
     if let Some(links) = expect.links {
         check_field(meta_path, "links", &meta.links.as_slice(), &links)?;
     }
-    let weights = meta_path.with_file_name(&meta.weights_file);
-    let bytes = read_bytes(&weights)?;
-    check_field(meta_path, "weights_hash", &content_hash(&bytes), &meta.weights_hash)?;
-    Ok((meta, bytes))
+    Ok(meta)
 }
 
 fn apply_weights<M: Module>(mut model: M, bytes: Vec<u8>, path: &Path) -> Result<M, ModelError> {
@@ -112,11 +128,11 @@ pub fn load_cvae(
     expect: &Expectation,
     device: &Device,
 ) -> Result<(ConditionalVae, CheckpointMeta), ModelError> {
-    let (meta, bytes) = read_checked(meta_path, expect)?;
+    let meta = read_checked(meta_path, expect)?;
     let Architecture::Cvae(shape) = &meta.architecture else {
         return Err(ArtifactError::invalid(meta_path, "architecture", "holds a decoder, expected a whole VAE").into());
     };
-    let model = apply_weights(ConditionalVae::new(shape, device), bytes, meta_path)?;
+    let model = load_weights(ConditionalVae::new(shape, device), meta_path, &meta.weights_file, &meta.weights_hash)?;
     Ok((model, meta))
 }
 
@@ -126,12 +142,13 @@ pub fn load_decoder(
     expect: &Expectation,
     device: &Device,
 ) -> Result<(Decoder, CheckpointMeta), ModelError> {
-    let (meta, bytes) = read_checked(meta_path, expect)?;
+    let meta = read_checked(meta_path, expect)?;
+    let (file, hash) = (&meta.weights_file, &meta.weights_hash);
     let decoder = match &meta.architecture {
         Architecture::Cvae(shape) => {
-            apply_weights(ConditionalVae::new(shape, device), bytes, meta_path)?.into_decoder()
+            load_weights(ConditionalVae::new(shape, device), meta_path, file, hash)?.into_decoder()
         }
-        Architecture::Decoder(shape) => apply_weights(Decoder::new(shape, device), bytes, meta_path)?,
+        Architecture::Decoder(shape) => load_weights(Decoder::new(shape, device), meta_path, file, hash)?,
     };
     Ok((decoder, meta))
 }

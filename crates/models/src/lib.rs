@@ -22,14 +22,16 @@ mod tensors;
 mod train;
 mod vae_training;
 
-pub use checkpoint::{Architecture, CheckpointMeta, Expectation, load_cvae, load_decoder, save_checkpoint};
+pub use checkpoint::{
+    Architecture, CheckpointMeta, Expectation, load_cvae, load_decoder, load_weights, save_checkpoint, save_weights,
+};
 pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 pub use dense::DenseMlp;
 pub use device::DeviceKind;
 pub use error::ModelError;
 pub use mlp::{Mlp, MlpShape};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, fit};
+pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_vae};
 
 #[cfg(test)]

@@ -56,7 +56,7 @@ fn fit_learns_a_regression_and_stops_on_nan() {
     let x = matrix(xs, 256, 1, &device);
     let y = matrix(ys, 256, 1, &device);
     let model = Mlp::new(&MlpShape::new(1, &[16], 1), &device);
-    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0 };
+    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
     let mse = |m: &Mlp, _: usize| {
         let err = (m.forward(x.clone()) - y.clone()).square().mean();
         StepLoss { total: err.clone(), parts: vec![err] }
@@ -79,7 +79,7 @@ fn fit_learns_a_regression_and_stops_on_nan() {
 
 #[test]
 fn lr_schedule_is_cosine_to_the_final_ratio() {
-    let o = OptimConfig { lr: 1.0, weight_decay: 0.0, lr_final_ratio: 0.1 };
+    let o = OptimConfig { lr: 1.0, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None };
     assert!((o.lr_at(0, 101) - 1.0).abs() < 1e-12);
     assert!((o.lr_at(50, 101) - 0.55).abs() < 1e-12);
     assert!((o.lr_at(100, 101) - 0.1).abs() < 1e-12);

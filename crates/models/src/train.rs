@@ -4,10 +4,15 @@
 //! the Adam step (with L2 weight decay, as the paper's Adam), the learning-rate schedule, NaN
 //! detection and progress reporting. Plain on purpose: forward, loss, `backward()`,
 //! `GradientsParams::from_grads`, `optimizer.step`.
+//!
+//! The step itself lives in [`Trainer`], which owns the Adam state so that callers with their
+//! own loop (PPO, many updates over changing data) keep the moments across updates; [`fit`]
+//! runs on a `Trainer` too, so there is one step implementation.
 
+use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::decay::WeightDecayConfig;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +31,10 @@ pub struct OptimConfig {
     /// 1.0 keeps it constant.
     #[serde(default = "one")]
     pub lr_final_ratio: f64,
+    /// Clip each parameter tensor's gradient to this L2 norm (Burn's `GradientClipping::Norm`,
+    /// applied per tensor, not over all parameters at once); `None` does not clip.
+    #[serde(default)]
+    pub grad_clip_norm: Option<f64>,
 }
 
 fn one() -> f64 {
@@ -46,6 +55,8 @@ pub trait Progress {
     /// Called after every step with the step's loss.
     fn step(&mut self, step: usize, loss: f64);
     fn end(&mut self);
+    /// A line of status (e.g. PPO's mean return), shown next to the bar; ignored by default.
+    fn message(&mut self, _message: &str) {}
 }
 
 /// A [`Progress`] that shows nothing (tests, benchmarks).
@@ -71,6 +82,28 @@ pub struct StepRecord {
     pub parts: Vec<f64>,
 }
 
+/// Adam with its moments kept across steps: one optimiser step `(model, loss) -> model`.
+pub struct Trainer {
+    optimizer: ModuleOptimizer,
+}
+
+impl Trainer {
+    /// Adam with `optim`'s weight decay and gradient clipping (its `lr` is passed per step).
+    pub fn new(optim: &OptimConfig) -> Self {
+        let optimizer = AdamConfig::new()
+            .with_weight_decay((optim.weight_decay > 0.0).then(|| WeightDecayConfig::new(optim.weight_decay as f32)))
+            .with_grad_clipping(optim.grad_clip_norm.map(|n| GradientClippingConfig::Norm(n as f32)))
+            .init();
+        Self { optimizer }
+    }
+
+    /// Back-propagates `loss` (a scalar of `model`'s graph) and takes one Adam step with `lr`.
+    pub fn step<M: Module>(&mut self, model: M, loss: Tensor<1>, lr: f64) -> M {
+        let grads = GradientsParams::from_grads(loss.backward(), &model);
+        self.optimizer.step(lr, model, grads)
+    }
+}
+
 /// Trains `model` for `steps` steps of `loss_at`. `label` names the run in progress output and in
 /// the error when a loss goes NaN or infinite, which stops training at once.
 pub fn fit<M, F>(
@@ -85,9 +118,7 @@ where
     M: Module,
     F: FnMut(&M, usize) -> StepLoss,
 {
-    let mut optimizer = AdamConfig::new()
-        .with_weight_decay((optim.weight_decay > 0.0).then(|| WeightDecayConfig::new(optim.weight_decay as f32)))
-        .init();
+    let mut trainer = Trainer::new(optim);
     let mut history = Vec::with_capacity(steps);
     progress.begin(label, steps);
     for step in 0..steps {
@@ -107,8 +138,7 @@ where
             let what = if bad == 0 { "loss".to_string() } else { format!("loss part {bad}") };
             return Err(ModelError::NonFinite { label: label.to_string(), step, what });
         }
-        let grads = GradientsParams::from_grads(loss.total.backward(), &model);
-        model = optimizer.step(optim.lr_at(step, steps), model, grads);
+        model = trainer.step(model, loss.total, optim.lr_at(step, steps));
         history.push(StepRecord { step, loss: values[0], parts: values[1..].to_vec() });
         progress.step(step, values[0]);
     }

@@ -58,7 +58,7 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     let states: Vec<f32> = (0..batch * 5).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
     let actions: Vec<f32> = (0..batch * 5).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
     let data = PairData { states: &states, actions: &actions, state_dim: 5, action_dim: 5 };
-    let optim = OptimConfig { lr: 1e-3, weight_decay: 1e-3, lr_final_ratio: 1.0 };
+    let optim = OptimConfig { lr: 1e-3, weight_decay: 1e-3, lr_final_ratio: 1.0, grad_clip_norm: None };
     let vae_cfg =
         VaeTrainingConfig { epochs: warmup + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
     let mut clock = StepClock { ends: Vec::new() };

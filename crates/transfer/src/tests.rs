@@ -79,7 +79,7 @@ fn tsl_training_reduces_the_drift() {
         horizon: 2,
         alpha_task: 10.0,
         hidden: vec![32, 32],
-        optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1 },
+        optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None },
     };
     let device = cpu().autodiff();
     let (student, history) = train_student(&student_arm, &pool, &transfer, task.dt, &device, 8, &mut Silent).unwrap();
@@ -113,7 +113,7 @@ fn a_pool_for_another_horizon_is_refused() {
         horizon: 3,
         alpha_task: 1.0,
         hidden: vec![8],
-        optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0 },
+        optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None },
     };
     let err = train_student(&student_arm, &pool, &transfer, task.dt, &cpu().autodiff(), 1, &mut Silent)
         .unwrap_err()

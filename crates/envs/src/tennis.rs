@@ -1,0 +1,267 @@
+//! The Tennis task (paper, Sect. 5.1 and 6.2): an nR planar arm whose last link is a bat keeps a
+//! ball bouncing against a vertical wall, aiming each impact at a target height P_wall.
+//!
+//! The arm stands in the vertical plane with its base at the origin; the wall is the line
+//! `x = wall_x`. Actions are joint speeds (the arm is kinematic: it moves as commanded whatever
+//! the ball does); the ball flies under gravity and bounces off the wall and off the bat with
+//! restitution, the bat's own point velocity included. See [`TennisConfig`] for every constant.
+//!
+//! Observation of an nR arm, n + 5 values: joint angles (n, not wrapped), ball position relative
+//! to the base (2), ball velocity (2), target height (1).
+//!
+//! Speed: about 1.7 M game steps/s on one core for 4R (64 games, random actions, release,
+//! ~115 ns per physics sub-step; see the ignored test `steps_per_second`).
+
+mod config;
+mod physics;
+#[cfg(test)]
+mod tests;
+
+pub use config::{TennisConfig, TennisReward, default_posture};
+
+use crate::env::{StepOutput, VecEnv};
+use physics::Ball;
+use tsl_kinematics::PlanarChain;
+use tsl_rng::Rng;
+
+/// What happened in one game during the last step (for evaluation and the expert's dataset).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TennisStepInfo {
+    /// Height of the ball's centre at a wall impact during the step (the first one, if several).
+    pub wall_contact: Option<f64>,
+    /// The bat struck the ball during the step.
+    pub bat_contact: bool,
+    /// The paper's reward of the step, whatever [`TennisEnv::set_training_reward`] says.
+    pub paper_reward: f64,
+    /// The training-only shaping of the step (counted in the env's reward only in training mode).
+    pub shaping: f64,
+}
+
+/// The state of one game, for drawing, tests and evaluation scenarios.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TennisState {
+    pub q: Vec<f64>,
+    pub ball: [f64; 2],
+    pub ball_velocity: [f64; 2],
+    pub target: f64,
+    /// Control steps played in this game.
+    pub steps: usize,
+    /// Wall contacts in this game.
+    pub bounces: usize,
+}
+
+struct Game {
+    ball: Ball,
+    target: f64,
+    steps: usize,
+    bounces: usize,
+    rng: Rng,
+}
+
+/// `num_envs` Tennis games of one arm, stepped together.
+pub struct TennisEnv {
+    links: Vec<f64>,
+    config: TennisConfig,
+    /// Joint angles, `[num_envs, dof]`.
+    q: Vec<f64>,
+    games: Vec<Game>,
+    info: Vec<TennisStepInfo>,
+    /// Scratch for one game's joint speeds, so `step` does not allocate.
+    qd: Vec<f64>,
+    training_reward: bool,
+}
+
+impl TennisEnv {
+    /// Games of `chain` under `config` (validated for the chain's dof); seeded with 0 until
+    /// [`VecEnv::reset`] is called.
+    pub fn new(chain: PlanarChain, config: TennisConfig, num_envs: usize) -> Result<Self, String> {
+        let dof = chain.dof();
+        config.validate(dof)?;
+        if num_envs == 0 {
+            return Err("num_envs: expected at least 1 game".into());
+        }
+        let ball = Ball { p: [0.0; 2], v: [0.0; 2], local: [0.0; 2] };
+        let games =
+            (0..num_envs).map(|_| Game { ball, target: 0.0, steps: 0, bounces: 0, rng: Rng::seed_from(0) }).collect();
+        let mut env = Self {
+            links: chain.links().to_vec(),
+            config,
+            q: vec![0.0; num_envs * dof],
+            games,
+            info: vec![TennisStepInfo::default(); num_envs],
+            qd: vec![0.0; dof],
+            training_reward: true,
+        };
+        let mut obs = vec![0.0; num_envs * env.obs_dim()];
+        env.reset(0, &mut obs);
+        Ok(env)
+    }
+
+    pub fn config(&self) -> &TennisConfig {
+        &self.config
+    }
+
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// One entry per game, of the last step.
+    pub fn info(&self) -> &[TennisStepInfo] {
+        &self.info
+    }
+
+    pub fn state(&self, game: usize) -> TennisState {
+        let n = self.dof();
+        let g = &self.games[game];
+        TennisState {
+            q: self.q[game * n..(game + 1) * n].to_vec(),
+            ball: g.ball.p,
+            ball_velocity: g.ball.v,
+            target: g.target,
+            steps: g.steps,
+            bounces: g.bounces,
+        }
+    }
+
+    /// Overwrites one game (its random stream is kept). Panics on a wrong number of joint angles.
+    pub fn set_state(&mut self, game: usize, state: &TennisState) {
+        let n = self.dof();
+        assert_eq!(state.q.len(), n, "set_state: expected {n} joint angles");
+        self.q[game * n..(game + 1) * n].copy_from_slice(&state.q);
+        let g = &mut self.games[game];
+        g.ball.p = state.ball;
+        g.ball.v = state.ball_velocity;
+        g.target = state.target;
+        g.steps = state.steps;
+        g.bounces = state.bounces;
+        self.update_local(game);
+    }
+
+    /// On (the default): rewards include the training shaping. Off: the paper's reward only.
+    pub fn set_training_reward(&mut self, on: bool) {
+        self.training_reward = on;
+    }
+
+    /// The ball in the bat's frame now: the start of the next swept contact test.
+    fn update_local(&mut self, game: usize) {
+        let n = self.dof();
+        self.qd.fill(0.0);
+        let bat = physics::bat(&self.links, &self.q[game * n..(game + 1) * n], &self.qd);
+        let g = &mut self.games[game];
+        g.ball.local = physics::local_of(&bat, g.ball.p);
+    }
+
+    /// A new game from the game's own random stream.
+    fn serve(&mut self, game: usize) {
+        let n = self.dof();
+        let c = &self.config;
+        self.q[game * n..(game + 1) * n].copy_from_slice(&c.start_posture);
+        let g = &mut self.games[game];
+        let x = g.rng.uniform(c.serve_x[0], c.serve_x[1]);
+        let y = g.rng.uniform(c.serve_y[0], c.serve_y[1]);
+        let vx = g.rng.uniform(c.serve_vx[0], c.serve_vx[1]);
+        let vy = g.rng.uniform(c.serve_vy[0], c.serve_vy[1]);
+        g.target = g.rng.uniform(c.target_height[0], c.target_height[1]);
+        g.ball.p = [x, y];
+        g.ball.v = [vx, vy];
+        g.steps = 0;
+        g.bounces = 0;
+        self.update_local(game);
+    }
+
+    fn write_obs(&self, game: usize, row: &mut [f32]) {
+        let n = self.dof();
+        let g = &self.games[game];
+        for (o, &q) in row[..n].iter_mut().zip(&self.q[game * n..(game + 1) * n]) {
+            *o = q as f32;
+        }
+        // The base is at the origin, so the ball's position is already relative to it.
+        row[n] = g.ball.p[0] as f32;
+        row[n + 1] = g.ball.p[1] as f32;
+        row[n + 2] = g.ball.v[0] as f32;
+        row[n + 3] = g.ball.v[1] as f32;
+        row[n + 4] = g.target as f32;
+    }
+}
+
+impl VecEnv for TennisEnv {
+    fn num_envs(&self) -> usize {
+        self.games.len()
+    }
+
+    fn obs_dim(&self) -> usize {
+        self.dof() + 5
+    }
+
+    fn action_dim(&self) -> usize {
+        self.dof()
+    }
+
+    fn reset(&mut self, seed: u64, obs: &mut [f32]) {
+        let od = self.obs_dim();
+        assert_eq!(obs.len(), self.num_envs() * od, "reset: wrong observation buffer length");
+        let root = Rng::seed_from(seed);
+        for game in 0..self.num_envs() {
+            self.games[game].rng = root.fork(game as u64);
+            self.serve(game);
+            self.info[game] = TennisStepInfo::default();
+            self.write_obs(game, &mut obs[game * od..(game + 1) * od]);
+        }
+    }
+
+    /// `final_obs` holds, for every game, the observation reached by this step before any reset
+    /// (so for a game that goes on it equals its row of `obs`).
+    fn step(&mut self, actions: &[f32], out: &mut StepOutput) {
+        let (n, od, ne) = (self.dof(), self.obs_dim(), self.num_envs());
+        assert_eq!(actions.len(), ne * n, "step: wrong action buffer length");
+        assert_eq!(out.obs.len(), ne * od, "step: wrong StepOutput size");
+        let h = self.config.dt / self.config.substeps as f64;
+        for game in 0..ne {
+            let speed = self.config.max_joint_speed;
+            for (d, &a) in self.qd.iter_mut().zip(&actions[game * n..(game + 1) * n]) {
+                // NaN actions count as 0 rather than poisoning the game.
+                let a = if a.is_nan() { 0.0 } else { a.clamp(-1.0, 1.0) };
+                *d = a as f64 * speed;
+            }
+            let cfg = &self.config;
+            let q = &mut self.q[game * n..(game + 1) * n];
+            let g = &mut self.games[game];
+            let mut info = TennisStepInfo::default();
+            let mut towards_wall = false;
+            for _ in 0..cfg.substeps {
+                let ev = physics::substep(cfg, &self.links, q, &self.qd, &mut g.ball, h);
+                // At most one wall contact counts per step (c is a per-step flag).
+                if info.wall_contact.is_none() {
+                    info.wall_contact = ev.wall;
+                }
+                info.bat_contact |= ev.bat;
+                towards_wall |= ev.bat_towards_wall;
+            }
+            g.steps += 1;
+            let rw = &cfg.reward;
+            let up = g.ball.p[1] >= cfg.fail_height;
+            let mut paper = if up { rw.alpha } else { 0.0 };
+            if let Some(y) = info.wall_contact {
+                g.bounces += 1;
+                paper += rw.beta + rw.gamma * (-(y - g.target).abs() / rw.sigma).exp();
+            }
+            info.paper_reward = paper;
+            info.shaping = if towards_wall { rw.hit_bonus } else { 0.0 };
+            let terminated = !up || g.ball.p[0] < cfg.court_x[0] || g.ball.p[0] > cfg.court_x[1];
+            let truncated = !terminated && g.steps >= cfg.max_steps;
+            let reward = if self.training_reward { paper + info.shaping } else { paper };
+            self.info[game] = info;
+            out.rewards[game] = reward as f32;
+            out.terminated[game] = terminated;
+            out.truncated[game] = truncated;
+            let row = game * od..(game + 1) * od;
+            self.write_obs(game, &mut out.final_obs[row.clone()]);
+            if terminated || truncated {
+                self.serve(game);
+                self.write_obs(game, &mut out.obs[row]);
+            } else {
+                out.obs[row.clone()].copy_from_slice(&out.final_obs[row]);
+            }
+        }
+    }
+}

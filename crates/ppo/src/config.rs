@@ -1,0 +1,105 @@
+//! Every PPO hyper-parameter, with its default (CleanRL's `ppo_continuous_action.py`) beside it.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoConfig {
+    /// Env steps (summed over all games) to train for: 1,000,000.
+    pub total_env_steps: usize,
+    /// Steps per game in one rollout: 2048 (the batch is this times the number of games).
+    pub num_steps: usize,
+    /// Hidden widths of actor and critic: [64, 64].
+    pub hidden: Vec<usize>,
+    /// Initial log standard deviation of the Gaussian policy: 0.0.
+    pub init_log_std: f64,
+    /// Adam learning rate: 3e-4.
+    pub lr: f64,
+    /// Anneal the learning rate linearly to 0 over the run: true.
+    pub anneal_lr: bool,
+    /// Discount: 0.99.
+    pub gamma: f64,
+    /// GAE lambda: 0.95.
+    pub gae_lambda: f64,
+    /// Surrogate clip range epsilon: 0.2.
+    pub clip_coef: f64,
+    /// Clip the value loss around the old values with `clip_coef`: true.
+    pub clip_value_loss: bool,
+    /// Value loss weight: 0.5.
+    pub value_coef: f64,
+    /// Entropy bonus weight: 0.0.
+    pub entropy_coef: f64,
+    /// Gradient L2 norm cap (per parameter tensor, Burn's clipping): Some(0.5).
+    pub max_grad_norm: Option<f64>,
+    /// Passes over each rollout: 10.
+    pub update_epochs: usize,
+    /// Minibatches per pass: 32.
+    pub num_minibatches: usize,
+    /// Normalise advantages within each minibatch: true.
+    pub normalize_advantages: bool,
+    /// Normalise observations with running statistics (gym's NormalizeObservation): true.
+    pub normalize_obs: bool,
+    /// Clip normalised observations to +-this: 10.0.
+    pub obs_clip: f64,
+    /// Scale rewards by the running std of the discounted return (gym's NormalizeReward): true.
+    pub normalize_rewards: bool,
+    /// Clip scaled rewards to +-this: 10.0.
+    pub reward_clip: f64,
+    /// Stop an update's epochs early once the approximate KL exceeds this: None.
+    pub target_kl: Option<f64>,
+    /// Seed of the weights, the environment and the sampling: 1.
+    pub seed: u64,
+    /// Write a checkpoint every this many updates (when a checkpoint path is given): 10.
+    pub checkpoint_every: usize,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        Self {
+            total_env_steps: 1_000_000,
+            num_steps: 2048,
+            hidden: vec![64, 64],
+            init_log_std: 0.0,
+            lr: 3e-4,
+            anneal_lr: true,
+            gamma: 0.99,
+            gae_lambda: 0.95,
+            clip_coef: 0.2,
+            clip_value_loss: true,
+            value_coef: 0.5,
+            entropy_coef: 0.0,
+            max_grad_norm: Some(0.5),
+            update_epochs: 10,
+            num_minibatches: 32,
+            normalize_advantages: true,
+            normalize_obs: true,
+            obs_clip: 10.0,
+            normalize_rewards: true,
+            reward_clip: 10.0,
+            target_kl: None,
+            seed: 1,
+            checkpoint_every: 10,
+        }
+    }
+}
+
+impl PpoConfig {
+    /// Rollout size for `num_envs` games.
+    pub fn batch_size(&self, num_envs: usize) -> usize {
+        self.num_steps * num_envs
+    }
+
+    pub fn minibatch_size(&self, num_envs: usize) -> usize {
+        (self.batch_size(num_envs) / self.num_minibatches.max(1)).max(1)
+    }
+
+    /// Updates in the run (the last rollout may overshoot `total_env_steps`).
+    pub fn num_updates(&self, num_envs: usize) -> usize {
+        self.total_env_steps.div_ceil(self.batch_size(num_envs).max(1))
+    }
+
+    /// Learning rate of update `update` (0-based) of `updates`.
+    pub fn lr_at(&self, update: usize, updates: usize) -> f64 {
+        if self.anneal_lr && updates > 0 { self.lr * (1.0 - update as f64 / updates as f64) } else { self.lr }
+    }
+}

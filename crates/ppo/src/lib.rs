@@ -1,0 +1,43 @@
+//! Proximal Policy Optimisation (clipped surrogate, GAE, CleanRL's continuous-action recipe)
+//! over any [`tsl_envs::VecEnv`]: how the Tennis expert is trained.
+//!
+//! - [`PpoConfig`]: every hyper-parameter, CleanRL defaults.
+//! - [`Policy`] / [`DensePolicy`]: Gaussian actor with learned log-std and a critic; the dense
+//!   copy does batched rollout inference in plain Rust.
+//! - [`RunningNorm`], [`RewardScaler`]: observation normalisation and reward scaling.
+//! - [`RolloutBuffer`], [`compute_gae`]: storage and GAE(lambda) with truncation bootstraps.
+//! - [`ppo_loss`] and its parts: clipped surrogate, clipped value loss, entropy.
+//! - [`Ppo`]: the loop (rollouts, minibatch epochs with a persistent Adam, lr annealing,
+//!   progress, checkpoints, resume); [`Agent`] acts with a trained policy, [`evaluate`] scores it.
+//!
+//! Depends on burn, the `envs` crate (the `VecEnv` interface), `models` (MLP, dense forward,
+//! the optimiser step, progress), `rng` and `artifacts` (atomic files, hashes).
+
+mod buffer;
+mod checkpoint;
+mod config;
+mod loss;
+mod normalizer;
+mod policy;
+mod trainer;
+
+pub use buffer::{RolloutBuffer, compute_gae};
+pub use checkpoint::{PpoCheckpointMeta, load_policy, save_policy};
+pub use config::PpoConfig;
+pub use loss::{LossTargets, LossWeights, PpoLoss, clipped_surrogate, normalize_advantages, ppo_loss, value_loss};
+pub use normalizer::{RewardScaler, RunningNorm};
+pub use policy::{DensePolicy, Policy, entropy, log_prob, log_prob_plain};
+pub use trainer::{Agent, Ppo, TrainSummary, evaluate};
+
+/// Errors of PPO training and checkpoints.
+#[derive(Debug, thiserror::Error)]
+pub enum PpoError {
+    #[error("PPO diverged at update {update}: {what} is NaN or infinite (lower the learning rate)")]
+    NonFinite { update: usize, what: &'static str },
+    #[error("the environment does not fit the policy: {0}")]
+    Mismatch(String),
+    #[error(transparent)]
+    Model(#[from] tsl_models::ModelError),
+    #[error(transparent)]
+    Artifact(#[from] tsl_artifacts::ArtifactError),
+}

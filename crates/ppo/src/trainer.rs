@@ -1,0 +1,344 @@
+//! The PPO loop: collect `num_steps` steps of every game with the dense policy (one batched
+//! forward per step for all games), compute GAE, then `update_epochs` passes of minibatch Adam
+//! steps on the Burn policy (persistent optimiser, gradient clipping, linear lr annealing).
+
+use std::collections::VecDeque;
+use std::path::Path;
+use std::time::Instant;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use tsl_envs::{StepOutput, VecEnv};
+use tsl_models::{OptimConfig, Progress, Trainer, gather_rows, matrix};
+use tsl_rng::Rng;
+
+use crate::PpoError;
+use crate::buffer::RolloutBuffer;
+use crate::checkpoint::{PpoCheckpointMeta, load_policy, save_policy};
+use crate::config::PpoConfig;
+use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
+use crate::normalizer::{RewardScaler, RunningNorm};
+use crate::policy::{DensePolicy, Policy};
+
+/// A PPO learner: the policy, its optimiser and the running statistics.
+pub struct Ppo {
+    pub config: PpoConfig,
+    policy: Policy,
+    optimizer: Trainer,
+    obs_norm: Option<RunningNorm>,
+    reward_scaler: Option<RewardScaler>,
+    /// Env steps (all games) trained on so far.
+    pub env_steps: usize,
+    pub updates: usize,
+    /// Names the run in progress output and checkpoints.
+    pub label: String,
+    device: Device,
+}
+
+/// What a [`Ppo::train`] call did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainSummary {
+    pub env_steps: usize,
+    pub updates: usize,
+    pub seconds: f64,
+    /// Mean undiscounted return and length of the last (up to) 100 finished games.
+    pub mean_return: f64,
+    pub mean_length: f64,
+}
+
+/// A trained policy acting deterministically (the Gaussian mean, clipped to [-1, 1]).
+#[derive(Debug, Clone)]
+pub struct Agent {
+    pub policy: DensePolicy,
+    pub obs_norm: Option<RunningNorm>,
+    pub obs_clip: f64,
+}
+
+impl Agent {
+    /// Actions `[batch, action_dim]` for raw observations `[batch, obs_dim]`.
+    pub fn act(&self, obs: &[f32]) -> Vec<f32> {
+        let mut x = obs.to_vec();
+        if let Some(norm) = &self.obs_norm {
+            norm.normalize(&mut x, self.obs_clip);
+        }
+        let mut a = self.policy.mean(&x);
+        a.iter_mut().for_each(|v| *v = v.clamp(-1.0, 1.0));
+        a
+    }
+}
+
+/// Undiscounted returns of the first `episodes` games `agent` finishes in `env` (reset with `seed`).
+pub fn evaluate<E: VecEnv>(agent: &Agent, env: &mut E, episodes: usize, seed: u64) -> Vec<f64> {
+    let n = env.num_envs();
+    let mut obs = vec![0.0; n * env.obs_dim()];
+    env.reset(seed, &mut obs);
+    let mut out = StepOutput::new(n, env.obs_dim());
+    let mut running = vec![0.0f64; n];
+    let mut returns = Vec::with_capacity(episodes + n);
+    while returns.len() < episodes {
+        env.step(&agent.act(&obs), &mut out);
+        for (i, sum) in running.iter_mut().enumerate() {
+            *sum += f64::from(out.rewards[i]);
+            if out.terminated[i] || out.truncated[i] {
+                returns.push(std::mem::take(sum));
+            }
+        }
+        obs.copy_from_slice(&out.obs);
+    }
+    returns.truncate(episodes);
+    returns
+}
+
+fn vector(data: Vec<f32>, device: &Device) -> Tensor<1> {
+    let n = data.len();
+    Tensor::from_data(TensorData::new(data, [n]), device)
+}
+
+impl Ppo {
+    /// A fresh learner for games of `obs_dim` / `action_dim`; `device` must have autodiff.
+    pub fn new(config: PpoConfig, obs_dim: usize, action_dim: usize, num_envs: usize, device: &Device) -> Self {
+        device.seed(config.seed);
+        let policy = Policy::new(obs_dim, action_dim, &config.hidden, config.init_log_std, device);
+        Self {
+            optimizer: Trainer::new(&optim_config(&config)),
+            obs_norm: config.normalize_obs.then(|| RunningNorm::new(obs_dim)),
+            reward_scaler: config.normalize_rewards.then(|| RewardScaler::new(num_envs)),
+            config,
+            policy,
+            env_steps: 0,
+            updates: 0,
+            label: "ppo".into(),
+            device: device.clone(),
+        }
+    }
+
+    /// Continues from a checkpoint: policy, statistics and step counts (Adam's moments restart).
+    pub fn resume(meta_path: &Path, device: &Device) -> Result<Self, PpoError> {
+        let (policy, meta) = load_policy(meta_path, device)?;
+        Ok(Self {
+            optimizer: Trainer::new(&optim_config(&meta.config)),
+            config: meta.config,
+            policy,
+            obs_norm: meta.obs_norm,
+            reward_scaler: meta.reward_scaler,
+            env_steps: meta.env_steps,
+            updates: meta.updates,
+            label: meta.label,
+            device: device.clone(),
+        })
+    }
+
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
+    pub fn agent(&self) -> Agent {
+        Agent { policy: self.policy.dense(), obs_norm: self.obs_norm.clone(), obs_clip: self.config.obs_clip }
+    }
+
+    /// Writes a checkpoint (weights + metadata, atomically) at `meta_path`.
+    pub fn save(&self, meta_path: &Path) -> Result<PpoCheckpointMeta, PpoError> {
+        let meta = PpoCheckpointMeta {
+            label: self.label.clone(),
+            config: self.config.clone(),
+            obs_dim: self.policy.obs_dim(),
+            action_dim: self.policy.action_dim(),
+            env_steps: self.env_steps,
+            updates: self.updates,
+            obs_norm: self.obs_norm.clone(),
+            reward_scaler: self.reward_scaler.clone(),
+            weights_file: String::new(),
+            weights_hash: String::new(),
+        };
+        save_policy(&self.policy, meta_path, meta)
+    }
+
+    /// Trains until `config.total_env_steps`, checkpointing to `checkpoint` every
+    /// `checkpoint_every` updates and at the end.
+    pub fn train<E: VecEnv>(
+        &mut self,
+        env: &mut E,
+        checkpoint: Option<&Path>,
+        progress: &mut dyn Progress,
+    ) -> Result<TrainSummary, PpoError> {
+        let c = self.config.clone();
+        let (n, od, ad) = (env.num_envs(), env.obs_dim(), env.action_dim());
+        if od != self.policy.obs_dim() || ad != self.policy.action_dim() {
+            return Err(PpoError::Mismatch(format!(
+                "env has obs {od} / action {ad}, policy {} / {}",
+                self.policy.obs_dim(),
+                self.policy.action_dim()
+            )));
+        }
+        if let Some(s) = &self.reward_scaler
+            && s.returns.len() != n
+        {
+            return Err(PpoError::Mismatch(format!("{n} games, the reward scaler has {}", s.returns.len())));
+        }
+        let total_updates = c.num_updates(n);
+        let mb_size = c.minibatch_size(n);
+        let weights = LossWeights {
+            clip: c.clip_coef,
+            clip_value: c.clip_value_loss,
+            value_coef: c.value_coef,
+            entropy_coef: c.entropy_coef,
+        };
+        let stream = Rng::seed_from(c.seed).fork(self.env_steps as u64);
+        let mut rng = stream.fork(1);
+        let mut obs = vec![0.0; n * od];
+        env.reset(stream.fork(2).next_u64(), &mut obs);
+        let mut norm_obs = obs.clone();
+        self.observe(&mut norm_obs);
+        let mut out = StepOutput::new(n, od);
+        let mut buffer = RolloutBuffer::new(c.num_steps, n, od, ad);
+        let mut clipped = vec![0.0; n * ad];
+        let mut final_rows = Vec::new();
+        let (mut ep_return, mut ep_len) = (vec![0.0f64; n], vec![0usize; n]);
+        let mut recent: VecDeque<(f64, usize)> = VecDeque::with_capacity(100);
+        let mut order: Vec<usize> = (0..buffer.len()).collect();
+        let start = Instant::now();
+        let first_steps = self.env_steps;
+        progress.begin(&self.label, total_updates);
+        while self.updates < total_updates {
+            let dense = self.policy.dense();
+            for t in 0..c.num_steps {
+                let rows = buffer.rows(t);
+                buffer.obs[rows.start * od..rows.end * od].copy_from_slice(&norm_obs);
+                dense.sample(
+                    &norm_obs,
+                    &mut rng,
+                    &mut buffer.actions[rows.start * ad..rows.end * ad],
+                    &mut clipped,
+                    &mut buffer.log_probs[rows.clone()],
+                    &mut buffer.values[rows.clone()],
+                );
+                env.step(&clipped, &mut out);
+                self.env_steps += n;
+                for i in 0..n {
+                    ep_return[i] += f64::from(out.rewards[i]);
+                    ep_len[i] += 1;
+                    if out.terminated[i] || out.truncated[i] {
+                        if recent.len() == 100 {
+                            recent.pop_front();
+                        }
+                        recent.push_back((std::mem::take(&mut ep_return[i]), std::mem::take(&mut ep_len[i])));
+                    }
+                }
+                let rewards = &mut buffer.rewards[rows.clone()];
+                rewards.copy_from_slice(&out.rewards);
+                if let Some(s) = &mut self.reward_scaler {
+                    s.scale(rewards, |i| out.terminated[i] || out.truncated[i], c.gamma, c.reward_clip);
+                }
+                // Truncated games bootstrap from the value of their last observation.
+                final_rows.clear();
+                let cut: Vec<usize> = (0..n).filter(|&i| out.truncated[i] && !out.terminated[i]).collect();
+                if !cut.is_empty() {
+                    final_rows.extend_from_slice(&gather_rows(&out.final_obs, od, &cut));
+                    if let Some(norm) = &self.obs_norm {
+                        norm.normalize(&mut final_rows, c.obs_clip);
+                    }
+                    for (&i, v) in cut.iter().zip(dense.values(&final_rows)) {
+                        rewards[i] += (c.gamma * f64::from(v)) as f32;
+                    }
+                }
+                for (d, i) in buffer.dones[rows].iter_mut().zip(0..n) {
+                    *d = out.terminated[i] || out.truncated[i];
+                }
+                norm_obs.copy_from_slice(&out.obs);
+                self.observe(&mut norm_obs);
+            }
+            buffer.compute_gae(&dense.values(&norm_obs), c.gamma, c.gae_lambda);
+
+            let lr = c.lr_at(self.updates, total_updates);
+            let mut last = [0.0f32; 6];
+            'epochs: for _ in 0..c.update_epochs {
+                rng.shuffle(&mut order);
+                for mb in order.chunks_exact(mb_size) {
+                    last = self.minibatch_step(&buffer, mb, &weights, lr)?;
+                    if c.target_kl.is_some_and(|k| f64::from(last[4]) > k) {
+                        break 'epochs;
+                    }
+                }
+            }
+            self.updates += 1;
+            let (mean_return, mean_length) = means(&recent);
+            let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
+            progress.message(&format!(
+                "update {}/{total_updates} steps {} return {mean_return:.1} length {mean_length:.0} \
+                 pg {:.3} v {:.3} ent {:.3} kl {:.4} clip {:.2} ({sps:.0} steps/s)",
+                self.updates, self.env_steps, last[1], last[2], last[3], last[4], last[5]
+            ));
+            progress.step(self.updates - 1, f64::from(last[0]));
+            if let Some(path) = checkpoint
+                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == total_updates)
+            {
+                self.save(path)?;
+            }
+        }
+        progress.end();
+        let (mean_return, mean_length) = means(&recent);
+        Ok(TrainSummary {
+            env_steps: self.env_steps,
+            updates: self.updates,
+            seconds: start.elapsed().as_secs_f64(),
+            mean_return,
+            mean_length,
+        })
+    }
+
+    /// Updates the observation statistics with raw `obs` and normalises it in place.
+    fn observe(&mut self, obs: &mut [f32]) {
+        if let Some(norm) = &mut self.obs_norm {
+            norm.update(obs);
+            norm.normalize(obs, self.config.obs_clip);
+        }
+    }
+
+    /// One Adam step on the rows `mb` of the rollout; returns total, policy, value, entropy,
+    /// approximate KL and clip fraction.
+    fn minibatch_step(
+        &mut self,
+        buffer: &RolloutBuffer,
+        mb: &[usize],
+        weights: &LossWeights,
+        lr: f64,
+    ) -> Result<[f32; 6], PpoError> {
+        let d = &self.device;
+        let pick = |v: &[f32]| mb.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+        let obs = matrix(gather_rows(&buffer.obs, buffer.obs_dim, mb), mb.len(), buffer.obs_dim, d);
+        let actions = matrix(gather_rows(&buffer.actions, buffer.action_dim, mb), mb.len(), buffer.action_dim, d);
+        let mut adv = pick(&buffer.advantages);
+        if self.config.normalize_advantages {
+            normalize_advantages(&mut adv);
+        }
+        let targets = LossTargets {
+            old_log_probs: vector(pick(&buffer.log_probs), d),
+            advantages: vector(adv, d),
+            returns: vector(pick(&buffer.returns), d),
+            old_values: vector(pick(&buffer.values), d),
+        };
+        let (log_probs, entropy) = self.policy.evaluate(obs.clone(), actions);
+        let values = self.policy.value(obs);
+        let loss = ppo_loss(log_probs, values, entropy, targets, weights);
+        let parts = [&loss.total, &loss.policy, &loss.value, &loss.entropy, &loss.approx_kl, &loss.clip_fraction];
+        let stats = tsl_models::to_vec(Tensor::cat(parts.iter().map(|t| (*t).clone().detach()).collect(), 0));
+        const NAMES: [&str; 6] = ["loss", "policy loss", "value loss", "entropy", "approx KL", "clip fraction"];
+        if let Some(bad) = stats.iter().position(|v| !v.is_finite()) {
+            return Err(PpoError::NonFinite { update: self.updates, what: NAMES[bad] });
+        }
+        let policy = self.policy.clone();
+        self.policy = self.optimizer.step(policy, loss.total, lr);
+        Ok([stats[0], stats[1], stats[2], stats[3], stats[4], stats[5]])
+    }
+}
+
+fn optim_config(c: &PpoConfig) -> OptimConfig {
+    OptimConfig { lr: c.lr, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: c.max_grad_norm }
+}
+
+fn means(recent: &VecDeque<(f64, usize)>) -> (f64, f64) {
+    if recent.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let k = recent.len() as f64;
+    (recent.iter().map(|r| r.0).sum::<f64>() / k, recent.iter().map(|r| r.1 as f64).sum::<f64>() / k)
+}

@@ -1,0 +1,99 @@
+//! The PPO loop end to end on Pendulum-v1: a quick run with a checkpoint round trip, and the
+//! (ignored, minutes-long) learning check.
+
+use std::time::Instant;
+
+use tsl_envs::VecEnv;
+use tsl_envs::pendulum::Pendulum;
+use tsl_models::{DeviceKind, Silent};
+use tsl_ppo::{Ppo, PpoConfig, evaluate};
+
+fn device() -> burn::tensor::Device {
+    DeviceKind::Flex.device().unwrap().autodiff()
+}
+
+#[test]
+fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
+    let dir = std::env::temp_dir().join(format!("tsl-ppo-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("policy.json");
+    let config = PpoConfig {
+        total_env_steps: 4 * 32 * 2,
+        num_steps: 32,
+        num_minibatches: 4,
+        update_epochs: 2,
+        ..Default::default()
+    };
+    let mut env = Pendulum::new(4);
+    let device = device();
+    let mut ppo = Ppo::new(config.clone(), env.obs_dim(), env.action_dim(), 4, &device);
+    let before = ppo.agent();
+    let summary = ppo.train(&mut env, Some(&path), &mut Silent).unwrap();
+    assert_eq!((summary.env_steps, summary.updates), (256, 2));
+    let after = ppo.agent();
+    let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+    assert_ne!(before.act(&obs), after.act(&obs), "training changed nothing");
+
+    let resumed = Ppo::resume(&path, &device).unwrap();
+    assert_eq!((resumed.env_steps, resumed.updates), (256, 2));
+    assert_eq!(resumed.config, config);
+    let agent = resumed.agent();
+    // JSON keeps the statistics to the last bit or so (serde_json's default float parser).
+    let (a, b) = (agent.obs_norm.as_ref().unwrap(), after.obs_norm.as_ref().unwrap());
+    for (x, y) in a.mean.iter().chain(&a.var).zip(b.mean.iter().chain(&b.var)) {
+        assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} vs {y}");
+    }
+    assert_eq!(agent.act(&obs), after.act(&obs));
+    assert_eq!(agent.policy, after.policy);
+    // A resumed run continues to the new total.
+    let mut resumed = resumed;
+    resumed.config.total_env_steps = 384;
+    assert_eq!(resumed.train(&mut env, None, &mut Silent).unwrap().updates, 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+#[ignore = "trains for minutes; run with --ignored --nocapture"]
+fn ppo_learns_pendulum() {
+    let num_envs = 32;
+    let config = PpoConfig {
+        total_env_steps: 1_000_000,
+        num_steps: 128,
+        lr: 1e-3,
+        gamma: 0.95,
+        gae_lambda: 0.95,
+        update_epochs: 10,
+        num_minibatches: 8,
+        seed: 3,
+        ..Default::default()
+    };
+    let mut env = Pendulum::new(num_envs);
+    let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
+    let start = Instant::now();
+    let summary = ppo.train(&mut env, None, &mut Printer).unwrap();
+    let seconds = start.elapsed().as_secs_f64();
+    let returns = evaluate(&ppo.agent(), &mut Pendulum::new(20), 100, 12345);
+    let mean = returns.iter().sum::<f64>() / returns.len() as f64;
+    println!(
+        "pendulum: {} env steps in {seconds:.1} s = {:.0} env steps/s; training return {:.1}; \
+         eval mean return over {} episodes {mean:.1}",
+        summary.env_steps,
+        summary.env_steps as f64 / seconds,
+        summary.mean_return,
+        returns.len()
+    );
+    assert!(mean >= -400.0, "mean return {mean}");
+}
+
+struct Printer;
+
+impl tsl_models::Progress for Printer {
+    fn begin(&mut self, label: &str, total: usize) {
+        println!("{label}: {total} updates");
+    }
+    fn step(&mut self, _: usize, _: f64) {}
+    fn message(&mut self, message: &str) {
+        println!("{message}");
+    }
+    fn end(&mut self) {}
+}
