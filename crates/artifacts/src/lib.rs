@@ -96,12 +96,17 @@ pub fn check_field<T: PartialEq + std::fmt::Debug>(
 
 /// FNV-1a 64-bit of `bytes` as 16 hex digits: a stable fingerprint, not a security hash.
 pub fn content_hash(bytes: &[u8]) -> String {
+    format!("{:016x}", fnv1a(bytes))
+}
+
+/// FNV-1a 64-bit of `bytes`, the number behind [`content_hash`].
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= u64::from(*b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-    format!("{h:016x}")
+    h
 }
 
 #[cfg(test)]

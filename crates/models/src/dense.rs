@@ -1,8 +1,8 @@
 //! A plain-Rust forward pass over weights copied out of a Burn [`Mlp`](crate::Mlp).
 //!
 //! Rollouts and evaluation only need inference on small batches, where Burn's per-operation
-//! overhead dominates (see shared/notes/burn-performance.md); this forward allocates once per
-//! call and matches Burn's to 1e-5 (tested).
+//! overhead dominates (see shared/notes/burn-performance.md); this forward allocates one buffer
+//! per layer per call and matches Burn's to 1e-5 (tested).
 
 use crate::mlp::Mlp;
 

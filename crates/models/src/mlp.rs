@@ -62,7 +62,7 @@ impl Mlp {
     }
 
     /// Weights and biases of every layer as plain row-major f32 (`[in, out]`), for the
-    /// allocation-free forward in [`crate::DenseMlp`] and for checkpoints.
+    /// plain-Rust forward in [`crate::DenseMlp`] and for checkpoints.
     pub fn export(&self) -> Vec<(Vec<f32>, Vec<f32>)> {
         self.layers
             .iter()

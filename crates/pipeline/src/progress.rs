@@ -20,19 +20,17 @@ impl Bars {
 
     /// A bar for work that is not a training loop (expert rollouts, evaluation).
     pub fn task(&self, label: &str, total: u64) -> ProgressBar {
-        let bar = self.make(total);
-        bar.set_style(
-            ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos}/{len} {per_sec} eta {eta}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(label.to_string());
-        bar
+        self.make(label, total, "")
     }
 
-    fn make(&self, total: u64) -> ProgressBar {
+    /// A bar labelled `label`; `extra` goes between the counts and the rate.
+    fn make(&self, label: &str, total: u64, extra: &str) -> ProgressBar {
         let target = if self.visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-        ProgressBar::with_draw_target(Some(total), target)
+        let bar = ProgressBar::with_draw_target(Some(total), target);
+        let template = format!("{{prefix:>16}} [{{bar:30}}] {{pos}}/{{len}} {extra}{{per_sec}} eta {{eta}}");
+        bar.set_style(ProgressStyle::with_template(&template).expect("valid template").progress_chars("=> "));
+        bar.set_prefix(label.to_string());
+        bar
     }
 }
 
@@ -44,14 +42,7 @@ impl Default for Bars {
 
 impl Progress for Bars {
     fn begin(&mut self, label: &str, total: usize) {
-        let bar = self.make(total as u64);
-        bar.set_style(
-            ProgressStyle::with_template("{prefix:>16} [{bar:30}] {pos}/{len} loss {msg} {per_sec} eta {eta}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(label.to_string());
-        self.bar = Some(bar);
+        self.bar = Some(self.make(label, total as u64, "loss {msg} "));
     }
 
     fn step(&mut self, step: usize, loss: f64) {

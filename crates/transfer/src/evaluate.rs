@@ -72,14 +72,10 @@ pub fn evaluate_drift(
     };
     let mut report = DriftReport { distance_ratio: Vec::new(), travel_ratio: Vec::new(), examples: Vec::new() };
     for b in 0..samples {
-        let (et, es) = (effector(teacher_arm, &tp, nt, steps, b), effector(student_arm, &sp, ns, steps, b));
+        let teacher_path: Vec<[f64; 2]> = (0..=steps).map(|i| effector(teacher_arm, &tp, nt, i, b)).collect();
+        let (et, es) = (teacher_path[steps], effector(student_arm, &sp, ns, steps, b));
         let distance = (et[0] - es[0]).hypot(et[1] - es[1]) / length;
-        let travel: f64 = (0..steps)
-            .map(|i| {
-                let (a, c) = (effector(teacher_arm, &tp, nt, i, b), effector(teacher_arm, &tp, nt, i + 1, b));
-                (a[0] - c[0]).hypot(a[1] - c[1])
-            })
-            .sum();
+        let travel: f64 = teacher_path.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
         report.distance_ratio.push(distance);
         report.travel_ratio.push(travel / length);
         if b < keep_examples {

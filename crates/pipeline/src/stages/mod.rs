@@ -47,10 +47,7 @@ impl Context {
 
     /// An independent seed per stage and robot, fixed by the run's seed.
     pub fn seed_for(&self, what: &str) -> u64 {
-        tsl_rng::Rng::seed_from(
-            self.seed ^ u64::from_str_radix(&tsl_artifacts::content_hash(what.as_bytes()), 16).unwrap_or(0),
-        )
-        .next_u64()
+        tsl_rng::Rng::seed_from(self.seed ^ tsl_artifacts::fnv1a(what.as_bytes())).next_u64()
     }
 
     pub(crate) fn save_record<T: Serialize>(&self, stage: &str, record: &T) -> Result<()> {
