@@ -1,42 +1,11 @@
 //! End-to-end tests of the `tsl` binary on the small Circle config.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tsl-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn tsl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tsl")).args(args).current_dir(root()).output().expect("the tsl binary runs")
-}
+use common::{edited_config, read_json, root, scratch, stderr, tsl};
 
 fn small_config() -> String {
     root().join("configs/circle-small.toml").to_string_lossy().into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn read_json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
-}
-
-/// A config file that is the small config with `from` replaced by `to`.
-fn edited_config(dir: &Path, from: &str, to: &str) -> String {
-    let text = std::fs::read_to_string(small_config()).unwrap();
-    assert!(text.contains(from), "the small config has `{from}`");
-    let path = dir.join("edited.toml");
-    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    path.to_string_lossy().into_owned()
 }
 
 #[test]
@@ -115,7 +84,8 @@ fn stages_run_one_by_one_and_refuse_wrong_inputs() {
     assert!(stderr(&o).contains("no student `7r`"), "{}", stderr(&o));
 
     // The 4r student's checkpoint no longer fits a config whose 4r has other links.
-    let edited = edited_config(&dir, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.2, 0.2, 0.2]");
+    let edited =
+        edited_config(&dir, &small_config(), "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.2, 0.2, 0.2]");
     let o = tsl(&["eval", "--config", &edited, "--out", out_s]);
     assert!(!o.status.success());
     let err = stderr(&o);
@@ -128,18 +98,18 @@ fn stages_run_one_by_one_and_refuse_wrong_inputs() {
 #[test]
 fn config_errors_name_the_file_and_the_key() {
     let dir = scratch("config");
-    let unknown = edited_config(&dir, "horizon = 3", "horizon = 3\nhorizn = 2");
+    let unknown = edited_config(&dir, &small_config(), "horizon = 3", "horizon = 3\nhorizn = 2");
     let o = tsl(&["gen-expert", "--config", &unknown, "--out", dir.join("x").to_str().unwrap()]);
     assert!(!o.status.success());
     let err = stderr(&o);
     assert!(err.contains("edited.toml") && err.contains("horizn"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
 
-    let ill_typed = edited_config(&dir, "alpha_task = 10.0", "alpha_task = \"ten\"");
+    let ill_typed = edited_config(&dir, &small_config(), "alpha_task = 10.0", "alpha_task = \"ten\"");
     let err = stderr(&tsl(&["gen-expert", "--config", &ill_typed]));
     assert!(err.contains("edited.toml") && err.contains("transfer.alpha_task"), "{err}");
 
-    let bad_value = edited_config(&dir, "inner_radius = 0.5", "inner_radius = 0.9");
+    let bad_value = edited_config(&dir, &small_config(), "inner_radius = 0.5", "inner_radius = 0.9");
     let err = stderr(&tsl(&["gen-expert", "--config", &bad_value]));
     assert!(err.contains("edited.toml") && err.contains("inner_radius"), "{err}");
 

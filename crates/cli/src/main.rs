@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{Context, LoadedConfig, stages};
+use tsl_pipeline::{AnyConfig, Context, TennisRun, stages, tennis_figures};
 
 #[derive(Parser)]
 #[command(
@@ -39,7 +39,16 @@ struct Common {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Roll out the teacher's IK expert into a dataset.
+    /// Train the RL expert of a Tennis config (PPO; resumes from its checkpoint when stopped).
+    TrainExpert {
+        #[command(flatten)]
+        common: Common,
+        /// Train anew, ignoring (and then overwriting) an existing checkpoint.
+        #[arg(long)]
+        restart: bool,
+    },
+    /// Roll out the teacher's expert into a dataset (Circle: IK; Tennis: the trained policy,
+    /// balanced over impact heights).
     GenExpert(Common),
     /// Train the teacher conditional VAE on the expert dataset.
     TrainTeacher(Common),
@@ -51,14 +60,18 @@ enum Command {
         #[arg(long)]
         student: String,
     },
-    /// Evaluate students (all of the config's by default) and write summary.json, figures, report.html.
+    /// Evaluate students (all of the config's by default) and write summary.json, figures, report.html;
+    /// with --expert (Tennis), evaluate the RL expert and write expert.json and its figures.
     Eval {
         #[command(flatten)]
         common: Common,
         #[arg(long)]
         student: Option<String>,
+        #[arg(long)]
+        expert: bool,
     },
-    /// Every stage in order, including the direct-VAE comparison.
+    /// Every stage in order (Circle: expert, teacher, transfers, direct VAEs, evaluation;
+    /// Tennis: expert training, its evaluation, its dataset).
     Run(Common),
     /// Time the hot loops (cVAE step, TSL step, batch-64 inference).
     Bench {
@@ -73,9 +86,68 @@ enum Command {
     },
 }
 
-fn context(common: &Common) -> Result<Context> {
-    let config = LoadedConfig::load(&common.config)?;
-    Ok(Context::new(config, common.out.as_deref(), common.seed, common.device))
+/// A loaded run of either task.
+enum Run {
+    Circle(Context),
+    Tennis(Context<TennisRun>),
+}
+
+fn context(common: &Common) -> Result<Run> {
+    let (out, seed, device) = (common.out.as_deref(), common.seed, common.device);
+    Ok(match AnyConfig::load(&common.config)? {
+        AnyConfig::Circle(config) => Run::Circle(Context::new(config, out, seed, device)),
+        AnyConfig::Tennis(config) => Run::Tennis(Context::new(config, out, seed, device)),
+    })
+}
+
+fn circle(common: &Common, command: &str) -> Result<Context> {
+    match context(common)? {
+        Run::Circle(ctx) => Ok(ctx),
+        Run::Tennis(ctx) => anyhow::bail!(
+            "{}: `tsl {command}` is not built for the Tennis task yet (it has train-expert, gen-expert, \
+             eval --expert, run)",
+            ctx.config.path.display()
+        ),
+    }
+}
+
+fn tennis(common: &Common, command: &str) -> Result<Context<TennisRun>> {
+    match context(common)? {
+        Run::Tennis(ctx) => Ok(ctx),
+        Run::Circle(ctx) => anyhow::bail!(
+            "{}: field `task`: `tsl {command}` needs a Tennis config (task = \"tennis\"), e.g. configs/tennis.toml",
+            ctx.config.path.display()
+        ),
+    }
+}
+
+fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<()> {
+    let r = stages::train_expert(ctx, restart)?;
+    eprintln!(
+        "expert: {} env steps in {:.1} s ({:.0} env steps/s), training return {:.1}",
+        r.env_steps,
+        r.train_s,
+        r.env_steps_per_s,
+        r.final_training_return.unwrap_or(f64::NAN)
+    );
+    Ok(())
+}
+
+fn eval_expert(ctx: &Context<TennisRun>) -> Result<()> {
+    let (report, game) = stages::eval_expert(ctx)?;
+    tennis_figures::write_expert_figures(ctx, &report, &game)?;
+    print_json(&report)?;
+    eprintln!("wrote {} and {}", ctx.dir.expert_report().display(), ctx.dir.root().join("plots").display());
+    Ok(())
+}
+
+fn gen_tennis_dataset(ctx: &Context<TennisRun>) -> Result<()> {
+    let r = stages::gen_tennis_dataset(ctx)?;
+    eprintln!(
+        "expert dataset: {} samples from {} games, {} shots per impact-height bin (of {:?}), {:.1} s",
+        r.samples, r.games, r.kept_per_bin, r.shots_per_bin, r.seconds
+    );
+    Ok(())
 }
 
 fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
@@ -85,35 +157,48 @@ fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
 
 fn main_result() -> Result<()> {
     match Cli::parse().command {
-        Command::GenExpert(c) => {
-            let record = stages::gen_expert(&context(&c)?)?;
-            eprintln!("expert: {} samples in {:.2} s", record.samples, record.seconds);
-        }
+        Command::TrainExpert { common, restart } => train_expert(&tennis(&common, "train-expert")?, restart)?,
+        Command::GenExpert(c) => match context(&c)? {
+            Run::Circle(ctx) => {
+                let record = stages::gen_expert(&ctx)?;
+                eprintln!("expert: {} samples in {:.2} s", record.samples, record.seconds);
+            }
+            Run::Tennis(ctx) => gen_tennis_dataset(&ctx)?,
+        },
         Command::TrainTeacher(c) => {
-            let record = stages::train_teacher(&context(&c)?)?;
+            let record = stages::train_teacher(&circle(&c, "train-teacher")?)?;
             eprintln!(
                 "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
                 record.final_reconstruction_loss, record.final_kl, record.seconds
             );
         }
         Command::Transfer { common, student } => {
-            let record = stages::transfer(&context(&common)?, &student)?;
+            let record = stages::transfer(&circle(&common, "transfer")?, &student)?;
             eprintln!("transfer {student}: final TSL loss {:.3e}, {:.1} s", record.final_loss, record.seconds);
         }
-        Command::Eval { common, student } => {
-            let ctx = context(&common)?;
+        Command::Eval { common, student, expert } => {
+            if expert {
+                return eval_expert(&tennis(&common, "eval --expert")?);
+            }
+            let ctx = circle(&common, "eval")?;
             let students = match student {
                 Some(s) => vec![s],
                 None => ctx.config.config.students.keys().cloned().collect(),
             };
             print_json(&stages::eval(&ctx, &students)?)?;
         }
-        Command::Run(c) => {
-            let ctx = context(&c)?;
-            let summary = stages::run(&ctx)?;
-            print_json(&summary)?;
-            eprintln!("wrote {}", ctx.dir.report().display());
-        }
+        Command::Run(c) => match context(&c)? {
+            Run::Circle(ctx) => {
+                let summary = stages::run(&ctx)?;
+                print_json(&summary)?;
+                eprintln!("wrote {}", ctx.dir.report().display());
+            }
+            Run::Tennis(ctx) => {
+                train_expert(&ctx, false)?;
+                eval_expert(&ctx)?;
+                gen_tennis_dataset(&ctx)?;
+            }
+        },
         Command::Bench { device, steps, json } => {
             let result = tsl_pipeline::bench::run(device, steps)?;
             if json {

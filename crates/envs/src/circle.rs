@@ -189,6 +189,8 @@ impl CircleExpert {
             state_dim: arm.dof(),
             action_dim: arm.dof(),
             config_hash: config_hash.to_string(),
+            segments: Vec::new(),
+            segment_labels: Vec::new(),
         };
         Ok(Dataset { meta, states, actions })
     }

@@ -14,10 +14,29 @@ pub struct DatasetMeta {
     pub dt: f64,
     pub seed: u64,
     pub trajectories: usize,
+    /// Steps of every trajectory when they are all alike; 0 when `segments` gives each length.
     pub steps_per_trajectory: usize,
     pub state_dim: usize,
     pub action_dim: usize,
     pub config_hash: String,
+    /// Lengths of trajectories of varying length, in order (Tennis: one shot each); empty when
+    /// all have `steps_per_trajectory` steps.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<usize>,
+    /// One number per segment saying what it is (Tennis: the shot's impact height on the wall).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segment_labels: Vec<f64>,
+}
+
+impl DatasetMeta {
+    /// Rows the dataset must hold.
+    pub fn rows(&self) -> usize {
+        if self.segments.is_empty() {
+            self.trajectories * self.steps_per_trajectory
+        } else {
+            self.segments.iter().sum()
+        }
+    }
 }
 
 /// Row-major states `[len, state_dim]` and actions `[len, action_dim]`.
@@ -47,7 +66,18 @@ impl Dataset {
         let data: Dataset = read_json(path)?;
         check_field(path, "meta.robot", &data.meta.robot.as_str(), &robot)?;
         check_field(path, "meta.links", &data.meta.links.as_slice(), &links)?;
-        let rows = data.meta.trajectories * data.meta.steps_per_trajectory;
+        if !data.meta.segments.is_empty() {
+            check_field(path, "meta.segments (length)", &data.meta.segments.len(), &data.meta.trajectories)?;
+        }
+        if !data.meta.segment_labels.is_empty() {
+            check_field(
+                path,
+                "meta.segment_labels (length)",
+                &data.meta.segment_labels.len(),
+                &data.meta.trajectories,
+            )?;
+        }
+        let rows = data.meta.rows();
         check_field(path, "states (length)", &data.states.len(), &(rows * data.meta.state_dim))?;
         check_field(path, "actions (length)", &data.actions.len(), &(rows * data.meta.action_dim))?;
         if let Some(i) = data.states.iter().chain(&data.actions).position(|v| !v.is_finite()) {
@@ -74,6 +104,8 @@ mod tests {
             state_dim: 5,
             action_dim: 5,
             config_hash: "x".into(),
+            segments: Vec::new(),
+            segment_labels: Vec::new(),
         };
         let data = Dataset { meta, states: (0..10).map(|v| v as f32).collect(), actions: vec![0.5; 10] };
         let path = std::env::temp_dir().join(format!("tsl-dataset-{}.json", std::process::id()));

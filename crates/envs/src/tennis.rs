@@ -14,10 +14,14 @@
 
 mod config;
 mod physics;
+mod play;
+mod shots;
 #[cfg(test)]
 mod tests;
 
 pub use config::{TennisConfig, TennisReward, default_posture};
+pub use play::{GameScore, Played, RecordedStep, play_games};
+pub use shots::{Balanced, Shot, balance_shots, height_bin, split_shots};
 
 use crate::env::{StepOutput, VecEnv};
 use physics::Ball;
@@ -74,9 +78,12 @@ pub struct TennisEnv {
 impl TennisEnv {
     /// Games of `chain` under `config` (validated for the chain's dof); seeded with 0 until
     /// [`VecEnv::reset`] is called.
-    pub fn new(chain: PlanarChain, config: TennisConfig, num_envs: usize) -> Result<Self, String> {
+    pub fn new(chain: PlanarChain, mut config: TennisConfig, num_envs: usize) -> Result<Self, String> {
         let dof = chain.dof();
         config.validate(dof)?;
+        if config.start_posture.is_empty() {
+            config.start_posture = default_posture(dof);
+        }
         if num_envs == 0 {
             return Err("num_envs: expected at least 1 game".into());
         }
@@ -135,6 +142,11 @@ impl TennisEnv {
         g.steps = state.steps;
         g.bounces = state.bounces;
         self.update_local(game);
+    }
+
+    /// Draws the target heights of the next games from `range` (`[t, t]` aims every game at t).
+    pub fn set_target_range(&mut self, range: [f64; 2]) {
+        self.config.target_height = range;
     }
 
     /// On (the default): rewards include the training shaping. Off: the paper's reward only.

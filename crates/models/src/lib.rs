@@ -5,7 +5,8 @@
 //! - [`ConditionalVae`] and its [`Decoder`] (the assistive controller), with [`vae_loss`]
 //!   (Eq. 1-4 of the paper).
 //! - [`fit`]: the one training loop (Adam, schedule, NaN stop, progress); [`train_vae`] runs
-//!   a VAE in it.
+//!   a VAE in it. [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's
+//!   `clip_grad_norm_`).
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
 //!   metadata.
 //! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features).
@@ -17,6 +18,7 @@ mod cvae;
 mod dense;
 mod device;
 mod error;
+mod grad_clip;
 mod mlp;
 mod tensors;
 mod train;
@@ -29,6 +31,7 @@ pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss
 pub use dense::DenseMlp;
 pub use device::DeviceKind;
 pub use error::ModelError;
+pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{Mlp, MlpShape};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, Trainer, fit};

@@ -9,7 +9,6 @@
 //! own loop (PPO, many updates over changing data) keep the moments across updates; [`fit`]
 //! runs on a `Trainer` too, so there is one step implementation.
 
-use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
@@ -17,6 +16,7 @@ use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use crate::ModelError;
+use crate::grad_clip::clip_global_norm;
 
 /// Optimiser settings shared by every trainer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,8 +31,9 @@ pub struct OptimConfig {
     /// 1.0 keeps it constant.
     #[serde(default = "one")]
     pub lr_final_ratio: f64,
-    /// Clip each parameter tensor's gradient to this L2 norm (Burn's `GradientClipping::Norm`,
-    /// applied per tensor, not over all parameters at once); `None` does not clip.
+    /// Clip the gradient to this L2 norm taken globally over all parameters together, like
+    /// PyTorch's `clip_grad_norm_`: when the norm exceeds it, every gradient is scaled by
+    /// `max / (norm + 1e-6)` (see [`clip_global_norm`](crate::clip_global_norm)); `None` does not clip.
     #[serde(default)]
     pub grad_clip_norm: Option<f64>,
 }
@@ -85,22 +86,35 @@ pub struct StepRecord {
 /// Adam with its moments kept across steps: one optimiser step `(model, loss) -> model`.
 pub struct Trainer {
     optimizer: ModuleOptimizer,
+    grad_clip_norm: Option<f64>,
+    last_grad_norm: Option<f64>,
 }
 
 impl Trainer {
-    /// Adam with `optim`'s weight decay and gradient clipping (its `lr` is passed per step).
+    /// Adam with `optim`'s weight decay and global gradient clipping (its `lr` is passed per step).
     pub fn new(optim: &OptimConfig) -> Self {
         let optimizer = AdamConfig::new()
             .with_weight_decay((optim.weight_decay > 0.0).then(|| WeightDecayConfig::new(optim.weight_decay as f32)))
-            .with_grad_clipping(optim.grad_clip_norm.map(|n| GradientClippingConfig::Norm(n as f32)))
             .init();
-        Self { optimizer }
+        Self { optimizer, grad_clip_norm: optim.grad_clip_norm, last_grad_norm: None }
     }
 
-    /// Back-propagates `loss` (a scalar of `model`'s graph) and takes one Adam step with `lr`.
+    /// Back-propagates `loss` (a scalar of `model`'s graph), clips the gradient by its global
+    /// norm if configured, and takes one Adam step with `lr` (weight decay is added after clipping).
     pub fn step<M: Module>(&mut self, model: M, loss: Tensor<1>, lr: f64) -> M {
-        let grads = GradientsParams::from_grads(loss.backward(), &model);
+        let mut grads = GradientsParams::from_grads(loss.backward(), &model);
+        if let Some(max_norm) = self.grad_clip_norm {
+            let (clipped, norm) = clip_global_norm(&model, grads, max_norm);
+            grads = clipped;
+            self.last_grad_norm = Some(norm);
+        }
         self.optimizer.step(lr, model, grads)
+    }
+
+    /// The global gradient norm before clipping at the last step; `None` before the first step or
+    /// without `grad_clip_norm` (the norm is only computed when clipping, as it costs a read-back).
+    pub fn last_grad_norm(&self) -> Option<f64> {
+        self.last_grad_norm
     }
 }
 

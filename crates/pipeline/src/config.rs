@@ -5,15 +5,18 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, CircleExpert, CircleTask};
 use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_transfer::{PoolConfig, TransferConfig};
 
+use crate::tennis_config::TennisRun;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
-    /// Only "circle" for now.
+    /// "circle" (a Tennis run has its own config, [`TennisRun`]).
     pub task: String,
     pub seed: u64,
     #[serde(default)]
@@ -89,32 +92,79 @@ impl Default for DirectConfig {
     }
 }
 
+/// What every task's run config offers the stages.
+pub trait RunSettings: Serialize + DeserializeOwned {
+    /// Checks what types cannot; the message names the table and field.
+    fn validate(&self) -> Result<()>;
+    fn out(&self) -> &Path;
+    fn seed(&self) -> u64;
+    fn device(&self) -> DeviceKind;
+}
+
 /// A parsed config with where it came from and its fingerprint.
 #[derive(Debug, Clone)]
-pub struct LoadedConfig {
-    pub config: Config,
+pub struct Loaded<T> {
+    pub config: T,
     pub path: PathBuf,
     /// Hash of the parsed config (so comments and formatting do not change it).
     pub hash: String,
 }
 
-impl LoadedConfig {
+/// A Circle run's config.
+pub type LoadedConfig = Loaded<Config>;
+
+impl<T: RunSettings> Loaded<T> {
     pub fn load(path: &Path) -> Result<Self> {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))?;
-        Self::parse(&text, path)
+        Self::parse(&read_config(path)?, path)
     }
 
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let config = parse_toml(text, path)?;
+        let config: T = parse_toml(text, path)?;
         config.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let hash = tsl_artifacts::content_hash(serde_json::to_string(&config)?.as_bytes());
         Ok(Self { config, path: path.to_path_buf(), hash })
     }
 }
 
+fn read_config(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))
+}
+
+/// A config of any task, told apart by its `task` key.
+#[derive(Debug, Clone)]
+pub enum AnyConfig {
+    Circle(LoadedConfig),
+    Tennis(Loaded<TennisRun>),
+}
+
+impl AnyConfig {
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = read_config(path)?;
+        #[derive(Deserialize)]
+        struct TaskOnly {
+            task: String,
+        }
+        // Only the `task` key is read here; the full parse below reports every other problem.
+        let task = toml::from_str::<TaskOnly>(&text).map(|t| t.task).unwrap_or_default();
+        match task.as_str() {
+            "tennis" => Ok(Self::Tennis(Loaded::parse(&text, path)?)),
+            "circle" | "" => Ok(Self::Circle(Loaded::parse(&text, path)?)),
+            other => {
+                bail!("{}: field `task`: unknown task `{other}` (this build knows circle, tennis)", path.display())
+            }
+        }
+    }
+
+    pub fn task(&self) -> &'static str {
+        match self {
+            Self::Circle(_) => "circle",
+            Self::Tennis(_) => "tennis",
+        }
+    }
+}
+
 /// Deserialises with the key path in the error: `file:line: key.path: message`.
-fn parse_toml(text: &str, path: &Path) -> Result<Config> {
+fn parse_toml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
     let line_of =
         |span: Option<std::ops::Range<usize>>| span.map(|s| text[..s.start.min(text.len())].lines().count().max(1));
     let deserializer = toml::Deserializer::parse(text).map_err(|e| {
@@ -130,10 +180,10 @@ fn parse_toml(text: &str, path: &Path) -> Result<Config> {
     })
 }
 
-impl Config {
+impl RunSettings for Config {
     fn validate(&self) -> Result<()> {
         if self.task != "circle" {
-            bail!("field `task`: unknown task `{}` (this build knows `circle`)", self.task);
+            bail!("field `task`: `{}` is not a Circle config (expected task = \"circle\")", self.task);
         }
         self.circle.validate().map_err(|e| anyhow::anyhow!("[circle]: {e}"))?;
         self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
@@ -157,6 +207,20 @@ impl Config {
         Ok(())
     }
 
+    fn out(&self) -> &Path {
+        &self.out
+    }
+
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    fn device(&self) -> DeviceKind {
+        self.device
+    }
+}
+
+impl Config {
     fn arm(&self, name: &str, body: &RobotConfig, table: &str) -> Result<Arm> {
         Arm::new(
             name,

@@ -18,6 +18,14 @@ impl RunDir {
     pub fn dataset(&self, robot: &str) -> PathBuf {
         self.root.join("expert").join(format!("{robot}_dataset.json"))
     }
+    /// The RL expert's policy checkpoint (Tennis).
+    pub fn expert_policy(&self) -> PathBuf {
+        self.root.join("expert/policy.json")
+    }
+    /// The RL expert's evaluation (Tennis).
+    pub fn expert_report(&self) -> PathBuf {
+        self.root.join("expert.json")
+    }
     pub fn teacher(&self) -> PathBuf {
         self.root.join("teacher/teacher.json")
     }

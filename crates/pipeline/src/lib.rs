@@ -13,7 +13,10 @@ pub mod progress;
 mod report_page;
 pub mod stages;
 pub mod summary;
+pub mod tennis_config;
+pub mod tennis_figures;
 
-pub use config::{Config, LoadedConfig};
+pub use config::{AnyConfig, Config, Loaded, LoadedConfig, RunSettings};
 pub use stages::Context;
 pub use summary::Summary;
+pub use tennis_config::TennisRun;

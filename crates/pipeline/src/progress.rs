@@ -10,12 +10,19 @@ use tsl_models::Progress;
 pub struct Bars {
     bar: Option<ProgressBar>,
     visible: bool,
+    /// The loop reports its own status line (PPO's return), so the bar stops showing the loss.
+    has_status: bool,
+    /// Without a terminal, status lines go to stderr as plain lines, at most one per
+    /// [`STATUS_EVERY`], so that logs of long runs show progress.
+    last_status: Option<std::time::Instant>,
 }
+
+const STATUS_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
 
 impl Bars {
     /// Bars that draw only when stderr is a terminal (quiet in CI logs and pipes).
     pub fn new() -> Self {
-        Self { bar: None, visible: std::io::stderr().is_terminal() }
+        Self { bar: None, visible: std::io::stderr().is_terminal(), has_status: false, last_status: None }
     }
 
     /// A bar for work that is not a training loop (expert rollouts, evaluation).
@@ -42,14 +49,27 @@ impl Default for Bars {
 
 impl Progress for Bars {
     fn begin(&mut self, label: &str, total: usize) {
-        self.bar = Some(self.make(label, total as u64, "loss {msg} "));
+        self.bar = Some(self.make(label, total as u64, "{msg} "));
+        self.has_status = false;
     }
 
     fn step(&mut self, step: usize, loss: f64) {
         if let Some(bar) = &self.bar {
             bar.set_position(step as u64 + 1);
-            if step.is_multiple_of(10) {
-                bar.set_message(format!("{loss:.3e}"));
+            if !self.has_status && step.is_multiple_of(10) {
+                bar.set_message(format!("loss {loss:.3e}"));
+            }
+        }
+    }
+
+    fn message(&mut self, message: &str) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(message.to_string());
+            self.has_status = true;
+            if !self.visible && self.last_status.is_none_or(|t| t.elapsed() >= STATUS_EVERY) {
+                let (pos, len) = (bar.position(), bar.length().unwrap_or(0));
+                eprintln!("{} {pos}/{len}: {message}", bar.prefix());
+                self.last_status = Some(std::time::Instant::now());
             }
         }
     }

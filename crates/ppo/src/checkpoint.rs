@@ -29,6 +29,30 @@ pub struct PpoCheckpointMeta {
     pub reward_scaler: Option<RewardScaler>,
     pub weights_file: String,
     pub weights_hash: String,
+    /// Wall-clock seconds of training so far, summed over resumed sessions.
+    #[serde(default)]
+    pub train_seconds: f64,
+    /// One entry per update so far.
+    #[serde(default)]
+    pub history: Vec<UpdateRecord>,
+}
+
+/// What one PPO update saw: the learning curve of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UpdateRecord {
+    pub update: usize,
+    pub env_steps: usize,
+    /// Training seconds so far (all sessions).
+    pub seconds: f64,
+    /// Mean undiscounted training return and length of the last (up to) 100 finished games;
+    /// NaN (null) before the first game ends.
+    pub mean_return: Option<f64>,
+    pub mean_length: Option<f64>,
+    pub policy_loss: f64,
+    pub value_loss: f64,
+    pub entropy: f64,
+    pub approx_kl: f64,
 }
 
 /// Writes `policy` to `meta_path`'s `.safetensors` sibling and `meta` to `meta_path`.

@@ -22,7 +22,7 @@ mod policy;
 mod trainer;
 
 pub use buffer::{RolloutBuffer, compute_gae};
-pub use checkpoint::{PpoCheckpointMeta, load_policy, save_policy};
+pub use checkpoint::{PpoCheckpointMeta, UpdateRecord, load_policy, save_policy};
 pub use config::PpoConfig;
 pub use loss::{LossTargets, LossWeights, PpoLoss, clipped_surrogate, normalize_advantages, ppo_loss, value_loss};
 pub use normalizer::{RewardScaler, RunningNorm};

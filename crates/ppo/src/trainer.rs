@@ -13,7 +13,7 @@ use tsl_rng::Rng;
 
 use crate::PpoError;
 use crate::buffer::RolloutBuffer;
-use crate::checkpoint::{PpoCheckpointMeta, load_policy, save_policy};
+use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_policy, save_policy};
 use crate::config::PpoConfig;
 use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
@@ -31,6 +31,10 @@ pub struct Ppo {
     pub updates: usize,
     /// Names the run in progress output and checkpoints.
     pub label: String,
+    /// Wall-clock training seconds so far, summed over resumed sessions.
+    pub train_seconds: f64,
+    /// The learning curve: one record per update.
+    pub history: Vec<UpdateRecord>,
     device: Device,
 }
 
@@ -107,6 +111,8 @@ impl Ppo {
             env_steps: 0,
             updates: 0,
             label: "ppo".into(),
+            train_seconds: 0.0,
+            history: Vec::new(),
             device: device.clone(),
         }
     }
@@ -123,6 +129,8 @@ impl Ppo {
             env_steps: meta.env_steps,
             updates: meta.updates,
             label: meta.label,
+            train_seconds: meta.train_seconds,
+            history: meta.history,
             device: device.clone(),
         })
     }
@@ -148,6 +156,8 @@ impl Ppo {
             reward_scaler: self.reward_scaler.clone(),
             weights_file: String::new(),
             weights_hash: String::new(),
+            train_seconds: self.train_seconds,
+            history: self.history.clone(),
         };
         save_policy(&self.policy, meta_path, meta)
     }
@@ -197,6 +207,7 @@ impl Ppo {
         let mut order: Vec<usize> = (0..buffer.len()).collect();
         let start = Instant::now();
         let first_steps = self.env_steps;
+        let seconds_before = self.train_seconds;
         progress.begin(&self.label, total_updates);
         while self.updates < total_updates {
             let dense = self.policy.dense();
@@ -260,12 +271,24 @@ impl Ppo {
                 }
             }
             self.updates += 1;
+            self.train_seconds = seconds_before + start.elapsed().as_secs_f64();
             let (mean_return, mean_length) = means(&recent);
+            let finite = |v: f64| v.is_finite().then_some(v);
+            self.history.push(UpdateRecord {
+                update: self.updates,
+                env_steps: self.env_steps,
+                seconds: self.train_seconds,
+                mean_return: finite(mean_return),
+                mean_length: finite(mean_length),
+                policy_loss: f64::from(last[1]),
+                value_loss: f64::from(last[2]),
+                entropy: f64::from(last[3]),
+                approx_kl: f64::from(last[4]),
+            });
             let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
             progress.message(&format!(
-                "update {}/{total_updates} steps {} return {mean_return:.1} length {mean_length:.0} \
-                 pg {:.3} v {:.3} ent {:.3} kl {:.4} clip {:.2} ({sps:.0} steps/s)",
-                self.updates, self.env_steps, last[1], last[2], last[3], last[4], last[5]
+                "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s)",
+                self.env_steps, last[3], last[4]
             ));
             progress.step(self.updates - 1, f64::from(last[0]));
             if let Some(path) = checkpoint

@@ -46,10 +46,16 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     }
     assert_eq!(agent.act(&obs), after.act(&obs));
     assert_eq!(agent.policy, after.policy);
-    // A resumed run continues to the new total.
+    // The learning curve and the training time survive the checkpoint.
+    assert_eq!(resumed.history, ppo.history);
+    assert_eq!(ppo.history.iter().map(|r| (r.update, r.env_steps)).collect::<Vec<_>>(), [(1, 128), (2, 256)]);
+    assert!(resumed.train_seconds > 0.0 && resumed.train_seconds == ppo.train_seconds);
+    // A resumed run continues to the new total, extending the curve and the clock.
     let mut resumed = resumed;
     resumed.config.total_env_steps = 384;
     assert_eq!(resumed.train(&mut env, None, &mut Silent).unwrap().updates, 3);
+    assert_eq!(resumed.history.len(), 3);
+    assert!(resumed.train_seconds > ppo.train_seconds);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -105,10 +111,15 @@ fn ppo_tennis_throughput() {
         ..Default::default()
     };
     let chain = tsl_kinematics::PlanarChain::new(vec![0.25; 4]).unwrap();
-    let mut env = TennisEnv::new(chain, TennisConfig::default(), num_envs).unwrap();
+    let mut task = TennisConfig::default();
+    if let Some(m) = std::env::var("TSL_TENNIS_EPISODE").ok().and_then(|v| v.parse().ok()) {
+        task.max_steps = m;
+    }
+    let mut env = TennisEnv::new(chain, task, num_envs).unwrap();
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
+    let checkpoint = std::env::var("TSL_TENNIS_CKPT").ok().map(std::path::PathBuf::from);
     let start = Instant::now();
-    let summary = ppo.train(&mut env, None, &mut Printer).unwrap();
+    let summary = ppo.train(&mut env, checkpoint.as_deref(), &mut Printer).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     println!(
         "tennis 4R: {} env steps in {seconds:.1} s = {:.0} env steps/s; training return {:.2}, episode length {:.0}",

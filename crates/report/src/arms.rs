@@ -12,7 +12,8 @@ use crate::frame::{Area, Axes, Chart, MARGIN, TITLE_H, chart_frame, colour, svg_
 
 mod geometry;
 mod legend;
-use geometry::{clip_polyline, validate};
+pub(crate) use geometry::clip_polyline;
+use geometry::validate;
 use legend::{LEGEND_ROW_H, draw_legend_strip, layout_legend, legend_entries};
 
 /// One panel of an [`arm_grid`].

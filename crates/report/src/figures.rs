@@ -1,5 +1,5 @@
-//! Charts as SVG documents (640x420): line charts, scatter plots, histograms and bar charts,
-//! all drawn on the common chart frame (`frame.rs`).
+//! Charts as SVG documents (640x420): line charts, scatter plots, histograms, bar charts and
+//! the Tennis task's impact distribution, all drawn on the common chart frame (`frame.rs`).
 
 use plotters::coord::ranged1d::{Ranged, SegmentValue};
 use plotters::coord::types::RangedCoordf64;
@@ -14,6 +14,8 @@ use crate::frame::{
 
 mod histogram;
 pub use histogram::{HistogramSeries, bin_counts, histogram};
+mod tennis;
+pub use tennis::{ImpactSet, impact_distribution};
 
 /// One named line of a [`line_chart`].
 #[derive(Debug, Clone, Default, PartialEq)]

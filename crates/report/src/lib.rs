@@ -2,9 +2,12 @@
 //!
 //! - [`stats`]: percentiles (numpy's "linear" method), mean and median of error values;
 //! - [`figures`]: line charts (optionally log-y), scatter plots, overlaid histograms with
-//!   marker lines, and bar charts with error bars, all 640x420 SVG;
+//!   marker lines, bar charts with error bars, and the Tennis task's impact heights against
+//!   target heights (box plots over jittered shots, Fig. 11 right of the paper), all 640x420 SVG;
 //! - [`arms`]: grids of planar robot arm drawings with a shared, equal-aspect world window
 //!   (teacher and student configurations, Fig. 10 of the paper);
+//! - [`tennis`]: one drawn game of the Tennis task (arm poses with the bat, ball path, wall,
+//!   target and impacts) in equal-aspect world coordinates;
 //! - [`html`]: a self-contained HTML report page referring to the SVG files.
 //!
 //! The crate depends on nothing else of the project: callers pass plain numbers and get
@@ -18,9 +21,13 @@ pub mod figures;
 mod frame;
 pub mod html;
 pub mod stats;
+pub mod tennis;
 
 pub use arms::{Arc, ArmDrawing, ArmPanel, arm_grid, arm_grid_with_arcs};
 pub use error::ReportError;
-pub use figures::{HistogramSeries, Series, bar_chart, bin_counts, histogram, line_chart, scatter};
+pub use figures::{
+    HistogramSeries, ImpactSet, Series, bar_chart, bin_counts, histogram, impact_distribution, line_chart, scatter,
+};
 pub use html::{Report, escape_html};
 pub use stats::{Percentiles, mean, median, percentiles, quantile};
+pub use tennis::{TennisDrawing, tennis_game};

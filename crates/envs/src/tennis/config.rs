@@ -32,7 +32,9 @@ pub struct TennisConfig {
     /// Steps of a game before it is truncated.
     pub max_steps: usize,
     pub reward: TennisReward,
-    /// Joint angles at the start of every game.
+    /// Joint angles at the start of every game; empty (the default when absent from a config
+    /// file): [`default_posture`] of the arm's dof.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub start_posture: Vec<f64>,
 }
 
@@ -163,7 +165,7 @@ impl TennisConfig {
         finite("reward.gamma", r.gamma)?;
         positive("reward.sigma", r.sigma)?;
         finite("reward.hit_bonus", r.hit_bonus)?;
-        if self.start_posture.len() != dof {
+        if !self.start_posture.is_empty() && self.start_posture.len() != dof {
             return Err(format!("start_posture: expected {dof} joint angles, got {}", self.start_posture.len()));
         }
         if self.start_posture.iter().any(|q| !q.is_finite()) {

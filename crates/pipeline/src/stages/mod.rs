@@ -3,6 +3,8 @@
 //! record of what it measured.
 
 mod eval;
+mod expert_eval;
+mod expert_training;
 mod teacher;
 mod transfer;
 
@@ -14,30 +16,33 @@ use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
 
 pub use eval::{StudentEval, eval};
+pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, TennisDatasetRecord, eval_expert, gen_tennis_dataset};
+pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use transfer::{TransferRecord, transfer};
 
-use crate::config::LoadedConfig;
+use crate::config::{Config, Loaded, RunSettings};
 use crate::layout::RunDir;
 use crate::progress::Bars;
 use crate::summary::Summary;
 use tsl_models::DeviceKind;
 
-/// Everything a stage needs: the config, the run folder, the device and the seed.
-pub struct Context {
-    pub config: LoadedConfig,
+/// Everything a stage needs: the config (of a Circle run unless said), the run folder, the
+/// device and the seed.
+pub struct Context<C = Config> {
+    pub config: Loaded<C>,
     pub dir: RunDir,
     pub device_kind: DeviceKind,
     pub seed: u64,
     pub bars: Bars,
 }
 
-impl Context {
+impl<C: RunSettings> Context<C> {
     /// `out`, `seed` and `device` override the config's when given.
-    pub fn new(config: LoadedConfig, out: Option<&Path>, seed: Option<u64>, device: Option<DeviceKind>) -> Self {
-        let dir = RunDir::new(out.unwrap_or(&config.config.out));
-        let seed = seed.unwrap_or(config.config.seed);
-        let device_kind = device.unwrap_or(config.config.device);
+    pub fn new(config: Loaded<C>, out: Option<&Path>, seed: Option<u64>, device: Option<DeviceKind>) -> Self {
+        let dir = RunDir::new(out.unwrap_or(config.config.out()));
+        let seed = seed.unwrap_or(config.config.seed());
+        let device_kind = device.unwrap_or(config.config.device());
         Self { config, dir, device_kind, seed, bars: Bars::new() }
     }
 

@@ -1,0 +1,36 @@
+//! What the end-to-end tests share: the binary, scratch folders and JSON reading.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tsl-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn tsl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tsl")).args(args).current_dir(root()).output().expect("the tsl binary runs")
+}
+
+/// A copy of the config `base` (in `dir`, named `edited.toml`) with `from` replaced by `to`.
+pub fn edited_config(dir: &Path, base: &str, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(base).unwrap();
+    assert!(text.contains(from), "{base} has `{from}`");
+    let path = dir.join("edited.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+pub fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+pub fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}

@@ -1,0 +1,118 @@
+//! End-to-end tests of the `tsl` binary on the small Tennis config: the expert's training,
+//! resume, evaluation contract and dataset, and the refusals of wrong inputs.
+
+mod common;
+
+use common::{edited_config, read_json, root, scratch, stderr, tsl};
+
+fn small_config() -> String {
+    root().join("configs/tennis-small.toml").to_string_lossy().into_owned()
+}
+
+#[test]
+fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
+    let dir = scratch("tennis-run");
+    let out = dir.join("run");
+    let out_s = out.to_str().unwrap();
+    let o = tsl(&["run", "--config", &small_config(), "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let report = read_json(&out.join("expert.json"));
+    assert_eq!(report["task"], "tennis");
+    assert_eq!(report["robot"], "4r");
+    assert_eq!(report["env_steps"], 1024);
+    assert!(report["train_s"].as_f64().unwrap() > 0.0);
+    assert!(report["env_steps_per_s"].as_f64().unwrap() > 0.0);
+    for key in ["mean_bounces", "median_bounces", "mean_reward"] {
+        assert!(report[key].as_f64().unwrap() >= 0.0, "{key}");
+    }
+    let (p50, p90) = (report["impact_error"]["p50"].as_f64().unwrap(), report["impact_error"]["p90"].as_f64().unwrap());
+    assert!(0.0 <= p50 && p50 <= p90, "impact error {p50} {p90}");
+    let targets = report["per_target"].as_array().unwrap();
+    assert_eq!(targets.iter().map(|t| t["target"].as_f64().unwrap()).collect::<Vec<_>>(), [1.0, 1.3]);
+    for t in targets {
+        assert_eq!(t["games"], 4);
+        for key in ["mean_bounces", "impact_mean", "impact_std"] {
+            assert!(t[key].as_f64().is_some(), "per_target.{key}: {t}");
+        }
+    }
+    assert_eq!(report["games"], 8);
+    // The small config serves at the wall, so every game has at least its first impact.
+    assert!(report["mean_bounces"].as_f64().unwrap() >= 1.0);
+    for plot in ["expert_return", "expert_impacts", "expert_game"] {
+        let svg = std::fs::read_to_string(out.join(format!("plots/{plot}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{plot}");
+    }
+
+    // The dataset: one segment per shot, as many shots in each impact-height bin.
+    let data = read_json(&out.join("expert/4r_dataset.json"));
+    let meta = &data["meta"];
+    assert_eq!(
+        (meta["task"].as_str(), meta["state_dim"].as_u64(), meta["action_dim"].as_u64()),
+        (Some("tennis"), Some(9), Some(4))
+    );
+    let segments: Vec<u64> = meta["segments"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
+    let labels: Vec<f64> = meta["segment_labels"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(segments.len(), labels.len());
+    assert_eq!(data["states"].as_array().unwrap().len() as u64, 9 * segments.iter().sum::<u64>());
+    let low = labels.iter().filter(|&&y| y < 1.2).count();
+    assert!(low > 0 && 2 * low == labels.len(), "balanced over [0.9, 1.2) and [1.2, 1.5]: {labels:?}");
+    let record = read_json(&out.join("records/expert.json"));
+    assert_eq!(record["kept_per_bin"].as_u64().unwrap() as usize, low);
+
+    // Training again with a larger budget resumes from the checkpoint and extends its curve.
+    let longer = edited_config(&dir, &small_config(), "total_env_steps = 1024", "total_env_steps = 1536");
+    let o = tsl(&["train-expert", "--config", &longer, "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("resuming"), "{}", stderr(&o));
+    let meta = read_json(&out.join("expert/policy.json"));
+    assert_eq!((meta["env_steps"].as_u64(), meta["history"].as_array().unwrap().len()), (Some(1536), 6));
+}
+
+#[test]
+fn tennis_refuses_wrong_inputs_in_one_line() {
+    let dir = scratch("tennis-refuse");
+    let out = dir.join("run");
+    let out_s = out.to_str().unwrap();
+    let cfg = small_config();
+
+    // No expert yet: the evaluation names the file and the command to run.
+    let err = stderr(&tsl(&["eval", "--expert", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("policy.json") && err.contains("tsl train-expert"), "{err}");
+
+    let o = tsl(&["train-expert", "--config", &cfg, "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = std::fs::read(out.join("expert/policy.json")).unwrap();
+
+    // A 3R teacher's config does not take the 4R expert.
+    let three = edited_config(&dir, &cfg, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.3, 0.3]");
+    let o = tsl(&["eval", "--expert", "--config", &three, "--out", out_s]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("policy.json") && err.contains("`action_dim`"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    // Other training settings do not resume it either, and the checkpoint is left as it was.
+    let other = edited_config(&dir, &cfg, "lr = 3e-4", "lr = 1e-3");
+    let err = stderr(&tsl(&["train-expert", "--config", &other, "--out", out_s]));
+    assert!(err.contains("policy.json") && err.contains("`label`") && err.contains("--restart"), "{err}");
+    assert_eq!(std::fs::read(out.join("expert/policy.json")).unwrap(), before);
+
+    // Config mistakes name the file, the line and the key.
+    let typo = edited_config(&dir, &cfg, "gravity = 9.81", "gravty = 9.81");
+    let err = stderr(&tsl(&["train-expert", "--config", &typo, "--out", out_s]));
+    assert!(err.contains("edited.toml:") && err.contains("gravty") && err.contains("tennis"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    let bad = edited_config(&dir, &cfg, "bat_restitution = 0.8", "bat_restitution = 1.8");
+    let err = stderr(&tsl(&["train-expert", "--config", &bad, "--out", out_s]));
+    assert!(err.contains("edited.toml") && err.contains("bat_restitution"), "{err}");
+    let unknown = edited_config(&dir, &cfg, "task = \"tennis\"", "task = \"squash\"");
+    let err = stderr(&tsl(&["train-expert", "--config", &unknown]));
+    assert!(err.contains("edited.toml") && err.contains("`task`") && err.contains("squash"), "{err}");
+
+    // Each command says which task it needs.
+    let err = stderr(&tsl(&["train-teacher", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("tennis-small.toml") && err.contains("train-teacher"), "{err}");
+    let circle = root().join("configs/circle-small.toml");
+    let err = stderr(&tsl(&["train-expert", "--config", circle.to_str().unwrap(), "--out", out_s]));
+    assert!(err.contains("circle-small.toml") && err.contains("Tennis config"), "{err}");
+}
