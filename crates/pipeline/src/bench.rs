@@ -3,17 +3,23 @@
 //! (a) one teacher cVAE optimiser step at batch 4096 (10 -> 64 -> heads 64 -> 2, decoder
 //! 2 + 5 -> 64 -> 64 -> 5), (b) one 1-step TSL step at batch 4096 (4R student decoder and FK; the
 //! frozen 5R teacher's path comes precomputed with the start pool), both through the real training loop; (c) one forward of a
-//! 9 -> 64 -> 64 -> 4 policy at batch 64 on the device, and the same with the plain-Rust forward.
+//! 9 -> 64 -> 64 -> 4 policy at batch 64 on the device, and the same with the plain-Rust forward;
+//! (d) PPO end to end on the Tennis task with the settings of `configs/tennis.toml` (64 4R games,
+//! 128-step rollouts, 4 epochs of 4 minibatches, 64-64 networks): rollout plus update, per update.
 
 use std::time::Instant;
 
 use anyhow::Result;
 use serde::Serialize;
+use tsl_envs::VecEnv;
+use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_envs::{Arm, CircleTask};
+use tsl_kinematics::PlanarChain;
 use tsl_models::{
     CvaeShape, Decoder, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, Progress, VaeTrainingConfig,
     matrix, train_vae,
 };
+use tsl_ppo::{Ppo, PpoConfig};
 use tsl_transfer::{PoolConfig, StartPool, TransferConfig, train_student};
 
 #[derive(Debug, Clone, Serialize)]
@@ -23,6 +29,10 @@ pub struct BenchResult {
     pub tsl_step_ms: f64,
     pub infer64_us: f64,
     pub infer64_dense_us: f64,
+    /// Env steps per second of PPO on Tennis (rollout and update), from the median update time.
+    pub ppo_tennis_env_steps_per_s: f64,
+    /// Share of that PPO time spent collecting rollouts (the rest: minibatch updates).
+    pub ppo_rollout_share: f64,
     pub steps: usize,
 }
 
@@ -109,5 +119,32 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     let infer64_dense_us = time_us(&mut || {
         std::hint::black_box(dense.forward(&input));
     });
-    Ok(BenchResult { device: kind.to_string(), cvae_step_ms, tsl_step_ms, infer64_us, infer64_dense_us, steps })
+
+    // (d) PPO on Tennis: `steps` updates after the warm-up ones.
+    let games = 64;
+    let ppo_cfg = PpoConfig {
+        num_steps: 128,
+        update_epochs: 4,
+        num_minibatches: 4,
+        init_log_std: -0.5,
+        total_env_steps: (warmup + steps) * 128 * games,
+        ..PpoConfig::default()
+    };
+    let mut env = TennisEnv::new(PlanarChain::new(vec![0.25; 4])?, TennisConfig::default(), games)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut ppo = Ppo::new(ppo_cfg, env.obs_dim(), env.action_dim(), games, &ad);
+    let mut clock = StepClock { ends: Vec::new() };
+    let summary = ppo.train(&mut env, None, &mut clock)?;
+    let ppo_tennis_env_steps_per_s = (128 * games) as f64 / (median_step_ms(&clock, warmup) / 1e3);
+    let ppo_rollout_share = summary.rollout_seconds / (summary.rollout_seconds + summary.update_seconds);
+    Ok(BenchResult {
+        device: kind.to_string(),
+        cvae_step_ms,
+        tsl_step_ms,
+        infer64_us,
+        infer64_dense_us,
+        ppo_tennis_env_steps_per_s,
+        ppo_rollout_share,
+        steps,
+    })
 }

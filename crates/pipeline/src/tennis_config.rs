@@ -68,8 +68,10 @@ pub struct TennisDatasetConfig {
     pub games: usize,
     /// Games played in parallel.
     pub num_envs: usize,
-    /// Impact-height bins over `tennis.target_height`; every bin keeps the same number of shots.
+    /// Impact-height bins over `impact_range`; every bin keeps the same number of shots.
     pub bins: usize,
+    /// The impact heights the dataset covers (shots landing outside are left out).
+    pub impact_range: [f64; 2],
 }
 
 impl RunSettings for TennisRun {
@@ -99,6 +101,10 @@ impl RunSettings for TennisRun {
         let d = &self.dataset;
         if d.games == 0 || d.num_envs == 0 || d.bins == 0 {
             bail!("[dataset]: games, num_envs and bins must be at least 1");
+        }
+        let [lo, hi] = d.impact_range;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            bail!("[dataset] `impact_range`: expected [lo, hi] with lo < hi, got {:?}", d.impact_range);
         }
         Ok(())
     }

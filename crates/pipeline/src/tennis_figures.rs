@@ -47,7 +47,7 @@ pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, gam
             "expert_impacts",
             impact_distribution("Impact heights of the expert's shots per target", &sets)?,
             format!(
-                "Fig. 11 (right): impact heights on the wall of {} shots (one per game in turn) aimed at each \
+                "Fig. 11 (right): impact heights on the wall of {} shots (evenly spaced over all the games' impacts) aimed at each \
              of {} targets; the dashed line is perfect aim.",
                 sets.first().map_or(0, |s| s.impacts.len()),
                 sets.len()

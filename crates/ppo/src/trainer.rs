@@ -44,6 +44,10 @@ pub struct TrainSummary {
     pub env_steps: usize,
     pub updates: usize,
     pub seconds: f64,
+    /// Of `seconds`: collecting rollouts (env steps and the policy's inference) and the
+    /// minibatch updates.
+    pub rollout_seconds: f64,
+    pub update_seconds: f64,
     /// Mean undiscounted return and length of the last (up to) 100 finished games.
     pub mean_return: f64,
     pub mean_length: f64,
@@ -206,10 +210,12 @@ impl Ppo {
         let mut recent: VecDeque<(f64, usize)> = VecDeque::with_capacity(100);
         let mut order: Vec<usize> = (0..buffer.len()).collect();
         let start = Instant::now();
+        let (mut rollout_seconds, mut update_seconds) = (0.0, 0.0);
         let first_steps = self.env_steps;
         let seconds_before = self.train_seconds;
         progress.begin(&self.label, total_updates);
         while self.updates < total_updates {
+            let rollout_start = Instant::now();
             let dense = self.policy.dense();
             for t in 0..c.num_steps {
                 let rows = buffer.rows(t);
@@ -259,6 +265,8 @@ impl Ppo {
             }
             buffer.compute_gae(&dense.values(&norm_obs), c.gamma, c.gae_lambda);
 
+            rollout_seconds += rollout_start.elapsed().as_secs_f64();
+            let update_start = Instant::now();
             let lr = c.lr_at(self.updates, total_updates);
             let mut last = [0.0f32; 6];
             'epochs: for _ in 0..c.update_epochs {
@@ -270,6 +278,7 @@ impl Ppo {
                     }
                 }
             }
+            update_seconds += update_start.elapsed().as_secs_f64();
             self.updates += 1;
             self.train_seconds = seconds_before + start.elapsed().as_secs_f64();
             let (mean_return, mean_length) = means(&recent);
@@ -303,6 +312,8 @@ impl Ppo {
             env_steps: self.env_steps,
             updates: self.updates,
             seconds: start.elapsed().as_secs_f64(),
+            rollout_seconds,
+            update_seconds,
             mean_return,
             mean_length,
         })

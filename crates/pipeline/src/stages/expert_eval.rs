@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_envs::tennis::{GameScore, RecordedStep, balance_shots, play_games, split_shots};
+use tsl_envs::tennis::{RecordedStep, balance_shots, play_games, split_shots};
 use tsl_envs::{Dataset, DatasetMeta};
 use tsl_report::{mean, median, quantile};
 use tsl_rng::Rng;
@@ -53,8 +53,8 @@ pub struct TargetReport {
     pub impact_std: f64,
     /// Median of |impact - target| / L at this target.
     pub impact_error_p50: f64,
-    /// Up to 100 impact heights, one per game in turn (first impacts of each game first): the
-    /// shots of Fig. 11 (right).
+    /// 100 of the impact heights at evenly spaced places in the games' sequence of impacts
+    /// (all of them if fewer): the shots of Fig. 11 (right).
     pub shots: Vec<f64>,
 }
 
@@ -69,17 +69,13 @@ fn std_dev(values: &[f64]) -> f64 {
     (values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / values.len().max(1) as f64).sqrt()
 }
 
-/// Impacts taken one per game in turn, so that long games do not crowd the sample.
-fn round_robin(scores: &[GameScore], limit: usize) -> Vec<f64> {
-    let mut out = Vec::with_capacity(limit);
-    for round in 0.. {
-        let before = out.len();
-        out.extend(scores.iter().filter_map(|s| s.impacts.get(round)).take(limit - out.len()));
-        if out.len() == limit || out.len() == before {
-            return out;
-        }
+/// `limit` of `values` at evenly spaced indices (all of them when there are fewer): a sample
+/// drawn from the same impacts the statistics are computed on.
+fn evenly_spaced(values: &[f64], limit: usize) -> Vec<f64> {
+    if values.len() <= limit {
+        return values.to_vec();
     }
-    out
+    (0..limit).map(|i| values[i * values.len() / limit]).collect()
 }
 
 /// Plays `games_per_target` whole games at each target and writes `expert.json`.
@@ -109,7 +105,7 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<(ExpertReport, DrawnGame)
             impact_mean: mean(&impacts),
             impact_std: std_dev(&impacts),
             impact_error_p50: quantile(&sorted, 0.5),
-            shots: round_robin(&played.scores, 100),
+            shots: evenly_spaced(&impacts, 100),
         });
         if let Some(steps) = played.records.into_iter().next() {
             drawn = Some(DrawnGame { target, steps });
@@ -175,7 +171,7 @@ pub fn gen_tennis_dataset(ctx: &Context<TennisRun>) -> Result<TennisDatasetRecor
     }
     bar.finish_and_clear();
     let mut rng = Rng::seed_from(ctx.seed_for("expert dataset balance"));
-    let balanced = balance_shots(shots, d.bins, cfg.tennis.target_height, &mut rng);
+    let balanced = balance_shots(shots, d.bins, d.impact_range, &mut rng);
     if balanced.per_bin == 0 {
         bail!(
             "[dataset] `bins`: some impact-height bin got no shot ({:?} per bin); play more games or use fewer bins",
