@@ -9,12 +9,32 @@ use tsl_report::{
     percentiles, scatter,
 };
 
+use crate::layout::RunDir;
 use crate::stages::{Context, StudentEval, TransferRecord, VaeRecord};
 
 /// A written figure: its path relative to the run folder and its caption.
 pub struct Figure {
     pub path: String,
     pub caption: String,
+}
+
+/// Writes figures under a run's `plots/` and lists them in the order written.
+pub struct FigureWriter<'a> {
+    dir: &'a RunDir,
+    pub figures: Vec<Figure>,
+}
+
+impl<'a> FigureWriter<'a> {
+    pub fn new(dir: &'a RunDir) -> Self {
+        Self { dir, figures: Vec::new() }
+    }
+
+    /// Writes `plots/{name}.svg` atomically and records its caption.
+    pub fn save(&mut self, name: &str, svg: String, caption: String) -> Result<()> {
+        tsl_artifacts::write_atomic(&self.dir.plot(name), svg.as_bytes())?;
+        self.figures.push(Figure { path: format!("plots/{name}.svg"), caption });
+        Ok(())
+    }
 }
 
 fn curve(name: &str, ys: &[f64]) -> Series {
@@ -30,12 +50,8 @@ pub fn write_all(
     evals: &[StudentEval],
 ) -> Result<Vec<Figure>> {
     let cfg = &ctx.config.config;
-    let mut figures = Vec::new();
-    let mut save = |name: &str, svg: String, caption: String| -> Result<()> {
-        tsl_artifacts::write_atomic(&ctx.dir.plot(name), svg.as_bytes())?;
-        figures.push(Figure { path: format!("plots/{name}.svg"), caption });
-        Ok(())
-    };
+    let mut out = FigureWriter::new(&ctx.dir);
+    let mut save = |name: &str, svg: String, caption: String| out.save(name, svg, caption);
     let teacher_name = &cfg.teacher.robot;
     let mut losses = vec![
         curve(&format!("reconstruction ({teacher_name} teacher)"), &teacher.epochs.reconstruction),
@@ -116,7 +132,7 @@ pub fn write_all(
             ),
         )?;
     }
-    Ok(figures)
+    Ok(out.figures)
 }
 
 fn arm_figure(cfg: &crate::config::Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {

@@ -1,7 +1,9 @@
 //! The `tsl` pipeline: configs, the stages of a run and what they write.
 //!
-//! expert -> dataset -> teacher -> transfer -> student -> evaluation -> report, one function per
-//! CLI subcommand in [`stages`]; [`LoadedConfig`] parses and checks the TOML; [`bench`] times the
+//! Circle: expert -> dataset -> teacher -> transfer -> student -> evaluation -> report; Tennis:
+//! PPO expert -> its evaluation (`expert.json`, Fig. 11) -> its balanced dataset. One function
+//! per CLI subcommand in [`stages`]; [`AnyConfig`] tells the tasks' TOML configs apart
+//! ([`LoadedConfig`] for Circle, [`TennisRun`] for Tennis) and checks them; [`bench`] times the
 //! hot loops. Depends on every library crate of the workspace; the `tsl` binary only parses
 //! arguments and calls in here.
 

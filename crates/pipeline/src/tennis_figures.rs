@@ -4,7 +4,7 @@ use anyhow::Result;
 use tsl_kinematics::PlanarChain;
 use tsl_report::{ImpactSet, Series, TennisDrawing, impact_distribution, line_chart, tennis_game};
 
-use crate::figures::Figure;
+use crate::figures::{Figure, FigureWriter};
 use crate::stages::{Context, DrawnGame, ExpertReport};
 use crate::tennis_config::TennisRun;
 
@@ -14,12 +14,8 @@ const DRAWN_SECONDS: f64 = 4.0;
 /// Writes the learning curve, the impact distribution per target and one drawn game.
 pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, game: &DrawnGame) -> Result<Vec<Figure>> {
     let cfg = &ctx.config.config;
-    let mut figures = Vec::new();
-    let mut save = |name: &str, svg: String, caption: String| -> Result<()> {
-        tsl_artifacts::write_atomic(&ctx.dir.plot(name), svg.as_bytes())?;
-        figures.push(Figure { path: format!("plots/{name}.svg"), caption });
-        Ok(())
-    };
+    let mut out = FigureWriter::new(&ctx.dir);
+    let mut save = |name: &str, svg: String, caption: String| out.save(name, svg, caption);
 
     let (_, meta) = crate::stages::load_expert(ctx)?;
     let points = |f: fn(&tsl_ppo::UpdateRecord) -> Option<f64>| {
@@ -83,5 +79,5 @@ pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, gam
             game.target
         ),
     )?;
-    Ok(figures)
+    Ok(out.figures)
 }

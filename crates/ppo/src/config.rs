@@ -29,7 +29,7 @@ pub struct PpoConfig {
     pub value_coef: f64,
     /// Entropy bonus weight: 0.0.
     pub entropy_coef: f64,
-    /// Gradient L2 norm cap (per parameter tensor, Burn's clipping): Some(0.5).
+    /// Cap on the L2 norm of all gradients together (PyTorch's clip_grad_norm_): Some(0.5).
     pub max_grad_norm: Option<f64>,
     /// Passes over each rollout: 10.
     pub update_epochs: usize,

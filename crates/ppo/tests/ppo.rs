@@ -99,7 +99,7 @@ fn ppo_learns_pendulum() {
 fn ppo_tennis_throughput() {
     let num_envs = 64;
     let config = PpoConfig {
-        // TSL_TENNIS_STEPS runs it longer, as a calibration of what PPO learns in a budget.
+        // TSL_TENNIS_STEPS runs it longer (`tsl train-expert` is the real training).
         total_env_steps: std::env::var("TSL_TENNIS_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(64 * 128 * 60),
         num_steps: 128,
         lr: 3e-4,
@@ -111,15 +111,10 @@ fn ppo_tennis_throughput() {
         ..Default::default()
     };
     let chain = tsl_kinematics::PlanarChain::new(vec![0.25; 4]).unwrap();
-    let mut task = TennisConfig::default();
-    if let Some(m) = std::env::var("TSL_TENNIS_EPISODE").ok().and_then(|v| v.parse().ok()) {
-        task.max_steps = m;
-    }
-    let mut env = TennisEnv::new(chain, task, num_envs).unwrap();
+    let mut env = TennisEnv::new(chain, TennisConfig::default(), num_envs).unwrap();
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
-    let checkpoint = std::env::var("TSL_TENNIS_CKPT").ok().map(std::path::PathBuf::from);
     let start = Instant::now();
-    let summary = ppo.train(&mut env, checkpoint.as_deref(), &mut Printer).unwrap();
+    let summary = ppo.train(&mut env, None, &mut Printer).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     println!(
         "tennis 4R: {} env steps in {seconds:.1} s = {:.0} env steps/s; training return {:.2}, episode length {:.0}",
