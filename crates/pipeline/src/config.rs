@@ -96,9 +96,15 @@ impl Default for DirectConfig {
 pub trait RunSettings: Serialize + DeserializeOwned {
     /// Checks what types cannot; the message names the table and field.
     fn validate(&self) -> Result<()>;
-    fn out(&self) -> &Path;
-    fn seed(&self) -> u64;
-    fn device(&self) -> DeviceKind;
+    /// The keys every run config starts with.
+    fn header(&self) -> RunHeader<'_>;
+}
+
+/// The run-wide keys of a config: output folder, seed and backend.
+pub struct RunHeader<'a> {
+    pub out: &'a Path,
+    pub seed: u64,
+    pub device: DeviceKind,
 }
 
 /// A parsed config with where it came from and its fingerprint.
@@ -207,16 +213,8 @@ impl RunSettings for Config {
         Ok(())
     }
 
-    fn out(&self) -> &Path {
-        &self.out
-    }
-
-    fn seed(&self) -> u64 {
-        self.seed
-    }
-
-    fn device(&self) -> DeviceKind {
-        self.device
+    fn header(&self) -> RunHeader<'_> {
+        RunHeader { out: &self.out, seed: self.seed, device: self.device }
     }
 }
 

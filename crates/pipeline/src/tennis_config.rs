@@ -1,7 +1,7 @@
 //! The TOML config of a Tennis run (`task = "tennis"`): the task's every constant, the 4R
 //! teacher's body, its PPO training, its evaluation and its dataset.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
@@ -10,7 +10,7 @@ use tsl_kinematics::PlanarChain;
 use tsl_models::DeviceKind;
 use tsl_ppo::PpoConfig;
 
-use crate::config::RunSettings;
+use crate::config::{RunHeader, RunSettings};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -109,16 +109,8 @@ impl RunSettings for TennisRun {
         Ok(())
     }
 
-    fn out(&self) -> &Path {
-        &self.out
-    }
-
-    fn seed(&self) -> u64 {
-        self.seed
-    }
-
-    fn device(&self) -> DeviceKind {
-        self.device
+    fn header(&self) -> RunHeader<'_> {
+        RunHeader { out: &self.out, seed: self.seed, device: self.device }
     }
 }
 

@@ -40,9 +40,10 @@ pub struct Context<C = Config> {
 impl<C: RunSettings> Context<C> {
     /// `out`, `seed` and `device` override the config's when given.
     pub fn new(config: Loaded<C>, out: Option<&Path>, seed: Option<u64>, device: Option<DeviceKind>) -> Self {
-        let dir = RunDir::new(out.unwrap_or(config.config.out()));
-        let seed = seed.unwrap_or(config.config.seed());
-        let device_kind = device.unwrap_or(config.config.device());
+        let header = config.config.header();
+        let dir = RunDir::new(out.unwrap_or(header.out));
+        let seed = seed.unwrap_or(header.seed);
+        let device_kind = device.unwrap_or(header.device);
         Self { config, dir, device_kind, seed, bars: Bars::new() }
     }
 
