@@ -8,7 +8,8 @@
 //!   a VAE in it. [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's
 //!   `clip_grad_norm_`).
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
-//!   metadata.
+//!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
+//!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
 //! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features).
 //!
 //! Depends on burn and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
@@ -20,6 +21,7 @@ mod device;
 mod error;
 mod grad_clip;
 mod mlp;
+mod param_ids;
 mod tensors;
 mod train;
 mod vae_training;
@@ -33,6 +35,7 @@ pub use device::DeviceKind;
 pub use error::ModelError;
 pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{Mlp, MlpShape};
+pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_vae};

@@ -7,12 +7,14 @@
 //!
 //! The step itself lives in [`Trainer`], which owns the Adam state so that callers with their
 //! own loop (PPO, many updates over changing data) keep the moments across updates; [`fit`]
-//! runs on a `Trainer` too, so there is one step implementation.
+//! runs on a `Trainer` too, so there is one step implementation. [`Trainer::state_bytes`] and
+//! [`Trainer::load_state`] carry that state through a checkpoint (with the model's parameter ids,
+//! see [`param_ids`](crate::param_ids)).
 
 use burn::module::Module;
 use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use burn::tensor::Tensor;
+use burn::tensor::{Bytes, Tensor};
 use serde::{Deserialize, Serialize};
 
 use crate::ModelError;
@@ -115,6 +117,30 @@ impl Trainer {
     /// without `grad_clip_norm` (the norm is only computed when clipping, as it costs a read-back).
     pub fn last_grad_norm(&self) -> Option<f64> {
         self.last_grad_norm
+    }
+
+    /// Adam's state (both moments and the step count of every parameter that has stepped) as
+    /// burnpack bytes. It is keyed by parameter id: save the model's
+    /// [`param_ids`](crate::param_ids) with it.
+    pub fn state_bytes(&self) -> Result<Vec<u8>, ModelError> {
+        let bytes = self
+            .optimizer
+            .into_bytes()
+            .map_err(|e| ModelError::Tensor(format!("cannot encode the optimiser state: {e}")))?;
+        Ok(bytes.to_vec())
+    }
+
+    /// Replaces Adam's state by one from [`state_bytes`](Self::state_bytes). It applies to the
+    /// parameters with the saved ids, so give the model its saved ids first
+    /// ([`with_param_ids`](crate::with_param_ids)); the settings (weight decay, clipping) stay this
+    /// trainer's. On error the state is unchanged.
+    pub fn load_state(&mut self, bytes: Vec<u8>) -> Result<(), ModelError> {
+        self.optimizer = self
+            .optimizer
+            .clone()
+            .from_bytes(Bytes::from_bytes_vec(bytes))
+            .map_err(|e| ModelError::Tensor(format!("cannot decode the optimiser state: {e}")))?;
+        Ok(())
     }
 }
 

@@ -1,13 +1,14 @@
-//! PPO checkpoints: the policy's SafeTensors weights plus a JSON sidecar holding what is needed
-//! to act (normaliser statistics) and to resume (config, env steps, reward scaler). Weights are
-//! written first and both atomically; the sidecar names the weights by hash.
+//! PPO checkpoints: the policy's SafeTensors weights, Adam's state (`NAME.optim.bpk`, burnpack)
+//! and a JSON sidecar holding what is needed to act (normaliser statistics) and to resume (config,
+//! env steps, reward scaler, the policy's parameter ids that key Adam's state). The two data files
+//! are written first and all three atomically; the sidecar names the data files by hash.
 
 use std::path::Path;
 
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
-use tsl_artifacts::{read_json, write_json_atomic};
-use tsl_models::{load_weights, save_weights};
+use tsl_artifacts::{ArtifactError, check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic};
+use tsl_models::{Trainer, load_weights, param_ids, save_weights, with_param_ids};
 
 use crate::PpoError;
 use crate::config::PpoConfig;
@@ -35,6 +36,16 @@ pub struct PpoCheckpointMeta {
     /// One entry per update so far.
     #[serde(default)]
     pub history: Vec<UpdateRecord>,
+    /// Ids of the policy's parameters in visit order: Adam's state is keyed by them, so a resumed
+    /// policy takes them back. Empty in checkpoints older than the saved optimiser state.
+    #[serde(default)]
+    pub param_ids: Vec<u64>,
+    /// Adam's state beside the sidecar and its content hash; empty when the checkpoint has none
+    /// (older checkpoints), and a resume then starts Adam afresh.
+    #[serde(default)]
+    pub optimizer_file: String,
+    #[serde(default)]
+    pub optimizer_hash: String,
 }
 
 /// What one PPO update saw: the learning curve of a run.
@@ -66,10 +77,50 @@ pub fn save_policy(
     Ok(meta)
 }
 
-/// Reads a checkpoint, checking the weights against the sidecar's hash and the architecture.
+/// Reads a checkpoint, checking the weights against the sidecar's hash and the architecture; the
+/// policy gets the saved parameter ids when the sidecar has them.
 pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoCheckpointMeta), PpoError> {
     let meta: PpoCheckpointMeta = read_json(meta_path)?;
     let policy = Policy::new(meta.obs_dim, meta.action_dim, &meta.config.hidden, meta.config.init_log_std, device);
-    let policy = load_weights(policy, meta_path, &meta.weights_file, &meta.weights_hash)?;
+    let mut policy = load_weights(policy, meta_path, &meta.weights_file, &meta.weights_hash)?;
+    if !meta.param_ids.is_empty() {
+        check_field(meta_path, "param_ids (count)", &meta.param_ids.len(), &param_ids(&policy).len())?;
+        policy = with_param_ids(policy, &meta.param_ids)?;
+    }
     Ok((policy, meta))
+}
+
+fn optimizer_path(meta_path: &Path) -> std::path::PathBuf {
+    meta_path.with_extension("optim.bpk")
+}
+
+/// Writes `optimizer`'s state atomically to `meta_path`'s `.optim.bpk` sibling; returns that
+/// file's name and content hash, for the sidecar.
+pub(crate) fn save_optimizer(optimizer: &Trainer, meta_path: &Path) -> Result<(String, String), PpoError> {
+    let path = optimizer_path(meta_path);
+    let bytes = optimizer.state_bytes()?;
+    write_atomic(&path, &bytes)?;
+    Ok((path.file_name().unwrap_or_default().to_string_lossy().into_owned(), content_hash(&bytes)))
+}
+
+/// Loads the optimiser state `meta` names into `optimizer`, checking it against `optimizer_hash`;
+/// does nothing for a checkpoint without one. The policy must carry `meta.param_ids`
+/// ([`load_policy`] gives them back).
+pub(crate) fn load_optimizer(
+    optimizer: &mut Trainer,
+    meta_path: &Path,
+    meta: &PpoCheckpointMeta,
+) -> Result<(), PpoError> {
+    if meta.optimizer_file.is_empty() {
+        return Ok(());
+    }
+    if meta.param_ids.is_empty() {
+        return Err(
+            ArtifactError::invalid(meta_path, "param_ids", "empty, but the optimiser state is keyed by them").into()
+        );
+    }
+    let bytes = read_bytes(&meta_path.with_file_name(&meta.optimizer_file))?;
+    check_field(meta_path, "optimizer_hash", &content_hash(&bytes).as_str(), &meta.optimizer_hash.as_str())?;
+    optimizer.load_state(bytes).map_err(|e| ArtifactError::invalid(meta_path, "optimizer_file", e))?;
+    Ok(())
 }

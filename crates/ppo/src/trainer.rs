@@ -8,12 +8,12 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
-use tsl_models::{OptimConfig, Progress, Trainer, gather_rows, matrix};
+use tsl_models::{OptimConfig, Progress, Trainer, gather_rows, matrix, param_ids};
 use tsl_rng::Rng;
 
 use crate::PpoError;
 use crate::buffer::RolloutBuffer;
-use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_policy, save_policy};
+use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
 use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
@@ -121,11 +121,18 @@ impl Ppo {
         }
     }
 
-    /// Continues from a checkpoint: policy, statistics and step counts (Adam's moments restart).
+    /// Continues from a checkpoint: policy, statistics, step counts and Adam's state (both moments
+    /// and step count per parameter, checked against the sidecar's `optimizer_hash`; the policy
+    /// takes back its saved parameter ids, which key that state), so Adam goes on from its moments
+    /// instead of from zero (the games are still reset and the random stream re-forked from
+    /// `env_steps`). A checkpoint without `optimizer_file` (written before the optimiser state was
+    /// saved) resumes with Adam afresh.
     pub fn resume(meta_path: &Path, device: &Device) -> Result<Self, PpoError> {
         let (policy, meta) = load_policy(meta_path, device)?;
+        let mut optimizer = Trainer::new(&optim_config(&meta.config));
+        load_optimizer(&mut optimizer, meta_path, &meta)?;
         Ok(Self {
-            optimizer: Trainer::new(&optim_config(&meta.config)),
+            optimizer,
             config: meta.config,
             policy,
             obs_norm: meta.obs_norm,
@@ -147,8 +154,10 @@ impl Ppo {
         Agent { policy: self.policy.dense(), obs_norm: self.obs_norm.clone(), obs_clip: self.config.obs_clip }
     }
 
-    /// Writes a checkpoint (weights + metadata, atomically) at `meta_path`.
+    /// Writes a checkpoint (weights, Adam's state and metadata, each atomically, metadata last) at
+    /// `meta_path`.
     pub fn save(&self, meta_path: &Path) -> Result<PpoCheckpointMeta, PpoError> {
+        let (optimizer_file, optimizer_hash) = save_optimizer(&self.optimizer, meta_path)?;
         let meta = PpoCheckpointMeta {
             label: self.label.clone(),
             config: self.config.clone(),
@@ -162,6 +171,9 @@ impl Ppo {
             weights_hash: String::new(),
             train_seconds: self.train_seconds,
             history: self.history.clone(),
+            param_ids: param_ids(&self.policy),
+            optimizer_file,
+            optimizer_hash,
         };
         save_policy(&self.policy, meta_path, meta)
     }

@@ -1,5 +1,5 @@
-//! The PPO loop end to end on Pendulum-v1: a quick run with a checkpoint round trip, and the
-//! (ignored, minutes-long) learning check.
+//! The PPO loop end to end on Pendulum-v1: a quick run with a checkpoint round trip (including
+//! Adam's state and its hash check), and the (ignored, minutes-long) learning check.
 
 use std::time::Instant;
 
@@ -7,7 +7,7 @@ use tsl_envs::VecEnv;
 use tsl_envs::pendulum::Pendulum;
 use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_models::{DeviceKind, Silent};
-use tsl_ppo::{Ppo, PpoConfig, evaluate};
+use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, evaluate};
 
 fn device() -> burn::tensor::Device {
     DeviceKind::Flex.device().unwrap().autodiff()
@@ -56,6 +56,21 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     assert_eq!(resumed.train(&mut env, None, &mut Silent).unwrap().updates, 3);
     assert_eq!(resumed.history.len(), 3);
     assert!(resumed.train_seconds > ppo.train_seconds);
+
+    // Adam's state sits beside the policy, and a damaged one is refused by its hash.
+    let meta: PpoCheckpointMeta = tsl_artifacts::read_json(&path).unwrap();
+    assert!(!meta.optimizer_file.is_empty() && !meta.optimizer_hash.is_empty());
+    assert_eq!(meta.param_ids.len(), 2 * 3 * 2 + 1, "two MLPs of 3 layers (weight, bias), the log-std");
+    let optimizer_file = dir.join(&meta.optimizer_file);
+    let mut bytes = std::fs::read(&optimizer_file).expect("the optimiser state file exists");
+    // Its entries are named by parameter id: the ids the sidecar gives the resumed policy.
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(meta.param_ids.iter().all(|id| text.contains(&format!("{id}."))), "state not keyed by the saved ids");
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0x5a;
+    std::fs::write(&optimizer_file, bytes).unwrap();
+    let error = Ppo::resume(&path, &device).err().expect("a corrupted optimiser state resumed").to_string();
+    assert!(error.contains("optimizer_hash"), "{error}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
