@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{AnyConfig, Context, TennisRun, stages, tennis_figures};
+use tsl_pipeline::{AnyConfig, Context, TennisRun, stages};
 
 #[derive(Parser)]
 #[command(
@@ -121,8 +121,12 @@ fn tennis(common: &Common, command: &str) -> Result<Context<TennisRun>> {
     }
 }
 
-fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<()> {
-    let r = stages::train_expert(ctx, restart)?;
+fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+fn print_training(r: &stages::ExpertTrainingRecord) {
     eprintln!(
         "expert: {} env steps in {:.1} s ({:.0} env steps/s), training return {:.1}",
         r.env_steps,
@@ -130,40 +134,32 @@ fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<()> {
         r.env_steps_per_s,
         r.final_training_return.unwrap_or(f64::NAN)
     );
-    Ok(())
 }
 
-fn eval_expert(ctx: &Context<TennisRun>) -> Result<()> {
-    let (report, game) = stages::eval_expert(ctx)?;
-    tennis_figures::write_expert_figures(ctx, &report, &game)?;
-    print_json(&report)?;
+fn print_expert(ctx: &Context<TennisRun>, report: &stages::ExpertReport) -> Result<()> {
+    print_json(report)?;
     eprintln!("wrote {} and {}", ctx.dir.expert_report().display(), ctx.dir.root().join("plots").display());
     Ok(())
 }
 
-fn gen_tennis_dataset(ctx: &Context<TennisRun>) -> Result<()> {
-    let r = stages::gen_tennis_dataset(ctx)?;
+fn print_dataset(r: &stages::TennisDatasetRecord) {
     eprintln!(
         "expert dataset: {} samples from {} games, {} shots per impact-height bin (of {:?}), {:.1} s",
         r.samples, r.games, r.kept_per_bin, r.shots_per_bin, r.seconds
     );
-    Ok(())
-}
-
-fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
-    Ok(())
 }
 
 fn main_result() -> Result<()> {
     match Cli::parse().command {
-        Command::TrainExpert { common, restart } => train_expert(&tennis(&common, "train-expert")?, restart)?,
+        Command::TrainExpert { common, restart } => {
+            print_training(&stages::train_expert(&tennis(&common, "train-expert")?, restart)?)
+        }
         Command::GenExpert(c) => match context(&c)? {
             Run::Circle(ctx) => {
                 let record = stages::gen_expert(&ctx)?;
                 eprintln!("expert: {} samples in {:.2} s", record.samples, record.seconds);
             }
-            Run::Tennis(ctx) => gen_tennis_dataset(&ctx)?,
+            Run::Tennis(ctx) => print_dataset(&stages::gen_tennis_dataset(&ctx)?),
         },
         Command::TrainTeacher(c) => {
             let record = stages::train_teacher(&circle(&c, "train-teacher")?)?;
@@ -178,7 +174,8 @@ fn main_result() -> Result<()> {
         }
         Command::Eval { common, student, expert } => {
             if expert {
-                return eval_expert(&tennis(&common, "eval --expert")?);
+                let ctx = tennis(&common, "eval --expert")?;
+                return print_expert(&ctx, &stages::eval_expert(&ctx)?);
             }
             let ctx = circle(&common, "eval")?;
             let students = match student {
@@ -194,9 +191,10 @@ fn main_result() -> Result<()> {
                 eprintln!("wrote {}", ctx.dir.report().display());
             }
             Run::Tennis(ctx) => {
-                train_expert(&ctx, false)?;
-                eval_expert(&ctx)?;
-                gen_tennis_dataset(&ctx)?;
+                let (training, report, dataset) = stages::run_tennis(&ctx)?;
+                print_training(&training);
+                print_expert(&ctx, &report)?;
+                print_dataset(&dataset);
             }
         },
         Command::Bench { device, steps, json } => {

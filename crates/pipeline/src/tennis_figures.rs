@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use tsl_kinematics::PlanarChain;
+use tsl_ppo::UpdateRecord;
 use tsl_report::{ImpactSet, Series, TennisDrawing, impact_distribution, line_chart, tennis_game};
 
 use crate::figures::{Figure, FigureWriter};
@@ -12,14 +13,18 @@ use crate::tennis_config::TennisRun;
 const DRAWN_SECONDS: f64 = 4.0;
 
 /// Writes the learning curve, the impact distribution per target and one drawn game.
-pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, game: &DrawnGame) -> Result<Vec<Figure>> {
+pub fn write_expert_figures(
+    ctx: &Context<TennisRun>,
+    report: &ExpertReport,
+    game: &DrawnGame,
+    history: &[UpdateRecord],
+) -> Result<Vec<Figure>> {
     let cfg = &ctx.config.config;
     let mut out = FigureWriter::new(&ctx.dir);
     let mut save = |name: &str, svg: String, caption: String| out.save(name, svg, caption);
 
-    let (_, meta) = crate::stages::load_expert(ctx)?;
-    let points = |f: fn(&tsl_ppo::UpdateRecord) -> Option<f64>| {
-        meta.history.iter().filter_map(|r| Some((r.env_steps as f64 / 1e6, f(r)?))).collect()
+    let points = |f: fn(&UpdateRecord) -> Option<f64>| {
+        history.iter().filter_map(|r| Some((r.env_steps as f64 / 1e6, f(r)?))).collect()
     };
     let curve = [Series { name: "mean training return (last 100 games)".into(), points: points(|r| r.mean_return) }];
     save(
@@ -28,7 +33,7 @@ pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, gam
         format!(
             "Fig. 11 (left): mean return of the last 100 training games after each of {} updates \
              (training reward: the paper's plus the hit bonus, games cut at {} steps).",
-            meta.history.len(),
+            history.len(),
             cfg.expert_training.episode_steps
         ),
     )?;
@@ -43,8 +48,8 @@ pub fn write_expert_figures(ctx: &Context<TennisRun>, report: &ExpertReport, gam
             "expert_impacts",
             impact_distribution("Impact heights of the expert's shots per target", &sets)?,
             format!(
-                "Fig. 11 (right): impact heights on the wall of {} shots (evenly spaced over all the games' impacts) aimed at each \
-             of {} targets; the dashed line is perfect aim.",
+                "Fig. 11 (right): impact heights on the wall of {} shots (evenly spaced over all the games' \
+                 impacts) aimed at each of {} targets; the dashed line is perfect aim.",
                 sets.first().map_or(0, |s| s.impacts.len()),
                 sets.len()
             ),

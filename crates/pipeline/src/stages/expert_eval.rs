@@ -1,6 +1,6 @@
 //! `tsl eval --expert`: the Tennis expert playing whole games (paper reward only) at each target
-//! height, written to `expert.json` with the figures of Fig. 11; and `tsl gen-expert` for Tennis,
-//! its rollouts cut into shots and balanced over impact heights.
+//! height, written to `expert.json` with the figures of Fig. 11; `tsl gen-expert` for Tennis,
+//! its rollouts cut into shots and balanced over impact heights; and `tsl run` for Tennis.
 
 use std::time::Instant;
 
@@ -11,9 +11,10 @@ use tsl_envs::{Dataset, DatasetMeta};
 use tsl_report::{mean, median, quantile};
 use tsl_rng::Rng;
 
-use super::expert_training::load_expert;
+use super::expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 use super::{Context, seconds};
 use crate::tennis_config::TennisRun;
+use crate::tennis_figures::write_expert_figures;
 
 /// `expert.json`: the output contract of the Tennis expert.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -78,8 +79,9 @@ fn evenly_spaced(values: &[f64], limit: usize) -> Vec<f64> {
     (0..limit).map(|i| values[i * values.len() / limit]).collect()
 }
 
-/// Plays `games_per_target` whole games at each target and writes `expert.json`.
-pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<(ExpertReport, DrawnGame)> {
+/// Plays `games_per_target` whole games at each target and writes `expert.json` and the expert's
+/// figures (learning curve, impact distribution, one drawn game).
+pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
     let cfg = &ctx.config.config;
     let (agent, meta) = load_expert(ctx)?;
     let length: f64 = cfg.teacher.links.iter().sum();
@@ -135,7 +137,15 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<(ExpertReport, DrawnGame)
     };
     tsl_artifacts::write_json_atomic(&ctx.dir.expert_report(), &report)?;
     let Some(drawn) = drawn else { bail!("[expert_eval]: no game was recorded") };
-    Ok((report, drawn))
+    write_expert_figures(ctx, &report, &drawn, &meta.history)?;
+    Ok(report)
+}
+
+/// `tsl run` for Tennis: train (or resume) the expert, evaluate it, then make its dataset.
+pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<(ExpertTrainingRecord, ExpertReport, TennisDatasetRecord)> {
+    let training = train_expert(ctx, false)?;
+    let report = eval_expert(ctx)?;
+    Ok((training, report, gen_tennis_dataset(ctx)?))
 }
 
 /// What `gen-expert` wrote for Tennis (also in `records/expert.json`).

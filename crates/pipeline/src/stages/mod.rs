@@ -16,7 +16,9 @@ use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
 
 pub use eval::{StudentEval, eval};
-pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, TennisDatasetRecord, eval_expert, gen_tennis_dataset};
+pub use expert_eval::{
+    DrawnGame, ExpertReport, TargetReport, TennisDatasetRecord, eval_expert, gen_tennis_dataset, run_tennis,
+};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use transfer::{TransferRecord, transfer};
