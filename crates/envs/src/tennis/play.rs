@@ -73,6 +73,11 @@ pub fn play_games(
         .collect();
     let mut done = vec![false; n];
     let mut records: Vec<Vec<RecordedStep>> = record.iter().map(|_| Vec::new()).collect();
+    // Which slot of `records` each game fills, looked up once rather than on every step.
+    let mut slot_of = vec![None; n];
+    for (slot, &g) in record.iter().enumerate() {
+        slot_of[g] = Some(slot);
+    }
     let mut left = n;
     while left > 0 {
         let actions = policy(&obs);
@@ -89,7 +94,7 @@ pub fn play_games(
                 score.bounces += 1;
                 score.impacts.push(y);
             }
-            if let Some(slot) = record.iter().position(|&r| r == g) {
+            if let Some(slot) = slot_of[g] {
                 records[slot].push(RecordedStep {
                     obs: obs[g * od..(g + 1) * od].to_vec(),
                     action: actions[g * ad..(g + 1) * ad].to_vec(),

@@ -88,7 +88,7 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
     let e = &cfg.expert_eval;
     let start = Instant::now();
     let bar = ctx.bars.task("expert eval", e.targets.len() as u64);
-    let (mut per_target, mut all_scores) = (Vec::new(), Vec::new());
+    let (mut per_target, mut all_scores, mut all_errors) = (Vec::new(), Vec::new(), Vec::new());
     let mut drawn = None;
     let middle = e.targets.len() / 2;
     for (i, &target) in e.targets.iter().enumerate() {
@@ -97,29 +97,27 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
         let record: &[usize] = if i == middle { &[0] } else { &[] };
         let played = play_games(&mut env, ctx.seed_for(&format!("expert eval {i}")), record, |obs| agent.act(obs));
         let impacts: Vec<f64> = played.scores.iter().flat_map(|s| s.impacts.iter().copied()).collect();
-        let errors: Vec<f64> = impacts.iter().map(|y| (y - target).abs() / length).collect();
-        let mut sorted = errors.clone();
-        sorted.sort_by(f64::total_cmp);
+        let mut errors: Vec<f64> = impacts.iter().map(|y| (y - target).abs() / length).collect();
+        errors.sort_by(f64::total_cmp);
         per_target.push(TargetReport {
             target,
             games: played.scores.len(),
             mean_bounces: mean(&played.scores.iter().map(|s| s.bounces as f64).collect::<Vec<_>>()),
             impact_mean: mean(&impacts),
             impact_std: std_dev(&impacts),
-            impact_error_p50: quantile(&sorted, 0.5),
+            impact_error_p50: quantile(&errors, 0.5),
             shots: evenly_spaced(&impacts, 100),
         });
         if let Some(steps) = played.records.into_iter().next() {
             drawn = Some(DrawnGame { target, steps });
         }
+        all_errors.extend(errors);
         all_scores.extend(played.scores);
         bar.inc(1);
     }
     bar.finish_and_clear();
     let bounces: Vec<f64> = all_scores.iter().map(|s| s.bounces as f64).collect();
-    let mut errors: Vec<f64> =
-        all_scores.iter().flat_map(|s| s.impacts.iter().map(move |y| (y - s.target).abs() / length)).collect();
-    errors.sort_by(f64::total_cmp);
+    all_errors.sort_by(f64::total_cmp);
     let report = ExpertReport {
         task: "tennis".into(),
         robot: cfg.teacher.robot.clone(),
@@ -129,7 +127,7 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
         mean_bounces: mean(&bounces),
         median_bounces: median(&bounces),
         mean_reward: mean(&all_scores.iter().map(|s| s.paper_return).collect::<Vec<_>>()),
-        impact_error: ErrorQuantiles { p50: quantile(&errors, 0.5), p90: quantile(&errors, 0.9) },
+        impact_error: ErrorQuantiles { p50: quantile(&all_errors, 0.5), p90: quantile(&all_errors, 0.9) },
         per_target,
         games: all_scores.len(),
         max_steps: cfg.tennis.max_steps,
