@@ -160,13 +160,6 @@ impl AnyConfig {
             }
         }
     }
-
-    pub fn task(&self) -> &'static str {
-        match self {
-            Self::Circle(_) => "circle",
-            Self::Tennis(_) => "tennis",
-        }
-    }
 }
 
 /// Deserialises with the key path in the error: `file:line: key.path: message`.
