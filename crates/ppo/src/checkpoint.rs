@@ -8,7 +8,7 @@ use std::path::Path;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 use tsl_artifacts::{ArtifactError, check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic};
-use tsl_models::{Trainer, load_weights, param_ids, save_weights, with_param_ids};
+use tsl_models::{Trainer, load_weights, save_weights, with_param_ids};
 
 use crate::PpoError;
 use crate::config::PpoConfig;
@@ -84,8 +84,9 @@ pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoChec
     let policy = Policy::new(meta.obs_dim, meta.action_dim, &meta.config.hidden, meta.config.init_log_std, device);
     let mut policy = load_weights(policy, meta_path, &meta.weights_file, &meta.weights_hash)?;
     if !meta.param_ids.is_empty() {
-        check_field(meta_path, "param_ids (count)", &meta.param_ids.len(), &param_ids(&policy).len())?;
-        policy = with_param_ids(policy, &meta.param_ids)?;
+        // `with_param_ids` refuses a count that does not fit the policy; name the file and field.
+        policy =
+            with_param_ids(policy, &meta.param_ids).map_err(|e| ArtifactError::invalid(meta_path, "param_ids", e))?;
     }
     Ok((policy, meta))
 }
