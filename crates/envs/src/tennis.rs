@@ -60,6 +60,27 @@ struct Game {
     steps: usize,
     bounces: usize,
     rng: Rng,
+    /// Draws the actuator noise, apart from `rng` so that noise never moves the serves.
+    noise_rng: Rng,
+}
+
+/// Gaussian noise on the commanded joint speeds (an imperfect actuator, or a student's small
+/// errors): qdot = clamp(a, -1, 1) * max_joint_speed + N(0, std^2) per joint and step. The bat
+/// tip's displacement that the noise causes is measured on every step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ActionNoise {
+    /// Standard deviation of each joint's speed noise, rad/s (0: none).
+    pub std: f64,
+    /// Sum of the per-step bat-tip displacements caused by the noise (m), and the steps counted.
+    pub tip_displacement_sum: f64,
+    pub steps: usize,
+}
+
+impl ActionNoise {
+    /// The mean bat-tip displacement per step caused by the noise, in m (0 before any step).
+    pub fn mean_tip_displacement(&self) -> f64 {
+        if self.steps == 0 { 0.0 } else { self.tip_displacement_sum / self.steps as f64 }
+    }
 }
 
 /// `num_envs` Tennis games of one arm, stepped together.
@@ -73,6 +94,7 @@ pub struct TennisEnv {
     /// Scratch for one game's joint speeds, so `step` does not allocate.
     qd: Vec<f64>,
     training_reward: bool,
+    noise: ActionNoise,
 }
 
 impl TennisEnv {
@@ -88,8 +110,16 @@ impl TennisEnv {
             return Err("num_envs: expected at least 1 game".into());
         }
         let ball = Ball { p: [0.0; 2], v: [0.0; 2], local: [0.0; 2] };
-        let games =
-            (0..num_envs).map(|_| Game { ball, target: 0.0, steps: 0, bounces: 0, rng: Rng::seed_from(0) }).collect();
+        let games = (0..num_envs)
+            .map(|_| Game {
+                ball,
+                target: 0.0,
+                steps: 0,
+                bounces: 0,
+                rng: Rng::seed_from(0),
+                noise_rng: Rng::seed_from(0),
+            })
+            .collect();
         let mut env = Self {
             links: chain.links().to_vec(),
             config,
@@ -98,6 +128,7 @@ impl TennisEnv {
             info: vec![TennisStepInfo::default(); num_envs],
             qd: vec![0.0; dof],
             training_reward: true,
+            noise: ActionNoise::default(),
         };
         let mut obs = vec![0.0; num_envs * env.obs_dim()];
         env.reset(0, &mut obs);
@@ -110,6 +141,11 @@ impl TennisEnv {
 
     pub fn dof(&self) -> usize {
         self.links.len()
+    }
+
+    /// The arm's link lengths, base first (the last link is the bat).
+    pub fn links(&self) -> &[f64] {
+        &self.links
     }
 
     /// One entry per game, of the last step.
@@ -147,6 +183,18 @@ impl TennisEnv {
     /// Draws the target heights of the next games from `range` (`[t, t]` aims every game at t).
     pub fn set_target_range(&mut self, range: [f64; 2]) {
         self.config.target_height = range;
+    }
+
+    /// Adds Gaussian noise of `std` rad/s to every commanded joint speed from now on (0 turns it
+    /// off) and restarts the noise's tip-displacement count. The noise has its own random stream
+    /// per game (re-seeded at [`VecEnv::reset`]), so the serves stay those of the seed.
+    pub fn set_action_noise(&mut self, std: f64) {
+        self.noise = ActionNoise { std, ..ActionNoise::default() };
+    }
+
+    /// The actuator noise and what it has done since it was set.
+    pub fn action_noise(&self) -> ActionNoise {
+        self.noise
     }
 
     /// On (the default): rewards include the training shaping. Off: the paper's reward only.
@@ -215,6 +263,7 @@ impl VecEnv for TennisEnv {
         let root = Rng::seed_from(seed);
         for game in 0..self.num_envs() {
             self.games[game].rng = root.fork(game as u64);
+            self.games[game].noise_rng = root.fork((1 << 32) | game as u64);
             self.serve(game);
             self.info[game] = TennisStepInfo::default();
             self.write_obs(game, &mut obs[game * od..(game + 1) * od]);
@@ -238,6 +287,17 @@ impl VecEnv for TennisEnv {
             let cfg = &self.config;
             let q = &mut self.q[game * n..(game + 1) * n];
             let g = &mut self.games[game];
+            if self.noise.std > 0.0 {
+                // The tip moves by the noise's share of the step: compare the end poses reached
+                // with and without it (the joints integrate qdot exactly over the step).
+                let before = physics::tip(&self.links, q, &self.qd, cfg.dt);
+                for d in self.qd.iter_mut() {
+                    *d += g.noise_rng.normal() * self.noise.std;
+                }
+                let after = physics::tip(&self.links, q, &self.qd, cfg.dt);
+                self.noise.tip_displacement_sum += (after[0] - before[0]).hypot(after[1] - before[1]);
+                self.noise.steps += 1;
+            }
             let mut info = TennisStepInfo::default();
             let mut towards_wall = false;
             for _ in 0..cfg.substeps {

@@ -57,6 +57,17 @@ pub(crate) fn bat(links: &[f64], q: &[f64], qd: &[f64]) -> Bat {
     Bat { a: p, va: v, dir: [c, s], omega, len: links[n - 1] }
 }
 
+/// The bat tip after joints `q` move at `qd` for `t` seconds (the joints' motion is exact: constant
+/// speeds over the step).
+pub(crate) fn tip(links: &[f64], q: &[f64], qd: &[f64], t: f64) -> [f64; 2] {
+    let (mut p, mut theta) = ([0.0f64; 2], 0.0f64);
+    for ((l, qi), di) in links.iter().zip(q).zip(qd) {
+        theta += qi + t * di;
+        p = [p[0] + l * theta.cos(), p[1] + l * theta.sin()];
+    }
+    p
+}
+
 /// `p` in the bat's frame: (along the bat from the last joint, across along its left normal).
 #[inline]
 pub(crate) fn local_of(bat: &Bat, p: [f64; 2]) -> [f64; 2] {
@@ -78,9 +89,12 @@ fn first_contact(p0: [f64; 2], p1: [f64; 2], len: f64, r: f64) -> Option<[f64; 2
     let mut best: Option<f64> = None;
     let sigma = if p0[1] >= 0.0 { 1.0 } else { -1.0 };
     if dist2(p0) >= r * r {
-        // The blade's faces: |w| reaches r.
+        // The blade's faces: |w| comes down to r during the sub-step. The crossing must lie on
+        // the ball's path (w0 >= r, so the fraction s is in (0, 1]) and on the bat: a ball that
+        // starts beside an end with |w| < r can only reach the bat through that round end, and an
+        // extrapolated face crossing would pull it back onto the face from beyond the end.
         let (w0, w1) = (sigma * p0[1], sigma * p1[1]);
-        if w1 < r {
+        if w0 >= r && w1 < r {
             let s = (w0 - r) / (w0 - w1);
             let u = at(s)[0];
             if (0.0..=len).contains(&u) {
@@ -158,4 +172,42 @@ pub(crate) fn substep(cfg: &TennisConfig, links: &[f64], q: &mut [f64], qd: &[f6
     }
     ball.local = local_of(&bat, ball.p);
     ev
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_contact;
+
+    const LEN: f64 = 0.25;
+    const R: f64 = 0.05;
+
+    /// A ball beside the bat's far end, within a radius of the blade's line but outside the
+    /// capsule, moving away along the bat and slightly down: it never touches the bat. Before the
+    /// range check, the face crossing extrapolated to s = -20 along its path landed on the blade
+    /// and counted as a hit (the contact flaw found in 600 evaluation games).
+    #[test]
+    fn a_ball_beside_the_end_moving_away_does_not_touch() {
+        let p0 = [LEN + 0.045, 0.03];
+        let p1 = [LEN + 0.05, 0.029];
+        assert!((p0[0] - LEN).hypot(p0[1]) > R, "the start must be outside the capsule");
+        assert_eq!(first_contact(p0, p1, LEN, R), None);
+    }
+
+    /// The same start moving towards the bat's end touches the round end, not the face.
+    #[test]
+    fn a_ball_beside_the_end_moving_in_touches_the_round_end() {
+        let p0 = [LEN + 0.045, 0.03];
+        let p1 = [LEN + 0.01, 0.02];
+        let c = first_contact(p0, p1, LEN, R).expect("the path enters the end cap");
+        assert!(c[0] > LEN, "contact on the end cap, beyond the blade: {c:?}");
+        assert!(((c[0] - LEN).hypot(c[1]) - R).abs() < 1e-9, "on the cap's circle: {c:?}");
+    }
+
+    /// A ball falling onto the middle of the blade hits the face at |w| = r.
+    #[test]
+    fn a_ball_falling_onto_the_blade_hits_the_face() {
+        let c = first_contact([0.1, 0.08], [0.1, 0.0], LEN, R).expect("face hit");
+        assert!((c[0] - 0.1).abs() < 1e-12 && (c[1] - R).abs() < 1e-12, "{c:?}");
+        assert_eq!(first_contact([0.1, 0.08], [0.1, 0.06], LEN, R), None);
+    }
 }

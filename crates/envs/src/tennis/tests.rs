@@ -315,3 +315,42 @@ fn steps_per_second() {
     let secs = t.elapsed().as_secs_f64();
     println!("tennis 4R, {ne} games: {:.2} M env steps/s", (steps * ne) as f64 / secs / 1e6);
 }
+
+/// Still-arm actions for 4R games: the serves alone decide the games.
+fn noisy_run(std: f64, games: usize, steps: usize) -> (TennisEnv, Vec<f32>) {
+    let mut env = TennisEnv::new(chain4(), TennisConfig::default(), games).unwrap();
+    env.set_action_noise(std);
+    let mut obs = vec![0.0; games * env.obs_dim()];
+    env.reset(5, &mut obs);
+    let first = obs.clone();
+    let mut out = StepOutput::new(games, env.obs_dim());
+    for _ in 0..steps {
+        env.step(&vec![0.0; games * 4], &mut out);
+    }
+    (env, first)
+}
+
+#[test]
+fn action_noise_moves_the_joints_but_not_the_serves() {
+    let (quiet, first_quiet) = noisy_run(0.0, 8, 50);
+    let (noisy, first_noisy) = noisy_run(0.2, 8, 50);
+    // The noise has its own random stream: the same seed serves the same balls.
+    assert_eq!(first_quiet, first_noisy);
+    assert_eq!(quiet.action_noise().steps, 0);
+    assert_eq!(quiet.action_noise().mean_tip_displacement(), 0.0);
+    assert_eq!(noisy.action_noise().steps, 8 * 50);
+    // A still arm stays put without noise and wanders with it.
+    let posture = TennisConfig::default().start_posture;
+    assert_eq!(quiet.state(0).q, posture);
+    assert!(noisy.state(0).q.iter().zip(&posture).any(|(a, b)| (a - b).abs() > 1e-3));
+}
+
+#[test]
+fn noise_tip_displacement_scales_with_the_noise() {
+    let d = |std: f64| noisy_run(std, 16, 100).0.action_noise().mean_tip_displacement();
+    let (small, large) = (d(0.1), d(0.2));
+    // Per step dq = std * dt per joint; the tip moves by |J dq|, of the order of L * std * dt.
+    assert!(small > 0.1 * 0.02 * 0.3 && small < 0.1 * 0.02 * 3.0, "{small}");
+    // Linear in the noise for noise this small (the same normal draws, twice as large).
+    assert!((large / small - 2.0).abs() < 0.05, "{small} {large}");
+}
