@@ -38,7 +38,7 @@ pub use mlp::{Mlp, MlpShape};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
-pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_vae};
+pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]
 mod tests;

@@ -138,3 +138,40 @@ fn device_names_parse() {
     assert!("tpu".parse::<DeviceKind>().unwrap_err().contains("ndarray"));
     let _ = Tensor::<1>::zeros([1], &DeviceKind::Flex.device().unwrap());
 }
+
+/// A decoder with given codes learns to use them: the action is 0.5 z + s.
+#[test]
+fn labelled_decoder_learns_to_follow_its_code() {
+    let device = cpu().autodiff();
+    let mut rng = tsl_rng::Rng::seed_from(4);
+    let n = 2048;
+    let states: Vec<f32> = (0..n).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
+    let codes: Vec<f32> = (0..n).map(|_| rng.uniform(-1.5, 1.5) as f32).collect();
+    let actions: Vec<f32> = states.iter().zip(&codes).map(|(s, z)| 0.5 * z + s).collect();
+    let data = PairData { states: &states, actions: &actions, state_dim: 1, action_dim: 1 };
+    let shape = CvaeShape {
+        state_dim: 1,
+        action_dim: 1,
+        latent_dim: 1,
+        encoder_hidden: 8,
+        head_hidden: 8,
+        decoder_hidden: vec![32],
+    };
+    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
+    let config = VaeTrainingConfig { epochs: 60, batch: 256, kl_weight: 0.0, latent_dim: 1, optim };
+    let (decoder, losses) =
+        train_labelled_decoder(&data, &codes, 0.05, &shape, &config, &device, 1, "labelled", &mut Silent).unwrap();
+    let (first, last) = (losses.reconstruction[0], *losses.reconstruction.last().unwrap());
+    assert!(last < 0.2 * first && last < 0.06, "reconstruction {first} -> {last}");
+    // The fixed posterior N(z, 0.05^2) has a KL that depends on the codes only.
+    let expected_kl: f64 =
+        codes.iter().map(|&z| 0.5 * (0.05f64.powi(2) + (z as f64).powi(2) - 1.0 - 0.05f64.powi(2).ln())).sum::<f64>()
+            / n as f64;
+    assert!((losses.kl[0] - expected_kl).abs() < 0.05 * expected_kl, "{} vs {expected_kl}", losses.kl[0]);
+    // Moving z from -1 to 1 moves the action by about 1.
+    let dense = DenseMlp::from_mlp(decoder.mlp());
+    let out = dense.forward(&[-1.0, 0.2, 1.0, 0.2]);
+    assert!((out[1] - out[0] - 1.0).abs() < 0.15, "{out:?}");
+    // Codes of the wrong length are refused.
+    assert!(train_labelled_decoder(&data, &codes[1..], 0.05, &shape, &config, &device, 1, "x", &mut Silent).is_err());
+}

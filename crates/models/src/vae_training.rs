@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use tsl_rng::Rng;
 
 use crate::ModelError;
-use crate::cvae::{ConditionalVae, CvaeShape, vae_loss};
+use crate::cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 use crate::tensors::{gather_rows, matrix};
 use crate::train::{OptimConfig, Progress, StepLoss, StepRecord, fit};
 
@@ -65,23 +65,85 @@ pub fn train_vae(
     label: &str,
     progress: &mut dyn Progress,
 ) -> Result<(ConditionalVae, EpochLosses), ModelError> {
+    device.seed(seed);
+    let model = ConditionalVae::new(shape, device);
+    let step = |vae: &ConditionalVae, s: Tensor<2>, a: Tensor<2>, _rows: &[usize], noise: Tensor<2>| {
+        let out = vae.forward(s, a.clone(), noise);
+        vae_loss(&out, a, config.kl_weight)
+    };
+    fit_pairs(model, data, shape.latent_dim, config, device, seed, label, step, progress)
+}
+
+/// A decoder whose code is given rather than inferred (a supervised latent): row `i` of `data`
+/// comes with its code `codes[i]` (`[len, latent]`, e.g. a Tennis shot's standardised impact
+/// height), and the decoder learns D(z, s) -> a with z = code + `code_std` * eps, eps ~ N(0, I)
+/// (the smoothing noise makes nearby codes mean nearby behaviour). The loss is Eq. 1 with the
+/// fixed posterior N(code, code_std^2): its KL term does not depend on the weights and is kept for
+/// the loss curves only. `shape` gives the decoder's widths (its encoder widths are unused).
+#[allow(clippy::too_many_arguments)]
+pub fn train_labelled_decoder(
+    data: &PairData,
+    codes: &[f32],
+    code_std: f64,
+    shape: &CvaeShape,
+    config: &VaeTrainingConfig,
+    device: &Device,
+    seed: u64,
+    label: &str,
+    progress: &mut dyn Progress,
+) -> Result<(Decoder, EpochLosses), ModelError> {
+    let latent = shape.latent_dim;
+    if codes.len() != data.len() * latent {
+        return Err(ModelError::Tensor(format!(
+            "{label}: {} codes for {} rows of a {latent}-D code",
+            codes.len(),
+            data.len()
+        )));
+    }
+    if !(code_std > 0.0 && code_std.is_finite()) {
+        return Err(ModelError::Tensor(format!("{label}: the code noise must be > 0, got {code_std}")));
+    }
+    device.seed(seed);
+    let model = Decoder::new(&shape.decoder_shape(), device);
+    let log_std = code_std.ln();
+    let step = |decoder: &Decoder, s: Tensor<2>, a: Tensor<2>, rows: &[usize], noise: Tensor<2>| {
+        let mean = matrix(gather_rows(codes, latent, rows), rows.len(), latent, device);
+        let z = mean.clone() + noise.mul_scalar(code_std);
+        let out = CvaeOutput { action: decoder.forward(z, s), log_std: mean.zeros_like().add_scalar(log_std), mean };
+        vae_loss(&out, a, config.kl_weight)
+    };
+    fit_pairs(model, data, latent, config, device, seed, label, step, progress)
+}
+
+/// The one loop over (state, action) batches both VAE trainings run in [`fit`]: `step` gives the
+/// loss of a batch (its states, actions, row indices and N(0, I) noise for the code).
+#[allow(clippy::too_many_arguments)]
+fn fit_pairs<M: burn::module::Module>(
+    model: M,
+    data: &PairData,
+    latent: usize,
+    config: &VaeTrainingConfig,
+    device: &Device,
+    seed: u64,
+    label: &str,
+    mut step: impl FnMut(&M, Tensor<2>, Tensor<2>, &[usize], Tensor<2>) -> VaeLoss,
+    progress: &mut dyn Progress,
+) -> Result<(M, EpochLosses), ModelError> {
     let n = data.len();
     let batch = config.batch.min(n).max(1);
     let per_epoch = (n / batch).max(1);
     let steps = config.epochs * per_epoch;
     let mut rng = Rng::seed_from(seed);
-    device.seed(seed);
-    let model = ConditionalVae::new(shape, device);
     let mut order: Vec<usize> = (0..n).collect();
-    let loss_at = |vae: &ConditionalVae, step: usize| {
-        let k = step % per_epoch;
+    let loss_at = |model: &M, i: usize| {
+        let k = i % per_epoch;
         if k == 0 {
             rng.shuffle(&mut order);
         }
-        let (s, a) = data.gather(&order[k * batch..(k + 1) * batch], device);
-        let noise = matrix(rng.normals_f32(batch * shape.latent_dim), batch, shape.latent_dim, device);
-        let out = vae.forward(s, a.clone(), noise);
-        let loss = vae_loss(&out, a, config.kl_weight);
+        let rows = &order[k * batch..(k + 1) * batch];
+        let (s, a) = data.gather(rows, device);
+        let noise = matrix(rng.normals_f32(batch * latent), batch, latent, device);
+        let loss = step(model, s, a, rows, noise);
         StepLoss { total: loss.total, parts: vec![loss.reconstruction, loss.kl] }
     };
     let (model, history) = fit(model, steps, &config.optim, label, loss_at, progress)?;
