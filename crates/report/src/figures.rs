@@ -1,5 +1,6 @@
-//! Charts as SVG documents (640x420): line charts, scatter plots, histograms, bar charts and
-//! the Tennis task's impact distribution, all drawn on the common chart frame (`frame.rs`).
+//! Charts as SVG documents (640x420): line charts, scatter plots, histograms, bar charts,
+//! curves with bands, grouped box plots and the Tennis task's impact distribution, all drawn
+//! on the common chart frame (`frame.rs`).
 
 use plotters::coord::ranged1d::{Ranged, SegmentValue};
 use plotters::coord::types::RangedCoordf64;
@@ -12,6 +13,11 @@ use crate::frame::{
     svg_document,
 };
 
+mod bands;
+pub use bands::{Band, curves_with_bands};
+mod boxes;
+mod grouped;
+pub use grouped::{BoxGroup, grouped_box_plot};
 mod histogram;
 pub use histogram::{HistogramSeries, bin_counts, histogram};
 mod tennis;

@@ -2,8 +2,11 @@
 //!
 //! - [`stats`]: percentiles (numpy's "linear" method), mean and median of error values;
 //! - [`figures`]: line charts (optionally log-y), scatter plots, overlaid histograms with
-//!   marker lines, bar charts with error bars, and the Tennis task's impact heights against
-//!   target heights (box plots over jittered shots, Fig. 11 right of the paper), all 640x420 SVG;
+//!   marker lines, bar charts with error bars, curves with translucent bands (such as a mean
+//!   with its p25-p75 band against z), grouped box plots with a box per series side by side in
+//!   each category (Fig. 13 of the paper: contacts per game of each agent against each player),
+//!   and the Tennis task's impact heights against target heights (box plots over jittered
+//!   shots, Fig. 11 right of the paper), all 640x420 SVG;
 //! - [`arms`]: grids of planar robot arm drawings with a shared, equal-aspect world window
 //!   (teacher and student configurations, Fig. 10 of the paper);
 //! - [`tennis`]: one drawn game of the Tennis task (arm poses with the bat, ball path, wall,
@@ -26,8 +29,9 @@ pub mod tennis;
 pub use arms::{Arc, ArmDrawing, ArmPanel, arm_grid, arm_grid_with_arcs};
 pub use error::ReportError;
 pub use figures::{
-    HistogramSeries, ImpactSet, Series, bar_chart, bin_counts, histogram, impact_distribution, line_chart, scatter,
+    Band, BoxGroup, HistogramSeries, ImpactSet, Series, bar_chart, bin_counts, curves_with_bands, grouped_box_plot,
+    histogram, impact_distribution, line_chart, scatter,
 };
 pub use html::{Report, escape_html};
-pub use stats::{Percentiles, mean, median, percentiles, quantile};
+pub use stats::{Percentiles, mean, median, percentiles, quantile, spearman};
 pub use tennis::{TennisDrawing, tennis_game};

@@ -1,13 +1,12 @@
 //! The accuracy of the Tennis task (Fig. 11 right of the paper): for each of several target
 //! heights, the distribution of the wall impact heights of the shots aimed at it.
 
-use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
+use super::boxes::{draw_box, legend_entry};
 use crate::error::{ReportError, draw_err};
-use crate::frame::{Axes, Chart, MARGIN, SIZE, TITLE_H, chart_frame, colour, min_max, padded, svg_document};
-use crate::stats::quantile;
+use crate::frame::{Axes, MARGIN, SIZE, TITLE_H, chart_frame, colour, min_max, padded, svg_document};
 
 /// The wall impact heights of the shots aimed at one target height, for
 /// [`impact_distribution`].
@@ -15,18 +14,6 @@ use crate::stats::quantile;
 pub struct ImpactSet {
     pub target: f64,
     pub impacts: Vec<f64>,
-}
-
-/// p10, p25, p50, p75 and p90 of a slice sorted ascending.
-fn box_stats(sorted: &[f64]) -> [f64; 5] {
-    [0.1, 0.25, 0.5, 0.75, 0.9].map(|q| quantile(sorted, q))
-}
-
-/// A deterministic jitter in [-1, 1) for the `i`-th point (the golden-ratio sequence, so that
-/// any prefix of the points spreads evenly).
-fn jitter(i: usize) -> f64 {
-    let u = (0.5 + i as f64 * 0.618_033_988_749_895).fract();
-    2.0 * u - 1.0
 }
 
 /// Impact height against target height on a square plotting area with the same range on
@@ -70,8 +57,21 @@ pub fn impact_distribution(title: &str, targets: &[ImpactSet]) -> Result<String,
             .map_err(draw_err(&what))?
             .label("perfect aim")
             .legend(move |(x, y)| DashedPathElement::new([(x, y), (x + 20, y)], 5, 3, grey.stroke_width(1)));
+        // The sets are told apart by their position: the legend explains the parts of a
+        // box with grey samples.
+        let grey = RGBColor(90, 90, 90);
+        legend_entry(&mut chart, "shots", move |(x, y)| Circle::new((x + 10, y), 3, grey.filled()), &what)?;
+        let box_sample = move |(x, y): (i32, i32)| {
+            EmptyElement::at((x, y))
+                + Rectangle::new([(2, -6), (18, 6)], grey.stroke_width(2))
+                + PathElement::new([(2, 0), (18, 0)], BLACK.mix(0.8).stroke_width(3))
+        };
+        legend_entry(&mut chart, "p25-p75, median", box_sample, &what)?;
+        let whisker_sample =
+            move |(x, y): (i32, i32)| PathElement::new([(x + 10, y - 7), (x + 10, y + 7)], grey.stroke_width(2));
+        legend_entry(&mut chart, "p10-p90", whisker_sample, &what)?;
         for (k, (t, v)) in sets.iter().enumerate() {
-            draw_set(&mut chart, k, *t, v, half, &what)?;
+            draw_box(&mut chart, *t, half, v, colour(k), &what)?;
         }
         chart
             .configure_series_labels()
@@ -82,53 +82,6 @@ pub fn impact_distribution(title: &str, targets: &[ImpactSet]) -> Result<String,
             .draw()
             .map_err(draw_err(&what))
     })
-}
-
-/// One set: box fill, dots, then box outline, median line and whiskers; the series of the
-/// first set carry the legend entries, with grey samples (the sets are told apart by their
-/// position).
-fn draw_set(
-    chart: &mut Chart<'_, RangedCoordf64, RangedCoordf64>,
-    k: usize,
-    t: f64,
-    sorted: &[f64],
-    half: f64,
-    what: &str,
-) -> Result<(), ReportError> {
-    let (c, grey) = (colour(k), RGBColor(90, 90, 90));
-    let [p10, p25, p50, p75, p90] = box_stats(sorted);
-    let corners = [(t - half, p25), (t + half, p75)];
-    chart.draw_series([Rectangle::new(corners, c.mix(0.15).filled())]).map_err(draw_err(what))?;
-    let dot = c.mix(0.35).filled();
-    let dots = sorted.iter().enumerate().map(|(i, &y)| Circle::new((t + 0.8 * half * jitter(i), y), 2, dot));
-    let anno = chart.draw_series(dots).map_err(draw_err(what))?;
-    if k == 0 {
-        anno.label("shots").legend(move |(x, y)| Circle::new((x + 10, y), 3, grey.filled()));
-    }
-    let anno = chart.draw_series([Rectangle::new(corners, c.stroke_width(2))]).map_err(draw_err(what))?;
-    if k == 0 {
-        let sample = move |(x, y): (i32, i32)| {
-            EmptyElement::at((x, y))
-                + Rectangle::new([(2, -6), (18, 6)], grey.stroke_width(2))
-                + PathElement::new([(2, 0), (18, 0)], BLACK.mix(0.8).stroke_width(3))
-        };
-        anno.label("p25-p75, median").legend(sample);
-    }
-    let median = PathElement::new([(t - half, p50), (t + half, p50)], BLACK.mix(0.8).stroke_width(3));
-    chart.draw_series([median]).map_err(draw_err(what))?;
-    let cap = 0.5 * half;
-    let whiskers = [
-        [(t, p25), (t, p10)],
-        [(t, p75), (t, p90)],
-        [(t - cap, p10), (t + cap, p10)],
-        [(t - cap, p90), (t + cap, p90)],
-    ];
-    let anno = chart.draw_series(whiskers.map(|w| PathElement::new(w, c.stroke_width(2)))).map_err(draw_err(what))?;
-    if k == 0 {
-        anno.label("p10-p90")
-            .legend(move |(x, y)| PathElement::new([(x + 10, y - 7), (x + 10, y + 7)], grey.stroke_width(2)));
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -142,16 +95,6 @@ mod tests {
 
     fn count(svg: &str, tag: &str, attrs: &str) -> usize {
         svg.split(tag).skip(1).filter(|t| t.split('>').next().unwrap().contains(attrs)).count()
-    }
-
-    #[test]
-    fn box_stats_and_jitter() {
-        let sorted: Vec<f64> = (1..=11).map(f64::from).collect();
-        assert_eq!(box_stats(&sorted), [2.0, 3.5, 6.0, 8.5, 10.0]);
-        let j: Vec<f64> = (0..100).map(jitter).collect();
-        assert!(j.iter().all(|v| (-1.0..1.0).contains(v)));
-        assert_eq!(j, (0..100).map(jitter).collect::<Vec<_>>());
-        assert!(j.iter().filter(|v| **v < 0.0).count().abs_diff(50) <= 2, "{j:?}");
     }
 
     #[test]
