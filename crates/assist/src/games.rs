@@ -1,0 +1,116 @@
+//! Seeded whole games of an agent steered by a player, and the z sweep that tells what z does.
+
+use tsl_envs::tennis::{Played, TennisEnv, play_games};
+
+use crate::agent::DecoderAgent;
+use crate::players::Player;
+
+/// Whole games in every slot of `env` (reset with `seed`: the same seed gives every agent the same
+/// serves and targets), `agent` steered by `player`; games listed in `record` are kept step by
+/// step. The paper's reward only.
+pub fn play_assisted(
+    env: &mut TennisEnv,
+    agent: &DecoderAgent,
+    player: &mut Player,
+    seed: u64,
+    record: &[usize],
+) -> Played {
+    play_games(env, seed, record, |obs| {
+        let z = player.codes(obs, agent);
+        agent.act(&z, obs)
+    })
+}
+
+/// The games played at one constant z.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZPoint {
+    pub z: f64,
+    /// Every wall impact height of the games, in order.
+    pub impacts: Vec<f64>,
+    /// Wall contacts of each game.
+    pub bounces: Vec<usize>,
+}
+
+impl ZPoint {
+    /// The mean impact height, NaN when no ball reached the wall.
+    pub fn mean_impact(&self) -> f64 {
+        if self.impacts.is_empty() { f64::NAN } else { self.impacts.iter().sum::<f64>() / self.impacts.len() as f64 }
+    }
+}
+
+/// What z does to an agent: whole games at each z of a grid, z held constant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZCurve {
+    pub points: Vec<ZPoint>,
+}
+
+impl ZCurve {
+    /// The z whose impact height is nearest `height` on the piecewise-linear curve through the
+    /// grid's mean impact heights (points with no impact are left out); 0 when no point has one.
+    /// Ties go to the lower z.
+    pub fn z_for_height(&self, height: f64) -> f64 {
+        let known: Vec<(f64, f64)> =
+            self.points.iter().map(|p| (p.z, p.mean_impact())).filter(|(_, m)| m.is_finite()).collect();
+        match known.len() {
+            0 => 0.0,
+            1 => known[0].0,
+            _ => {
+                let mut best = (f64::INFINITY, 0.0);
+                for w in known.windows(2) {
+                    let ((z0, m0), (z1, m1)) = (w[0], w[1]);
+                    let t = if m1 != m0 { ((height - m0) / (m1 - m0)).clamp(0.0, 1.0) } else { 0.0 };
+                    let error = (m0 + t * (m1 - m0) - height).abs();
+                    if error < best.0 {
+                        best = (error, z0 + t * (z1 - z0));
+                    }
+                }
+                best.1
+            }
+        }
+    }
+}
+
+/// Plays every slot of `env` once at each z of `grid`, z held for the whole game (the same serves
+/// at every z).
+pub fn sweep_z(env: &mut TennisEnv, agent: &DecoderAgent, grid: &[f64], seed: u64) -> ZCurve {
+    let points = grid
+        .iter()
+        .map(|&z| {
+            let played = play_games(env, seed, &[], |obs| {
+                let codes = vec![z as f32; obs.len() / (agent.dof() + 5) * agent.latent_dim()];
+                agent.act(&codes, obs)
+            });
+            ZPoint {
+                z,
+                impacts: played.scores.iter().flat_map(|s| s.impacts.iter().copied()).collect(),
+                bounces: played.scores.iter().map(|s| s.bounces).collect(),
+            }
+        })
+        .collect();
+    ZCurve { points }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(z: f64, impacts: &[f64]) -> ZPoint {
+        ZPoint { z, impacts: impacts.to_vec(), bounces: vec![impacts.len()] }
+    }
+
+    #[test]
+    fn z_for_height_interpolates_the_curve_and_skips_points_without_impacts() {
+        let curve =
+            ZCurve { points: vec![point(-1.0, &[0.4, 0.6]), point(0.0, &[]), point(1.0, &[1.0]), point(2.0, &[1.2])] };
+        // Between z = -1 (mean 0.5) and z = 1 (mean 1.0); the empty point at 0 is left out.
+        assert!((curve.z_for_height(0.75) - 0.0).abs() < 1e-12);
+        assert!((curve.z_for_height(1.1) - 1.5).abs() < 1e-12);
+        // Beyond the ends: the end z.
+        assert_eq!(curve.z_for_height(0.1), -1.0);
+        assert_eq!(curve.z_for_height(3.0), 2.0);
+        // A decreasing curve is inverted too.
+        let down = ZCurve { points: vec![point(-1.0, &[1.2]), point(1.0, &[0.4])] };
+        assert!((down.z_for_height(0.8) - 0.0).abs() < 1e-12);
+        assert_eq!(ZCurve { points: vec![point(0.5, &[])] }.z_for_height(1.0), 0.0);
+    }
+}
