@@ -58,7 +58,51 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     let low = labels.iter().filter(|&&y| y < 1.2).count();
     assert!(low > 0 && 2 * low == labels.len(), "balanced over [0.9, 1.2) and [1.2, 1.5]: {labels:?}");
     let record = read_json(&out.join("records/expert.json"));
-    assert_eq!(record["kept_per_bin"].as_u64().unwrap() as usize, low);
+    assert_eq!(record["clean"]["kept_per_bin"].as_u64().unwrap() as usize, low);
+    // The DART dataset: the same games count, played with actuator noise.
+    let dart = read_json(&out.join("expert/4r_dart_dataset.json"));
+    assert_eq!(dart["meta"]["state_dim"].as_u64(), Some(9));
+    assert_eq!(record["dart"]["games"], record["clean"]["games"]);
+    assert_ne!(dart["states"], data["states"], "the noise changed the games");
+
+    // The teachers and the assistive games: the summary.json contract.
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["task"], "tennis");
+    let t = &summary["timings_s"];
+    for key in ["expert_training", "dataset", "eval"] {
+        assert!(t[key].as_f64().unwrap() > 0.0, "timings_s.{key}");
+    }
+    assert!(summary["expert"]["mean_bounces"].as_f64().unwrap() >= 1.0, "the small config serves at the wall");
+    for kind in ["paper", "aim"] {
+        assert!(t["teacher"][kind].as_f64().unwrap() > 0.0, "timings_s.teacher.{kind}");
+        let row = &summary["teachers"][kind];
+        assert!(row["final_reconstruction_loss"].as_f64().unwrap() > 0.0, "{kind}");
+        assert!(row["final_kl"].as_f64().unwrap() >= 0.0, "{kind}");
+        for player in ["const", "tremor", "lookahead"] {
+            // Served at the wall, every game has its first impact whatever the arm does.
+            assert!(row["mean_bounces"][player].as_f64().unwrap() >= 1.0, "{kind} {player}");
+            assert!(row["random_init_mean_bounces"][player].as_f64().unwrap() >= 1.0, "{kind} {player}");
+        }
+        let range = row["z_impact_range_m"].as_f64().unwrap();
+        assert!(range >= 0.0, "{kind}: range {range}");
+        if let Some(rho) = row["z_impact_spearman"].as_f64() {
+            assert!(rho.abs() <= 1.0, "{kind}: spearman {rho}");
+        }
+        let noise = row["noise_tolerance"].as_array().unwrap();
+        assert_eq!(noise.len(), 2);
+        assert_eq!(noise[0]["tip_noise_cm"].as_f64(), Some(0.0));
+        // 0.5 rad/s on each joint moves a 1 m arm's tip by millimetres per 20 ms step.
+        let tip = noise[1]["tip_noise_cm"].as_f64().unwrap();
+        assert!(tip > 0.1 && tip < 3.0, "{kind}: tip noise {tip} cm");
+        assert_eq!(row["z_curve"].as_array().unwrap().len(), 3);
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    for plot in ["teacher_loss_paper", "teacher_latent_aim", "assist_bounces", "assist_impact_vs_z", "assist_noise"] {
+        assert!(out.join(format!("plots/{plot}.svg")).exists(), "{plot}");
+        assert!(html.contains(&format!("plots/{plot}.svg")), "report.html shows {plot}");
+    }
+    let teacher = read_json(&out.join("teachers/aim/teacher.json"));
+    assert_eq!((teacher["task"].as_str(), teacher["latent_dim"].as_u64()), (Some("tennis"), Some(1)));
 
     // Training again with a larger budget resumes from the checkpoint and extends its curve.
     let longer = edited_config(&dir, &small_config(), "total_env_steps = 1024", "total_env_steps = 1536");
@@ -109,9 +153,19 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let err = stderr(&tsl(&["train-expert", "--config", &unknown]));
     assert!(err.contains("edited.toml") && err.contains("`task`") && err.contains("squash"), "{err}");
 
-    // Each command says which task it needs.
+    // Missing inputs name the command that makes them.
     let err = stderr(&tsl(&["train-teacher", "--config", &cfg, "--out", out_s]));
-    assert!(err.contains("tennis-small.toml") && err.contains("train-teacher"), "{err}");
+    assert!(err.contains("4r_dataset.json") && err.contains("tsl gen-expert"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    let err = stderr(&tsl(&["eval", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("teacher.json") && err.contains("tsl train-teacher"), "{err}");
+    let no_noise = edited_config(&dir, &cfg, "code_std = 0.1", "");
+    let err = stderr(&tsl(&["train-teacher", "--config", &no_noise, "--out", out_s]));
+    assert!(err.contains("edited.toml") && err.contains("[teachers.aim] `code_std`"), "{err}");
+
+    // Each command says which task it needs.
+    let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("tennis-small.toml") && err.contains("transfer"), "{err}");
     let circle = root().join("configs/circle-small.toml");
     let err = stderr(&tsl(&["train-expert", "--config", circle.to_str().unwrap(), "--out", out_s]));
     assert!(err.contains("circle-small.toml") && err.contains("Tennis config"), "{err}");

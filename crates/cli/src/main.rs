@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{AnyConfig, Context, TennisRun, stages};
+use tsl_pipeline::{Context, TaskRun, TennisRun, stages};
 
 #[derive(Parser)]
 #[command(
@@ -60,7 +60,8 @@ enum Command {
         #[arg(long)]
         student: String,
     },
-    /// Evaluate students (all of the config's by default) and write summary.json, figures, report.html;
+    /// Evaluate and write summary.json, figures, report.html (Circle: the students, all of the
+    /// config's by default; Tennis: the teachers in the assistive games with scripted players);
     /// with --expert (Tennis), evaluate the RL expert and write expert.json and its figures.
     Eval {
         #[command(flatten)]
@@ -71,7 +72,7 @@ enum Command {
         expert: bool,
     },
     /// Every stage in order (Circle: expert, teacher, transfers, direct VAEs, evaluation;
-    /// Tennis: expert training, its evaluation, its dataset).
+    /// Tennis: expert training, its evaluation, its datasets, the teachers, the assistive games).
     Run(Common),
     /// Time the hot loops (cVAE step, TSL step, batch-64 inference).
     Bench {
@@ -86,39 +87,8 @@ enum Command {
     },
 }
 
-/// A loaded run of either task.
-enum Run {
-    Circle(Context),
-    Tennis(Context<TennisRun>),
-}
-
-fn context(common: &Common) -> Result<Run> {
-    let (out, seed, device) = (common.out.as_deref(), common.seed, common.device);
-    Ok(match AnyConfig::load(&common.config)? {
-        AnyConfig::Circle(config) => Run::Circle(Context::new(config, out, seed, device)),
-        AnyConfig::Tennis(config) => Run::Tennis(Context::new(config, out, seed, device)),
-    })
-}
-
-fn circle(common: &Common, command: &str) -> Result<Context> {
-    match context(common)? {
-        Run::Circle(ctx) => Ok(ctx),
-        Run::Tennis(ctx) => anyhow::bail!(
-            "{}: `tsl {command}` is not built for the Tennis task yet (it has train-expert, gen-expert, \
-             eval --expert, run)",
-            ctx.config.path.display()
-        ),
-    }
-}
-
-fn tennis(common: &Common, command: &str) -> Result<Context<TennisRun>> {
-    match context(common)? {
-        Run::Tennis(ctx) => Ok(ctx),
-        Run::Circle(ctx) => anyhow::bail!(
-            "{}: field `task`: `tsl {command}` needs a Tennis config (task = \"tennis\"), e.g. configs/tennis.toml",
-            ctx.config.path.display()
-        ),
-    }
+fn open(common: &Common) -> Result<TaskRun> {
+    TaskRun::open(&common.config, common.out.as_deref(), common.seed, common.device)
 }
 
 fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
@@ -142,61 +112,28 @@ fn print_expert(ctx: &Context<TennisRun>, report: &stages::ExpertReport) -> Resu
     Ok(())
 }
 
-fn print_dataset(r: &stages::TennisDatasetRecord) {
-    eprintln!(
-        "expert dataset: {} samples from {} games, {} shots per impact-height bin (of {:?}), {:.1} s",
-        r.samples, r.games, r.kept_per_bin, r.shots_per_bin, r.seconds
-    );
-}
-
 fn main_result() -> Result<()> {
     match Cli::parse().command {
         Command::TrainExpert { common, restart } => {
-            print_training(&stages::train_expert(&tennis(&common, "train-expert")?, restart)?)
+            print_training(&stages::train_expert(open(&common)?.tennis("train-expert")?, restart)?)
         }
-        Command::GenExpert(c) => match context(&c)? {
-            Run::Circle(ctx) => {
-                let record = stages::gen_expert(&ctx)?;
-                eprintln!("expert: {} samples in {:.2} s", record.samples, record.seconds);
-            }
-            Run::Tennis(ctx) => print_dataset(&stages::gen_tennis_dataset(&ctx)?),
-        },
-        Command::TrainTeacher(c) => {
-            let record = stages::train_teacher(&circle(&c, "train-teacher")?)?;
-            eprintln!(
-                "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
-                record.final_reconstruction_loss, record.final_kl, record.seconds
-            );
-        }
-        Command::Transfer { common, student } => {
-            let record = stages::transfer(&circle(&common, "transfer")?, &student)?;
-            eprintln!("transfer {student}: final TSL loss {:.3e}, {:.1} s", record.final_loss, record.seconds);
-        }
+        Command::GenExpert(c) => eprintln!("{}", open(&c)?.gen_expert()?),
+        Command::TrainTeacher(c) => eprintln!("{}", open(&c)?.train_teacher()?),
+        Command::Transfer { common, student } => eprintln!("{}", open(&common)?.transfer(&student)?),
         Command::Eval { common, student, expert } => {
+            let run = open(&common)?;
             if expert {
-                let ctx = tennis(&common, "eval --expert")?;
-                return print_expert(&ctx, &stages::eval_expert(&ctx)?);
+                let ctx = run.tennis("eval --expert")?;
+                return print_expert(ctx, &stages::eval_expert(ctx)?);
             }
-            let ctx = circle(&common, "eval")?;
-            let students = match student {
-                Some(s) => vec![s],
-                None => ctx.config.config.students.keys().cloned().collect(),
-            };
-            print_json(&stages::eval(&ctx, &students)?)?;
+            print_json(&run.eval(student.as_deref())?)?;
+            eprintln!("wrote {}", run.report_path().display());
         }
-        Command::Run(c) => match context(&c)? {
-            Run::Circle(ctx) => {
-                let summary = stages::run(&ctx)?;
-                print_json(&summary)?;
-                eprintln!("wrote {}", ctx.dir.report().display());
-            }
-            Run::Tennis(ctx) => {
-                let (training, report, dataset) = stages::run_tennis(&ctx)?;
-                print_training(&training);
-                print_expert(&ctx, &report)?;
-                print_dataset(&dataset);
-            }
-        },
+        Command::Run(c) => {
+            let run = open(&c)?;
+            print_json(&run.run()?)?;
+            eprintln!("wrote {}", run.report_path().display());
+        }
         Command::Bench { device, steps, json } => {
             let result = tsl_pipeline::bench::run(device, steps)?;
             if json {

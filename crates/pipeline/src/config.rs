@@ -1,17 +1,16 @@
-//! The TOML run configuration: every setting of a run, with unknown or ill-typed keys refused
-//! in one line that names the file and the key.
+//! The Circle run's TOML configuration (`task = "circle"`): every setting of the run. How configs
+//! are read and checked is in [`crate::settings`].
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
-use serde::de::DeserializeOwned;
+use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, CircleExpert, CircleTask};
 use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_transfer::{PoolConfig, TransferConfig};
 
-use crate::tennis_config::TennisRun;
+use crate::settings::{Loaded, RunHeader, RunSettings};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -35,6 +34,9 @@ pub struct Config {
     #[serde(default)]
     pub direct: DirectConfig,
 }
+
+/// A Circle run's config.
+pub type LoadedConfig = Loaded<Config>;
 
 /// A robot body: link lengths and the posture its IK keeps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -90,93 +92,6 @@ impl Default for DirectConfig {
     fn default() -> Self {
         Self { enabled: true }
     }
-}
-
-/// What every task's run config offers the stages.
-pub trait RunSettings: Serialize + DeserializeOwned {
-    /// Checks what types cannot; the message names the table and field.
-    fn validate(&self) -> Result<()>;
-    /// The keys every run config starts with.
-    fn header(&self) -> RunHeader<'_>;
-}
-
-/// The run-wide keys of a config: output folder, seed and backend.
-pub struct RunHeader<'a> {
-    pub out: &'a Path,
-    pub seed: u64,
-    pub device: DeviceKind,
-}
-
-/// A parsed config with where it came from and its fingerprint.
-#[derive(Debug, Clone)]
-pub struct Loaded<T> {
-    pub config: T,
-    pub path: PathBuf,
-    /// Hash of the parsed config (so comments and formatting do not change it).
-    pub hash: String,
-}
-
-/// A Circle run's config.
-pub type LoadedConfig = Loaded<Config>;
-
-impl<T: RunSettings> Loaded<T> {
-    pub fn load(path: &Path) -> Result<Self> {
-        Self::parse(&read_config(path)?, path)
-    }
-
-    pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let config: T = parse_toml(text, path)?;
-        config.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let hash = tsl_artifacts::content_hash(serde_json::to_string(&config)?.as_bytes());
-        Ok(Self { config, path: path.to_path_buf(), hash })
-    }
-}
-
-fn read_config(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))
-}
-
-/// A config of any task, told apart by its `task` key.
-#[derive(Debug, Clone)]
-pub enum AnyConfig {
-    Circle(LoadedConfig),
-    Tennis(Loaded<TennisRun>),
-}
-
-impl AnyConfig {
-    pub fn load(path: &Path) -> Result<Self> {
-        let text = read_config(path)?;
-        #[derive(Deserialize)]
-        struct TaskOnly {
-            task: String,
-        }
-        // Only the `task` key is read here; the full parse below reports every other problem.
-        let task = toml::from_str::<TaskOnly>(&text).map(|t| t.task).unwrap_or_default();
-        match task.as_str() {
-            "tennis" => Ok(Self::Tennis(Loaded::parse(&text, path)?)),
-            "circle" | "" => Ok(Self::Circle(Loaded::parse(&text, path)?)),
-            other => {
-                bail!("{}: field `task`: unknown task `{other}` (this build knows circle, tennis)", path.display())
-            }
-        }
-    }
-}
-
-/// Deserialises with the key path in the error: `file:line: key.path: message`.
-fn parse_toml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
-    let line_of =
-        |span: Option<std::ops::Range<usize>>| span.map(|s| text[..s.start.min(text.len())].lines().count().max(1));
-    let deserializer = toml::Deserializer::parse(text).map_err(|e| {
-        let line = line_of(e.span()).map(|l| format!(":{l}")).unwrap_or_default();
-        anyhow::anyhow!("{}{line}: {}", path.display(), e.message().trim())
-    })?;
-    serde_path_to_error::deserialize(deserializer).map_err(|e| {
-        let key = e.path().to_string();
-        let inner = e.into_inner();
-        let line = line_of(inner.span()).map(|l| format!(":{l}")).unwrap_or_default();
-        let key = if key == "." { String::new() } else { format!(" `{key}`:") };
-        anyhow::anyhow!("{}{line}:{key} {}", path.display(), inner.message().trim())
-    })
 }
 
 impl RunSettings for Config {

@@ -18,6 +18,20 @@ impl RunDir {
     pub fn dataset(&self, robot: &str) -> PathBuf {
         self.root.join("expert").join(format!("{robot}_dataset.json"))
     }
+    /// A Tennis expert dataset of the teacher robot: the clean one is `expert/{robot}_dataset.json`,
+    /// the DART one `expert/{robot}_dart_dataset.json`.
+    pub fn tennis_dataset(&self, robot: &str, kind: crate::tennis_config::DatasetKind) -> PathBuf {
+        match kind {
+            crate::tennis_config::DatasetKind::Clean => self.dataset(robot),
+            crate::tennis_config::DatasetKind::Dart => {
+                self.root.join("expert").join(format!("{robot}_dart_dataset.json"))
+            }
+        }
+    }
+    /// A Tennis teacher VAE of one kind (`paper`, `aim`, ...).
+    pub fn tennis_teacher(&self, kind: &str) -> PathBuf {
+        self.root.join("teachers").join(kind).join("teacher.json")
+    }
     /// The RL expert's policy checkpoint (Tennis).
     pub fn expert_policy(&self) -> PathBuf {
         self.root.join("expert/policy.json")

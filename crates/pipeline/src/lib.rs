@@ -1,10 +1,11 @@
 //! The `tsl` pipeline: configs, the stages of a run and what they write.
 //!
 //! Circle: expert -> dataset -> teacher -> transfer -> student -> evaluation -> report; Tennis:
-//! PPO expert -> its evaluation (`expert.json`, Fig. 11) -> its balanced dataset. One function
-//! per CLI subcommand in [`stages`]; [`AnyConfig`] tells the tasks' TOML configs apart
-//! ([`LoadedConfig`] for Circle, [`TennisRun`] for Tennis) and checks them; [`bench`] times the
-//! hot loops. Depends on every library crate of the workspace; the `tsl` binary only parses
+//! PPO expert -> its evaluation (`expert.json`, Fig. 11) -> its balanced datasets -> the teacher
+//! VAEs -> the assistive games with scripted players (Fig. 12, 13) -> report. The stages live in
+//! [`stages`]; [`TaskRun`] is the one place a task is picked (it holds the subcommands);
+//! [`AnyConfig`] tells the tasks' TOML configs apart ([`LoadedConfig`] for Circle, [`TennisRun`]
+//! for Tennis) and [`settings`] reads and checks them; [`bench`] times the hot loops. Depends on every library crate of the workspace; the `tsl` binary only parses
 //! arguments and calls in here.
 
 pub mod bench;
@@ -13,12 +14,19 @@ pub mod figures;
 pub mod layout;
 pub mod progress;
 mod report_page;
+pub mod settings;
 pub mod stages;
 pub mod summary;
+pub mod task;
 pub mod tennis_config;
 pub mod tennis_figures;
+mod tennis_report;
+pub mod tennis_summary;
 
-pub use config::{AnyConfig, Config, Loaded, LoadedConfig, RunSettings};
+pub use config::{Config, LoadedConfig};
+pub use settings::{Loaded, RunSettings};
 pub use stages::Context;
 pub use summary::Summary;
+pub use task::{AnyConfig, TaskRun};
 pub use tennis_config::TennisRun;
+pub use tennis_summary::TennisSummary;

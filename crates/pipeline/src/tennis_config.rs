@@ -1,16 +1,20 @@
 //! The TOML config of a Tennis run (`task = "tennis"`): the task's every constant, the 4R
-//! teacher's body, its PPO training, its evaluation and its dataset.
+//! teacher's body, its PPO training, its evaluation, its datasets, the teacher VAEs and the
+//! assistive games that judge them. The keys a Circle run has too (`[teacher_training]`,
+//! `[eval]`) mean the same here.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
+use tsl_assist::{LookaheadConfig, PlayerConfig, TremorConfig};
 use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_kinematics::PlanarChain;
-use tsl_models::DeviceKind;
+use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_ppo::PpoConfig;
 
-use crate::config::{RunHeader, RunSettings};
+use crate::settings::{RunHeader, RunSettings};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -27,6 +31,154 @@ pub struct TennisRun {
     pub expert_training: ExpertTraining,
     pub expert_eval: ExpertEval,
     pub dataset: TennisDatasetConfig,
+    /// The settings every teacher VAE shares (Sect. 5.2, 6.2); each `[teachers.KIND]` says how
+    /// its z is made and may change the KL weight.
+    pub teacher_training: VaeTrainingConfig,
+    pub teachers: BTreeMap<String, TeacherKind>,
+    /// The assistive games (Fig. 13) and the z sweep.
+    pub eval: AssistEval,
+}
+
+/// Where a Tennis teacher's code z comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatentSource {
+    /// The paper's conditional VAE: z from the encoder of (state, action), Eq. 1-4.
+    Encoder,
+    /// Beyond the paper: z is the shot's impact height, standardised over the dataset, plus
+    /// Gaussian smoothing noise: a person sets z as the aim.
+    Aim,
+}
+
+/// Which expert games a teacher learns from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DatasetKind {
+    /// The expert playing as trained.
+    Clean,
+    /// DART: the expert's joints pushed by actuator noise (`dataset.dart_noise`) while its
+    /// clean actions are recorded, so the data show how to recover from small errors.
+    Dart,
+}
+
+/// One teacher VAE of the run: `[teachers.paper]`, `[teachers.aim]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TeacherKind {
+    pub latent: LatentSource,
+    /// Replaces `[teacher_training] kl_weight` for this teacher.
+    #[serde(default)]
+    pub kl_weight: Option<f64>,
+    /// `aim` only: the standard deviation of the smoothing noise around the standardised label.
+    #[serde(default)]
+    pub code_std: Option<f64>,
+    /// The datasets it learns from, concatenated (default: the clean one).
+    #[serde(default = "clean_only")]
+    pub data: Vec<DatasetKind>,
+}
+
+fn clean_only() -> Vec<DatasetKind> {
+    vec![DatasetKind::Clean]
+}
+
+impl TeacherKind {
+    /// The training settings of this teacher.
+    pub fn training(&self, shared: &VaeTrainingConfig) -> VaeTrainingConfig {
+        let mut t = shared.clone();
+        if let Some(w) = self.kl_weight {
+            t.kl_weight = w;
+        }
+        t
+    }
+}
+
+/// The games that judge the teachers: every player plays `games` seeded whole games with every
+/// agent (the same serves for all), and every agent plays `games_per_z` games at each z of the
+/// grid (what z does to the impact height).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AssistEval {
+    pub games: usize,
+    /// The z grid: `z_points` evenly spaced values over `z_range`.
+    pub z_range: [f64; 2],
+    pub z_points: usize,
+    pub games_per_z: usize,
+    /// Actuator noise levels (rad/s on every joint) of the noise-tolerance test (`const` player).
+    pub noise_std: Vec<f64>,
+    #[serde(default)]
+    pub tremor: TremorSettings,
+    #[serde(default)]
+    pub lookahead: LookaheadSettings,
+}
+
+/// `[eval.tremor]`: see `tsl_assist::TremorConfig`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TremorSettings {
+    pub std: f64,
+    pub rho: f64,
+}
+
+impl Default for TremorSettings {
+    fn default() -> Self {
+        let t = TremorConfig::default();
+        Self { std: t.std, rho: t.rho }
+    }
+}
+
+/// `[eval.lookahead]`: see `tsl_assist::LookaheadConfig`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LookaheadSettings {
+    pub z_range: [f64; 2],
+    pub candidates: usize,
+    pub every: usize,
+    pub horizon: usize,
+    pub drop_penalty: f64,
+    pub accuracy: f64,
+    pub scale: f64,
+}
+
+impl Default for LookaheadSettings {
+    fn default() -> Self {
+        let c = LookaheadConfig::default();
+        Self {
+            z_range: c.z_range,
+            candidates: c.candidates,
+            every: c.every,
+            horizon: c.horizon,
+            drop_penalty: c.drop_penalty,
+            accuracy: c.accuracy,
+            scale: c.scale,
+        }
+    }
+}
+
+impl AssistEval {
+    /// The z grid.
+    pub fn z_grid(&self) -> Vec<f64> {
+        let [lo, hi] = self.z_range;
+        let k = self.z_points;
+        (0..k).map(|i| if k == 1 { lo } else { lo + (hi - lo) * i as f64 / (k - 1) as f64 }).collect()
+    }
+
+    /// The three scripted players, in report order.
+    pub fn players(&self) -> Vec<PlayerConfig> {
+        let l = &self.lookahead;
+        vec![
+            PlayerConfig::Const,
+            PlayerConfig::Tremor(TremorConfig { std: self.tremor.std, rho: self.tremor.rho }),
+            PlayerConfig::Lookahead(LookaheadConfig {
+                z_range: l.z_range,
+                candidates: l.candidates,
+                every: l.every,
+                horizon: l.horizon,
+                drop_penalty: l.drop_penalty,
+                accuracy: l.accuracy,
+                scale: l.scale,
+            }),
+        ]
+    }
 }
 
 /// A robot body for the Tennis task.
@@ -72,6 +224,10 @@ pub struct TennisDatasetConfig {
     pub bins: usize,
     /// The impact heights the dataset covers (shots landing outside are left out).
     pub impact_range: [f64; 2],
+    /// Actuator noise (rad/s on every joint) of the DART dataset, played as many games as the
+    /// clean one; 0 or absent: no DART dataset.
+    #[serde(default)]
+    pub dart_noise: f64,
 }
 
 impl RunSettings for TennisRun {
@@ -106,7 +262,11 @@ impl RunSettings for TennisRun {
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
             bail!("[dataset] `impact_range`: expected [lo, hi] with lo < hi, got {:?}", d.impact_range);
         }
-        Ok(())
+        if !(d.dart_noise.is_finite() && d.dart_noise >= 0.0) {
+            bail!("[dataset] `dart_noise`: expected a value >= 0 (rad/s), got {}", d.dart_noise);
+        }
+        self.validate_teachers()?;
+        self.validate_eval()
     }
 
     fn header(&self) -> RunHeader<'_> {
@@ -115,6 +275,61 @@ impl RunSettings for TennisRun {
 }
 
 impl TennisRun {
+    fn validate_teachers(&self) -> Result<()> {
+        let t = &self.teacher_training;
+        if t.latent_dim != 1 || t.epochs == 0 || t.batch == 0 {
+            bail!("[teacher_training]: the Tennis teachers have a 1-D z (latent_dim = 1), epochs and batch >= 1");
+        }
+        if self.teachers.is_empty() {
+            bail!("[teachers]: name at least one teacher, e.g. [teachers.paper] latent = \"encoder\"");
+        }
+        for (name, k) in &self.teachers {
+            let table = format!("[teachers.{name}]");
+            if let Some(w) = k.kl_weight.filter(|w| !(w.is_finite() && *w >= 0.0)) {
+                bail!("{table} `kl_weight`: expected a value >= 0, got {w}");
+            }
+            match (k.latent, k.code_std) {
+                (LatentSource::Aim, None) => bail!("{table} `code_std`: an aim teacher needs its code noise, e.g. 0.1"),
+                (LatentSource::Aim, Some(s)) if !(s.is_finite() && s > 0.0) => {
+                    bail!("{table} `code_std`: expected a value > 0, got {s}")
+                }
+                (LatentSource::Encoder, Some(_)) => {
+                    bail!("{table} `code_std`: only an aim teacher has one (its z is not inferred)")
+                }
+                _ => {}
+            }
+            if k.data.is_empty() {
+                bail!("{table} `data`: name at least one dataset (\"clean\", \"dart\")");
+            }
+            if k.data.contains(&DatasetKind::Dart) && self.dataset.dart_noise == 0.0 {
+                bail!("{table} `data`: \"dart\" needs [dataset] dart_noise > 0");
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_eval(&self) -> Result<()> {
+        let e = &self.eval;
+        if e.games == 0 || e.z_points < 2 || e.games_per_z == 0 {
+            bail!("[eval]: games and games_per_z must be at least 1 and z_points at least 2");
+        }
+        if !(e.z_range[0].is_finite() && e.z_range[1].is_finite() && e.z_range[0] < e.z_range[1]) {
+            bail!("[eval] `z_range`: expected [lo, hi] with lo < hi, got {:?}", e.z_range);
+        }
+        if let Some(n) = e.noise_std.iter().find(|n| !(n.is_finite() && **n >= 0.0)) {
+            bail!("[eval] `noise_std`: expected levels >= 0 (rad/s), got {n}");
+        }
+        let t = &e.tremor;
+        if !(t.std.is_finite() && t.std >= 0.0 && (0.0..1.0).contains(&t.rho)) {
+            bail!("[eval.tremor]: expected std >= 0 and rho in [0, 1), got std {} and rho {}", t.std, t.rho);
+        }
+        let l = &e.lookahead;
+        if l.candidates == 0 || l.every == 0 || l.horizon == 0 || !(l.scale > 0.0) {
+            bail!("[eval.lookahead]: candidates, every and horizon must be at least 1 and scale > 0");
+        }
+        Ok(())
+    }
+
     pub fn teacher_chain(&self) -> Result<PlanarChain> {
         PlanarChain::new(self.teacher.links.clone()).map_err(|e| anyhow::anyhow!("[teacher] `links`: {e}"))
     }

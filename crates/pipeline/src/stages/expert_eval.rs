@@ -1,17 +1,14 @@
 //! `tsl eval --expert`: the Tennis expert playing whole games (paper reward only) at each target
-//! height, written to `expert.json` with the figures of Fig. 11; `tsl gen-expert` for Tennis,
-//! its rollouts cut into shots and balanced over impact heights; and `tsl run` for Tennis.
+//! height, written to `expert.json` with the figures of Fig. 11.
 
 use std::time::Instant;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_envs::tennis::{RecordedStep, balance_shots, play_games, split_shots};
-use tsl_envs::{Dataset, DatasetMeta};
+use tsl_envs::tennis::{RecordedStep, play_games};
 use tsl_report::{mean, median, quantile};
-use tsl_rng::Rng;
 
-use super::expert_training::{ExpertTrainingRecord, load_expert, train_expert};
+use super::expert_training::load_expert;
 use super::{Context, seconds};
 use crate::tennis_config::TennisRun;
 use crate::tennis_figures::write_expert_figures;
@@ -137,83 +134,4 @@ pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
     let Some(drawn) = drawn else { bail!("[expert_eval]: no game was recorded") };
     write_expert_figures(ctx, &report, &drawn, &meta.history)?;
     Ok(report)
-}
-
-/// `tsl run` for Tennis: train (or resume) the expert, evaluate it, then make its dataset.
-pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<(ExpertTrainingRecord, ExpertReport, TennisDatasetRecord)> {
-    let training = train_expert(ctx, false)?;
-    let report = eval_expert(ctx)?;
-    Ok((training, report, gen_tennis_dataset(ctx)?))
-}
-
-/// What `gen-expert` wrote for Tennis (also in `records/expert.json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TennisDatasetRecord {
-    pub robot: String,
-    pub games: usize,
-    /// Shots per impact-height bin before balancing, and kept per bin.
-    pub shots_per_bin: Vec<usize>,
-    pub shots_outside: usize,
-    pub kept_per_bin: usize,
-    pub samples: usize,
-    pub seconds: f64,
-}
-
-/// `tsl gen-expert` for Tennis: the expert plays `dataset.games` games; their shots, balanced
-/// over impact heights, make the (state, action) dataset of the teacher VAE.
-pub fn gen_tennis_dataset(ctx: &Context<TennisRun>) -> Result<TennisDatasetRecord> {
-    let cfg = &ctx.config.config;
-    let d = &cfg.dataset;
-    let (agent, _) = load_expert(ctx)?;
-    let start = Instant::now();
-    let batches = d.games.div_ceil(d.num_envs);
-    let bar = ctx.bars.task("expert games", batches as u64);
-    let mut shots = Vec::new();
-    for b in 0..batches {
-        let games = d.num_envs.min(d.games - b * d.num_envs);
-        let mut env = cfg.teacher_env(games, cfg.tennis.max_steps)?;
-        let all: Vec<usize> = (0..games).collect();
-        let played = play_games(&mut env, ctx.seed_for(&format!("expert dataset {b}")), &all, |obs| agent.act(obs));
-        shots.extend(played.records.iter().flat_map(|game| split_shots(game)));
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    let mut rng = Rng::seed_from(ctx.seed_for("expert dataset balance"));
-    let balanced = balance_shots(shots, d.bins, d.impact_range, &mut rng);
-    if balanced.per_bin == 0 {
-        bail!(
-            "[dataset] `bins`: some impact-height bin got no shot ({:?} per bin); play more games or use fewer bins",
-            balanced.counts
-        );
-    }
-    let dof = cfg.teacher.links.len();
-    let meta = DatasetMeta {
-        task: "tennis".into(),
-        robot: cfg.teacher.robot.clone(),
-        links: cfg.teacher.links.clone(),
-        dt: cfg.tennis.dt,
-        seed: ctx.seed,
-        trajectories: balanced.shots.len(),
-        steps_per_trajectory: 0,
-        state_dim: dof + 5,
-        action_dim: dof,
-        config_hash: ctx.config.hash.clone(),
-        segments: balanced.shots.iter().map(|s| s.len).collect(),
-        segment_labels: balanced.shots.iter().map(|s| s.impact).collect(),
-    };
-    let states = balanced.shots.iter().flat_map(|s| s.obs.iter().copied()).collect();
-    let actions = balanced.shots.iter().flat_map(|s| s.actions.iter().copied()).collect();
-    let data = Dataset { meta, states, actions };
-    data.save(&ctx.dir.dataset(&cfg.teacher.robot))?;
-    let record = TennisDatasetRecord {
-        robot: cfg.teacher.robot.clone(),
-        games: d.games,
-        shots_per_bin: balanced.counts,
-        shots_outside: balanced.outside,
-        kept_per_bin: balanced.per_bin,
-        samples: data.len(),
-        seconds: seconds(start),
-    };
-    ctx.save_record("expert", &record)?;
-    Ok(record)
 }

@@ -1,4 +1,5 @@
-//! The stages of a run, in the paper's order: expert -> teacher -> transfer -> evaluation.
+//! The stages of a run, in the paper's order: expert -> teacher -> transfer -> evaluation (Tennis:
+//! PPO expert -> its evaluation -> datasets -> teachers -> assistive games).
 //! Each reads what the stage before it wrote in the run folder and writes its own files and a
 //! record of what it measured.
 
@@ -6,6 +7,9 @@ mod eval;
 mod expert_eval;
 mod expert_training;
 mod teacher;
+mod tennis_dataset;
+mod tennis_eval;
+mod tennis_teacher;
 mod transfer;
 
 use std::path::Path;
@@ -16,16 +20,18 @@ use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
 
 pub use eval::{StudentEval, eval};
-pub use expert_eval::{
-    DrawnGame, ExpertReport, TargetReport, TennisDatasetRecord, eval_expert, gen_tennis_dataset, run_tennis,
-};
+pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
+pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
+pub use tennis_eval::{AgentGames, RANDOM_INIT, TennisEvalRecord, ZSweepPoint, agent_name, eval_tennis, run_tennis};
+pub use tennis_teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
 pub use transfer::{TransferRecord, transfer};
 
-use crate::config::{Config, Loaded, RunSettings};
+use crate::config::Config;
 use crate::layout::RunDir;
 use crate::progress::Bars;
+use crate::settings::{Loaded, RunSettings};
 use crate::summary::Summary;
 use tsl_models::DeviceKind;
 

@@ -1,0 +1,244 @@
+//! `tsl eval` for Tennis: the assistive games that judge the teachers (Fig. 13 and beyond).
+//!
+//! For every agent (each teacher kind's decoder, and a randomly initialised decoder of the same
+//! shape) the z sweep tells what z does (whole games at each z of the grid, z held); the scripted
+//! players learn the agent from it and then play `eval.games` seeded whole games with it; the
+//! `const` player also plays under actuator noise. The PPO expert plays the same serves, given
+//! the target, as the reference row. Then summary.json, the figures and report.html.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use burn::tensor::Device;
+use serde::{Deserialize, Serialize};
+use tsl_assist::{DecoderAgent, Player, PlayerConfig, ZCurve, play_assisted, sweep_z};
+use tsl_envs::tennis::play_games;
+use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
+use tsl_report::{mean, spearman};
+
+use super::expert_training::{ExpertTrainingRecord, load_expert};
+use super::tennis_dataset::TennisDatasetsRecord;
+use super::tennis_teacher::TennisTeacherRecord;
+use super::transfer::require;
+use super::{Context, seconds};
+use crate::tennis_config::TennisRun;
+use crate::tennis_summary::{ExpertRow, NoisePoint, TeacherRow, TennisSummary, TennisTimings, ZCurvePoint};
+
+/// Every game of one agent, kept for the figures (`records/eval_tennis.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct AgentGames {
+    /// Wall contacts of each game, per player.
+    pub bounces: BTreeMap<String, Vec<usize>>,
+    /// The z sweep: per z, the impact heights and the contacts of each game.
+    pub z_sweep: Vec<ZSweepPoint>,
+    pub noise: Vec<NoisePoint>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ZSweepPoint {
+    pub z: f64,
+    pub impacts: Vec<f64>,
+    pub bounces: Vec<usize>,
+}
+
+/// What the games measured: per agent (`teacher KIND`, `random init`) and the expert's row.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TennisEvalRecord {
+    pub agents: BTreeMap<String, AgentGames>,
+    pub expert_bounces: Vec<usize>,
+    pub players: Vec<String>,
+}
+
+/// The name an agent has in the records and figures.
+pub fn agent_name(kind: &str) -> String {
+    format!("teacher {kind}")
+}
+pub const RANDOM_INIT: &str = "random init";
+
+fn load_teacher_agent(ctx: &Context<TennisRun>, kind: &str, device: &Device) -> Result<(Decoder, DecoderAgent)> {
+    let cfg = &ctx.config.config;
+    let path = ctx.dir.tennis_teacher(kind);
+    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
+    let expect = Expectation { task: Some("tennis"), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
+    let (decoder, _) = load_decoder(&path, &expect, device)?;
+    let agent = DecoderAgent::new(DenseMlp::from_mlp(decoder.mlp()), cfg.teacher.links.len())
+        .map_err(|e| anyhow::anyhow!("{}: field `architecture`: {e}", path.display()))?;
+    Ok((decoder, agent))
+}
+
+/// Plays every game of one agent: the z sweep, each player, the noise levels.
+fn play_agent(ctx: &Context<TennisRun>, name: &str, agent: &DecoderAgent) -> Result<AgentGames> {
+    let cfg = &ctx.config.config;
+    let e = &cfg.eval;
+    let max_steps = cfg.tennis.max_steps;
+    let mut sweep_env = cfg.teacher_env(e.games_per_z, max_steps)?;
+    let curve = sweep_z(&mut sweep_env, agent, &e.z_grid(), ctx.seed_for("assist z sweep"));
+    let games_seed = ctx.seed_for("assist games");
+    let mut bounces = BTreeMap::new();
+    for player in e.players() {
+        let mut env = cfg.teacher_env(e.games, max_steps)?;
+        let seed = ctx.seed_for(&format!("player {} {name}", player.name()));
+        let mut p = Player::new(player.clone(), curve.clone(), &env, seed);
+        let played = play_assisted(&mut env, agent, &mut p, games_seed, &[]);
+        bounces.insert(player.name().to_string(), played.scores.iter().map(|s| s.bounces).collect());
+    }
+    let noise = noise_tolerance(ctx, name, agent, &curve)?;
+    let z_sweep =
+        curve.points.into_iter().map(|p| ZSweepPoint { z: p.z, impacts: p.impacts, bounces: p.bounces }).collect();
+    Ok(AgentGames { bounces, z_sweep, noise })
+}
+
+/// The `const` player's games under each actuator noise level.
+fn noise_tolerance(
+    ctx: &Context<TennisRun>,
+    name: &str,
+    agent: &DecoderAgent,
+    curve: &ZCurve,
+) -> Result<Vec<NoisePoint>> {
+    let cfg = &ctx.config.config;
+    let e = &cfg.eval;
+    e.noise_std
+        .iter()
+        .map(|&std| {
+            let mut env = cfg.teacher_env(e.games, cfg.tennis.max_steps)?;
+            env.set_action_noise(std);
+            let mut p = Player::new(PlayerConfig::Const, curve.clone(), &env, ctx.seed_for(&format!("noise {name}")));
+            let played = play_assisted(&mut env, agent, &mut p, ctx.seed_for("assist games"), &[]);
+            Ok(NoisePoint {
+                noise_std: std,
+                tip_noise_cm: 100.0 * env.action_noise().mean_tip_displacement(),
+                mean_bounces: mean_bounces(&played.scores.iter().map(|s| s.bounces).collect::<Vec<_>>()),
+            })
+        })
+        .collect()
+}
+
+fn mean_bounces(bounces: &[usize]) -> f64 {
+    mean(&bounces.iter().map(|&b| b as f64).collect::<Vec<_>>())
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// Spearman(z, mean impact) and the range of the mean impacts over the z that reached the wall.
+fn z_statistics(sweep: &[ZSweepPoint]) -> (Option<f64>, Option<f64>, Vec<ZCurvePoint>) {
+    let curve: Vec<ZCurvePoint> = sweep
+        .iter()
+        .map(|p| ZCurvePoint { z: p.z, mean_impact: finite(mean(&p.impacts)), mean_bounces: mean_bounces(&p.bounces) })
+        .collect();
+    let known: Vec<(f64, f64)> = curve.iter().filter_map(|p| Some((p.z, p.mean_impact?))).collect();
+    let (zs, hs): (Vec<f64>, Vec<f64>) = known.iter().copied().unzip();
+    let range = (hs.len() >= 2).then(|| {
+        hs.iter().copied().fold(f64::NEG_INFINITY, f64::max) - hs.iter().copied().fold(f64::INFINITY, f64::min)
+    });
+    (spearman(&zs, &hs), range, curve)
+}
+
+/// `tsl eval` for Tennis.
+pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
+    let cfg = &ctx.config.config;
+    let device = ctx.device()?;
+    let start = Instant::now();
+    let kinds: Vec<String> = cfg.teachers.keys().cloned().collect();
+    let bar = ctx.bars.task("assistive games", kinds.len() as u64 + 2);
+    let mut agents = BTreeMap::new();
+    let mut shape = None;
+    for kind in &kinds {
+        let (decoder, agent) = load_teacher_agent(ctx, kind, &device)?;
+        shape = Some(decoder.shape());
+        agents.insert(agent_name(kind), play_agent(ctx, kind, &agent)?);
+        bar.inc(1);
+    }
+    device.seed(ctx.seed_for("random init tennis"));
+    let random = Decoder::new(&shape.context("[teachers]: no teacher to evaluate")?, &device);
+    let random_agent =
+        DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), cfg.teacher.links.len()).map_err(anyhow::Error::msg)?;
+    agents.insert(RANDOM_INIT.to_string(), play_agent(ctx, RANDOM_INIT, &random_agent)?);
+    bar.inc(1);
+    let (expert, _) = load_expert(ctx)?;
+    let mut env = cfg.teacher_env(cfg.eval.games, cfg.tennis.max_steps)?;
+    let expert_bounces: Vec<usize> = play_games(&mut env, ctx.seed_for("assist games"), &[], |obs| expert.act(obs))
+        .scores
+        .iter()
+        .map(|s| s.bounces)
+        .collect();
+    bar.finish_and_clear();
+    let eval_seconds = seconds(start);
+
+    let players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
+    let record = TennisEvalRecord { agents, expert_bounces, players };
+    ctx.save_record("eval_tennis", &record)?;
+    let summary = summarise(ctx, &record, eval_seconds)?;
+    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+    let teachers = teacher_records(ctx)?;
+    crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
+    Ok(summary)
+}
+
+/// Every teacher's training record, in name order.
+pub(crate) fn teacher_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, TennisTeacherRecord>> {
+    let hint = format!("train-teacher --config {}", ctx.config.path.display());
+    ctx.config
+        .config
+        .teachers
+        .keys()
+        .map(|k| Ok((k.clone(), ctx.load_record(&format!("teacher_{k}"), &hint)?)))
+        .collect()
+}
+
+fn summarise(ctx: &Context<TennisRun>, record: &TennisEvalRecord, eval_seconds: f64) -> Result<TennisSummary> {
+    let cfg = &ctx.config.config;
+    let path = ctx.config.path.display();
+    let training: ExpertTrainingRecord =
+        ctx.load_record("expert_training", &format!("train-expert --config {path}"))?;
+    let datasets: TennisDatasetsRecord = ctx.load_record("expert", &format!("gen-expert --config {path}"))?;
+    let teachers = teacher_records(ctx)?;
+    let per_player = |games: &AgentGames| -> BTreeMap<String, f64> {
+        games.bounces.iter().map(|(p, b)| (p.clone(), mean_bounces(b))).collect()
+    };
+    let random = &record.agents[RANDOM_INIT];
+    let mut rows = BTreeMap::new();
+    for (kind, t) in &teachers {
+        let games = &record.agents[&agent_name(kind)];
+        let (z_impact_spearman, z_impact_range_m, z_curve) = z_statistics(&games.z_sweep);
+        rows.insert(
+            kind.clone(),
+            TeacherRow {
+                final_reconstruction_loss: t.final_reconstruction_loss,
+                final_kl: t.final_kl,
+                mean_bounces: per_player(games),
+                random_init_mean_bounces: per_player(random),
+                z_impact_spearman,
+                z_impact_range_m,
+                noise_tolerance: games.noise.clone(),
+                z_curve,
+            },
+        );
+    }
+    Ok(TennisSummary {
+        task: "tennis".into(),
+        device: ctx.device_kind.to_string(),
+        seed: ctx.seed,
+        timings_s: TennisTimings {
+            expert_training: training.train_s,
+            dataset: datasets.seconds,
+            teacher: teachers.iter().map(|(k, t)| (k.clone(), t.seconds)).collect(),
+            eval: eval_seconds,
+        },
+        expert: ExpertRow { mean_bounces: mean_bounces(&record.expert_bounces) },
+        teachers: rows,
+        games: cfg.eval.games,
+    })
+}
+
+/// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
+/// teachers, play the assistive games.
+pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
+    super::train_expert(ctx, false)?;
+    super::eval_expert(ctx)?;
+    super::gen_tennis_datasets(ctx)?;
+    super::train_tennis_teachers(ctx)?;
+    eval_tennis(ctx)
+}

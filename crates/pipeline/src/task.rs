@@ -1,0 +1,160 @@
+//! The one place the pipeline picks a task: a config of any task, told apart by its `task` key,
+//! and the run it opens, whose methods are the CLI's subcommands.
+
+use std::path::Path;
+
+use anyhow::{Result, bail};
+use serde::Deserialize;
+use serde_json::Value;
+use tsl_models::DeviceKind;
+
+use crate::config::LoadedConfig;
+use crate::settings::{Loaded, read_config};
+use crate::stages::{self, Context};
+use crate::tennis_config::TennisRun;
+
+/// A config of any task, told apart by its `task` key.
+#[derive(Debug, Clone)]
+pub enum AnyConfig {
+    Circle(LoadedConfig),
+    Tennis(Loaded<TennisRun>),
+}
+
+impl AnyConfig {
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = read_config(path)?;
+        #[derive(Deserialize)]
+        struct TaskOnly {
+            task: String,
+        }
+        // Only the `task` key is read here; the full parse below reports every other problem.
+        let task = toml::from_str::<TaskOnly>(&text).map(|t| t.task).unwrap_or_default();
+        match task.as_str() {
+            "tennis" => Ok(Self::Tennis(Loaded::parse(&text, path)?)),
+            "circle" | "" => Ok(Self::Circle(Loaded::parse(&text, path)?)),
+            other => {
+                bail!("{}: field `task`: unknown task `{other}` (this build knows circle, tennis)", path.display())
+            }
+        }
+    }
+}
+
+/// A run of either task, with its folder, seed and device settled.
+pub enum TaskRun {
+    Circle(Context),
+    Tennis(Context<TennisRun>),
+}
+
+impl TaskRun {
+    /// Loads `config`; `out`, `seed` and `device` override the config's when given.
+    pub fn open(config: &Path, out: Option<&Path>, seed: Option<u64>, device: Option<DeviceKind>) -> Result<Self> {
+        Ok(match AnyConfig::load(config)? {
+            AnyConfig::Circle(c) => Self::Circle(Context::new(c, out, seed, device)),
+            AnyConfig::Tennis(c) => Self::Tennis(Context::new(c, out, seed, device)),
+        })
+    }
+
+    fn path(&self) -> &Path {
+        match self {
+            Self::Circle(ctx) => &ctx.config.path,
+            Self::Tennis(ctx) => &ctx.config.path,
+        }
+    }
+
+    /// The Tennis run, or an error naming the command and the config it needs.
+    pub fn tennis(&self, command: &str) -> Result<&Context<TennisRun>> {
+        match self {
+            Self::Tennis(ctx) => Ok(ctx),
+            Self::Circle(_) => bail!(
+                "{}: field `task`: `tsl {command}` needs a Tennis config (task = \"tennis\"), e.g. configs/tennis.toml",
+                self.path().display()
+            ),
+        }
+    }
+
+    /// `tsl gen-expert`: the teacher's expert dataset; returns a line saying what was written.
+    pub fn gen_expert(&self) -> Result<String> {
+        Ok(match self {
+            Self::Circle(ctx) => {
+                let r = stages::gen_expert(ctx)?;
+                format!("expert: {} samples in {:.2} s", r.samples, r.seconds)
+            }
+            Self::Tennis(ctx) => stages::gen_tennis_datasets(ctx)?.describe(),
+        })
+    }
+
+    /// `tsl train-teacher`: the teacher VAE (Circle) or every teacher kind (Tennis).
+    pub fn train_teacher(&self) -> Result<String> {
+        Ok(match self {
+            Self::Circle(ctx) => {
+                let r = stages::train_teacher(ctx)?;
+                format!(
+                    "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
+                    r.final_reconstruction_loss, r.final_kl, r.seconds
+                )
+            }
+            Self::Tennis(ctx) => {
+                let lines: Vec<String> = stages::train_tennis_teachers(ctx)?
+                    .iter()
+                    .map(|(kind, r)| {
+                        format!(
+                            "teacher {kind}: reconstruction {:.4}, KL {:.4}, {:.1} s",
+                            r.final_reconstruction_loss, r.final_kl, r.seconds
+                        )
+                    })
+                    .collect();
+                lines.join("\n")
+            }
+        })
+    }
+
+    /// `tsl transfer --student NAME`.
+    pub fn transfer(&self, student: &str) -> Result<String> {
+        match self {
+            Self::Circle(ctx) => {
+                let r = stages::transfer(ctx, student)?;
+                Ok(format!("transfer {student}: final TSL loss {:.3e}, {:.1} s", r.final_loss, r.seconds))
+            }
+            Self::Tennis(_) => bail!(
+                "{}: `tsl transfer` is not built for the Tennis task yet (it has train-expert, gen-expert, \
+                 train-teacher, eval, eval --expert, run)",
+                self.path().display()
+            ),
+        }
+    }
+
+    /// `tsl eval`: summary.json, the figures and report.html (Circle: of `student` or all).
+    pub fn eval(&self, student: Option<&str>) -> Result<Value> {
+        Ok(match self {
+            Self::Circle(ctx) => {
+                let students = match student {
+                    Some(s) => vec![s.to_string()],
+                    None => ctx.config.config.students.keys().cloned().collect(),
+                };
+                serde_json::to_value(stages::eval(ctx, &students)?)?
+            }
+            Self::Tennis(ctx) => {
+                if let Some(s) = student {
+                    bail!("{}: --student {s}: the Tennis run has no students yet", self.path().display());
+                }
+                serde_json::to_value(stages::eval_tennis(ctx)?)?
+            }
+        })
+    }
+
+    /// `tsl run`: every stage in order; returns the summary.
+    pub fn run(&self) -> Result<Value> {
+        Ok(match self {
+            Self::Circle(ctx) => serde_json::to_value(stages::run(ctx)?)?,
+            Self::Tennis(ctx) => serde_json::to_value(stages::run_tennis(ctx)?)?,
+        })
+    }
+
+    /// Where the run's report page is.
+    pub fn report_path(&self) -> std::path::PathBuf {
+        match self {
+            Self::Circle(ctx) => ctx.dir.report(),
+            Self::Tennis(ctx) => ctx.dir.report(),
+        }
+    }
+}

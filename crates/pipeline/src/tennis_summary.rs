@@ -1,0 +1,71 @@
+//! `summary.json` of a Tennis run: the output contract other tools read.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TennisSummary {
+    pub task: String,
+    pub device: String,
+    pub seed: u64,
+    pub timings_s: TennisTimings,
+    pub expert: ExpertRow,
+    /// One entry per teacher kind (`paper`, `aim`, ...).
+    pub teachers: BTreeMap<String, TeacherRow>,
+    /// Whole games every player played with every agent (the same serves for all).
+    pub games: usize,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TennisTimings {
+    /// PPO's wall-clock training time, summed over resumed sessions.
+    pub expert_training: f64,
+    /// Both datasets (clean and DART).
+    pub dataset: f64,
+    pub teacher: BTreeMap<String, f64>,
+    pub eval: f64,
+}
+
+/// The PPO expert on the same serves, given the target P_wall: the reference row of Fig. 13.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ExpertRow {
+    /// Wall contacts per 30 s game, mean over the games.
+    pub mean_bounces: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TeacherRow {
+    pub final_reconstruction_loss: f64,
+    pub final_kl: f64,
+    /// Wall contacts per 30 s game, mean over the player's games.
+    pub mean_bounces: BTreeMap<String, f64>,
+    /// The same players with a randomly initialised decoder of the same shape.
+    pub random_init_mean_bounces: BTreeMap<String, f64>,
+    /// Rank correlation between z and the mean impact height over the z grid (whole games at
+    /// each z); NaN (written as null) when fewer than two z reached the wall.
+    pub z_impact_spearman: Option<f64>,
+    /// The highest minus the lowest mean impact height over the grid, m.
+    pub z_impact_range_m: Option<f64>,
+    /// Contacts per game of the `const` player under actuator noise.
+    pub noise_tolerance: Vec<NoisePoint>,
+    /// The z sweep itself: mean impact height and contacts per game at each z.
+    pub z_curve: Vec<ZCurvePoint>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct NoisePoint {
+    /// Standard deviation of the noise on every joint speed, rad/s.
+    pub noise_std: f64,
+    /// The bat tip's displacement per step that the noise caused, mean over the games' steps, cm.
+    pub tip_noise_cm: f64,
+    pub mean_bounces: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ZCurvePoint {
+    pub z: f64,
+    /// NaN (null) when no ball reached the wall at this z.
+    pub mean_impact: Option<f64>,
+    pub mean_bounces: f64,
+}
