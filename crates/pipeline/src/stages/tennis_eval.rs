@@ -17,7 +17,7 @@ use tsl_envs::tennis::play_games;
 use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_report::{mean, spearman};
 
-use super::expert_training::{ExpertTrainingRecord, load_expert};
+use super::expert_training::load_expert;
 use super::tennis_dataset::TennisDatasetsRecord;
 use super::tennis_teacher::TennisTeacherRecord;
 use super::transfer::require;
@@ -157,7 +157,7 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
         DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), cfg.teacher.links.len()).map_err(anyhow::Error::msg)?;
     agents.insert(RANDOM_INIT.to_string(), play_agent(ctx, RANDOM_INIT, &random_agent)?);
     bar.inc(1);
-    let (expert, _) = load_expert(ctx)?;
+    let (expert, expert_meta) = load_expert(ctx)?;
     let mut env = cfg.teacher_env(cfg.eval.games, cfg.tennis.max_steps)?;
     let expert_bounces: Vec<usize> = play_games(&mut env, ctx.seed_for("assist games"), &[], |obs| expert.act(obs))
         .scores
@@ -170,7 +170,7 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
     let record = TennisEvalRecord { agents, expert_bounces, players };
     ctx.save_record("eval_tennis", &record)?;
-    let summary = summarise(ctx, &record, eval_seconds)?;
+    let summary = summarise(ctx, &record, expert_meta.train_seconds, eval_seconds)?;
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     let teachers = teacher_records(ctx)?;
     crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
@@ -188,11 +188,15 @@ pub(crate) fn teacher_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<Strin
         .collect()
 }
 
-fn summarise(ctx: &Context<TennisRun>, record: &TennisEvalRecord, eval_seconds: f64) -> Result<TennisSummary> {
+/// `expert_training` is PPO's training time from the expert's checkpoint.
+fn summarise(
+    ctx: &Context<TennisRun>,
+    record: &TennisEvalRecord,
+    expert_training: f64,
+    eval_seconds: f64,
+) -> Result<TennisSummary> {
     let cfg = &ctx.config.config;
     let path = ctx.config.path.display();
-    let training: ExpertTrainingRecord =
-        ctx.load_record("expert_training", &format!("train-expert --config {path}"))?;
     let datasets: TennisDatasetsRecord = ctx.load_record("expert", &format!("gen-expert --config {path}"))?;
     let teachers = teacher_records(ctx)?;
     let per_player = |games: &AgentGames| -> BTreeMap<String, f64> {
@@ -222,7 +226,7 @@ fn summarise(ctx: &Context<TennisRun>, record: &TennisEvalRecord, eval_seconds: 
         device: ctx.device_kind.to_string(),
         seed: ctx.seed,
         timings_s: TennisTimings {
-            expert_training: training.train_s,
+            expert_training,
             dataset: datasets.seconds,
             teacher: teachers.iter().map(|(k, t)| (k.clone(), t.seconds)).collect(),
             eval: eval_seconds,
