@@ -11,6 +11,7 @@
 //!   scores `drop_penalty`, each wall impact 1 + `accuracy` exp(-|impact - target| / `scale`);
 //!   ties go to the z nearest the aim.
 
+use serde::{Deserialize, Serialize};
 use tsl_envs::StepOutput;
 use tsl_envs::VecEnv;
 use tsl_envs::tennis::{TennisEnv, TennisState};
@@ -20,8 +21,9 @@ use tsl_rng::Rng;
 use crate::agent::DecoderAgent;
 use crate::games::ZCurve;
 
-/// The shaky hand of `tremor`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The shaky hand of `tremor` (`[eval.tremor]` of a Tennis config).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TremorConfig {
     /// Stationary standard deviation of the hand's offset from the aim, in z units.
     pub std: f64,
@@ -35,8 +37,9 @@ impl Default for TremorConfig {
     }
 }
 
-/// The planner of `lookahead`.
-#[derive(Debug, Clone, PartialEq)]
+/// The planner of `lookahead` (`[eval.lookahead]` of a Tennis config).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LookaheadConfig {
     /// Candidate codes, evenly spaced over `[lo, hi]`.
     pub z_range: [f64; 2],
@@ -175,7 +178,8 @@ impl Planner {
         let mut sim_obs = vec![0.0f32; games * k * od];
         let mut codes = vec![0.0f32; games * k];
         for (g, row) in obs.chunks_exact(od).enumerate() {
-            let state = state_of(row, dof);
+            // The player sees the game at the observation's f32 precision.
+            let state = TennisState::from_obs(row, dof, 0, 0);
             for (j, &z) in self.candidates.iter().enumerate() {
                 let slot = g * k + j;
                 self.sim.set_state(slot, &state);
@@ -214,19 +218,6 @@ impl Planner {
                 self.candidates[best]
             })
             .collect()
-    }
-}
-
-/// The game state an observation row shows (the player sees it at f32 precision).
-fn state_of(row: &[f32], dof: usize) -> TennisState {
-    let f = |i: usize| f64::from(row[i]);
-    TennisState {
-        q: row[..dof].iter().map(|&v| f64::from(v)).collect(),
-        ball: [f(dof), f(dof + 1)],
-        ball_velocity: [f(dof + 2), f(dof + 3)],
-        target: f(dof + 4),
-        steps: 0,
-        bounces: 0,
     }
 }
 

@@ -54,6 +54,22 @@ pub struct TennisState {
     pub bounces: usize,
 }
 
+impl TennisState {
+    /// The state an observation row of an nR arm shows (at f32 precision), with the game's
+    /// counters.
+    pub fn from_obs(obs: &[f32], dof: usize, steps: usize, bounces: usize) -> Self {
+        let f = |i: usize| f64::from(obs[i]);
+        Self {
+            q: obs[..dof].iter().map(|&v| f64::from(v)).collect(),
+            ball: [f(dof), f(dof + 1)],
+            ball_velocity: [f(dof + 2), f(dof + 3)],
+            target: f(dof + 4),
+            steps,
+            bounces,
+        }
+    }
+}
+
 struct Game {
     ball: Ball,
     target: f64,

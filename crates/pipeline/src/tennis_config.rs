@@ -106,52 +106,9 @@ pub struct AssistEval {
     /// Actuator noise levels (rad/s on every joint) of the noise-tolerance test (`const` player).
     pub noise_std: Vec<f64>,
     #[serde(default)]
-    pub tremor: TremorSettings,
+    pub tremor: TremorConfig,
     #[serde(default)]
-    pub lookahead: LookaheadSettings,
-}
-
-/// `[eval.tremor]`: see `tsl_assist::TremorConfig`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TremorSettings {
-    pub std: f64,
-    pub rho: f64,
-}
-
-impl Default for TremorSettings {
-    fn default() -> Self {
-        let t = TremorConfig::default();
-        Self { std: t.std, rho: t.rho }
-    }
-}
-
-/// `[eval.lookahead]`: see `tsl_assist::LookaheadConfig`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LookaheadSettings {
-    pub z_range: [f64; 2],
-    pub candidates: usize,
-    pub every: usize,
-    pub horizon: usize,
-    pub drop_penalty: f64,
-    pub accuracy: f64,
-    pub scale: f64,
-}
-
-impl Default for LookaheadSettings {
-    fn default() -> Self {
-        let c = LookaheadConfig::default();
-        Self {
-            z_range: c.z_range,
-            candidates: c.candidates,
-            every: c.every,
-            horizon: c.horizon,
-            drop_penalty: c.drop_penalty,
-            accuracy: c.accuracy,
-            scale: c.scale,
-        }
-    }
+    pub lookahead: LookaheadConfig,
 }
 
 impl AssistEval {
@@ -164,20 +121,7 @@ impl AssistEval {
 
     /// The three scripted players, in report order.
     pub fn players(&self) -> Vec<PlayerConfig> {
-        let l = &self.lookahead;
-        vec![
-            PlayerConfig::Const,
-            PlayerConfig::Tremor(TremorConfig { std: self.tremor.std, rho: self.tremor.rho }),
-            PlayerConfig::Lookahead(LookaheadConfig {
-                z_range: l.z_range,
-                candidates: l.candidates,
-                every: l.every,
-                horizon: l.horizon,
-                drop_penalty: l.drop_penalty,
-                accuracy: l.accuracy,
-                scale: l.scale,
-            }),
-        ]
+        vec![PlayerConfig::Const, PlayerConfig::Tremor(self.tremor), PlayerConfig::Lookahead(self.lookahead.clone())]
     }
 }
 

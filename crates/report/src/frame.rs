@@ -188,10 +188,23 @@ pub(crate) fn draw_legend<X: Ranged, Y: Ranged>(chart: &mut Chart<'_, X, Y>, wha
 /// Helpers shared by the figure tests.
 #[cfg(test)]
 pub(crate) mod testing {
+    use plotters::style::RGBColor;
+
+    /// Writes a figure the tests drew under the temp dir's `report-examples/`, to look at.
     pub(crate) fn save_example(name: &str, svg: &str) {
-        let dir = std::path::Path::new("/tmp/report-examples");
-        std::fs::create_dir_all(dir).expect("create /tmp/report-examples");
+        let dir = std::env::temp_dir().join("report-examples");
+        std::fs::create_dir_all(&dir).expect("create the examples folder");
         std::fs::write(dir.join(name), svg).expect("write example");
+    }
+
+    /// The SVG attributes of a fill of colour `c` at `opacity`.
+    pub(crate) fn fill(c: RGBColor, opacity: &str) -> String {
+        format!("opacity=\"{opacity}\" fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2)
+    }
+
+    /// The `tag` elements whose attributes contain `attrs`.
+    pub(crate) fn count(svg: &str, tag: &str, attrs: &str) -> usize {
+        svg.split(tag).skip(1).filter(|t| t.split('>').next().unwrap().contains(attrs)).count()
     }
 
     /// The text contents of the SVG's <text> elements.

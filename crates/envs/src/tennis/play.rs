@@ -98,7 +98,7 @@ pub fn play_games(
                 records[slot].push(RecordedStep {
                     obs: obs[g * od..(g + 1) * od].to_vec(),
                     action: actions[g * ad..(g + 1) * ad].to_vec(),
-                    after: state_of(&out.final_obs[g * od..(g + 1) * od], ad, score.steps, score.bounces),
+                    after: TennisState::from_obs(&out.final_obs[g * od..(g + 1) * od], ad, score.steps, score.bounces),
                     wall_contact: info.wall_contact,
                     bat_contact: info.bat_contact,
                 });
@@ -113,19 +113,6 @@ pub fn play_games(
     }
     env.set_training_reward(training);
     Played { scores, records }
-}
-
-/// The state an observation row shows (f32 precision), with the game's counters.
-fn state_of(obs: &[f32], dof: usize, steps: usize, bounces: usize) -> TennisState {
-    let f = |i: usize| f64::from(obs[i]);
-    TennisState {
-        q: obs[..dof].iter().map(|&v| f64::from(v)).collect(),
-        ball: [f(dof), f(dof + 1)],
-        ball_velocity: [f(dof + 2), f(dof + 3)],
-        target: f(dof + 4),
-        steps,
-        bounces,
-    }
 }
 
 #[cfg(test)]

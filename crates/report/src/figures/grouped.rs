@@ -160,15 +160,7 @@ pub fn grouped_box_plot(title: &str, y_label: &str, groups: &[BoxGroup]) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::testing::{assert_svg_with, save_example, texts};
-
-    fn fill(c: RGBColor, opacity: &str) -> String {
-        format!("opacity=\"{opacity}\" fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2)
-    }
-
-    fn count(svg: &str, tag: &str, attrs: &str) -> usize {
-        svg.split(tag).skip(1).filter(|t| t.split('>').next().unwrap().contains(attrs)).count()
-    }
+    use crate::frame::testing::{assert_svg_with, count, fill, save_example, texts};
 
     /// About 50 contact counts per game, deterministic, around `level`.
     fn contacts(level: f64, n: usize) -> Vec<f64> {

@@ -87,15 +87,7 @@ pub fn impact_distribution(title: &str, targets: &[ImpactSet]) -> Result<String,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::testing::{assert_svg_with, save_example};
-
-    fn fill(c: RGBColor, opacity: &str) -> String {
-        format!("opacity=\"{opacity}\" fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2)
-    }
-
-    fn count(svg: &str, tag: &str, attrs: &str) -> usize {
-        svg.split(tag).skip(1).filter(|t| t.split('>').next().unwrap().contains(attrs)).count()
-    }
+    use crate::frame::testing::{assert_svg_with, count, fill, save_example};
 
     #[test]
     fn one_box_and_one_dot_per_shot_for_each_target() {
