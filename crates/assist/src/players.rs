@@ -137,7 +137,7 @@ impl Player {
                     .collect()
             }
             PlayerConfig::Lookahead(c) => {
-                if self.steps % c.every.max(1) == 0 {
+                if self.steps.is_multiple_of(c.every.max(1)) {
                     let planner = self.planner.as_mut().expect("a lookahead player has a planner");
                     self.chosen = planner.choose(c, obs, &aims, agent);
                 }

@@ -15,6 +15,7 @@ use crate::tennis_config::TennisRun;
 
 /// A config of any task, told apart by its `task` key.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
 pub enum AnyConfig {
     Circle(LoadedConfig),
     Tennis(Loaded<TennisRun>),
@@ -40,6 +41,7 @@ impl AnyConfig {
 }
 
 /// A run of either task, with its folder, seed and device settled.
+#[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
 pub enum TaskRun {
     Circle(Context),
     Tennis(Context<TennisRun>),

@@ -268,7 +268,7 @@ impl TennisRun {
             bail!("[eval.tremor]: expected std >= 0 and rho in [0, 1), got std {} and rho {}", t.std, t.rho);
         }
         let l = &e.lookahead;
-        if l.candidates == 0 || l.every == 0 || l.horizon == 0 || !(l.scale > 0.0) {
+        if l.candidates == 0 || l.every == 0 || l.horizon == 0 || l.scale.is_nan() || l.scale <= 0.0 {
             bail!("[eval.lookahead]: candidates, every and horizon must be at least 1 and scale > 0");
         }
         Ok(())
