@@ -112,6 +112,25 @@ impl PlanarChain {
         posture: Option<&Posture>,
         options: &IkOptions,
     ) -> Result<IkSolution, KinematicsError> {
+        let solution = self.solve_ik_closest(target, q0, posture, options)?;
+        if solution.residual < options.tolerance {
+            Ok(solution)
+        } else {
+            Err(KinematicsError::NotConverged { residual: solution.residual, iterations: solution.iterations })
+        }
+    }
+
+    /// [`solve_ik`](Self::solve_ik) that also returns where it stopped when the residual is still
+    /// above tolerance (an unreachable target: the closest configuration the descent found, with
+    /// its `residual`). Err(NotConverged) only when the iteration went non-finite;
+    /// Err(WrongDof) on bad input sizes.
+    pub fn solve_ik_closest(
+        &self,
+        target: IkTarget,
+        q0: &[f64],
+        posture: Option<&Posture>,
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError> {
         self.check_dof(q0)?;
         if let Some(p) = posture {
             p.check(self.dof())?;
@@ -156,7 +175,8 @@ impl PlanarChain {
 }
 
 /// The DLS loop, shared by position and pose targets. `task` returns the task
-/// error (target - current) and the Jacobian columns at q.
+/// error (target - current) and the Jacobian columns at q. Stops converged or after
+/// `max_iterations`, returning the last iterate either way.
 fn iterate<const M: usize>(
     q0: &[f64],
     posture: Option<&Posture>,
@@ -174,11 +194,7 @@ fn iterate<const M: usize>(
         };
         let settled = norm(&posture_step) < options.tolerance;
         if (residual < options.tolerance && settled) || iterations >= options.max_iterations {
-            return if residual < options.tolerance {
-                Ok(IkSolution { q, residual, iterations })
-            } else {
-                Err(KinematicsError::NotConverged { residual, iterations })
-            };
+            return Ok(IkSolution { q, residual, iterations });
         }
         if !residual.is_finite() || q.iter().any(|v| !v.is_finite()) {
             return Err(KinematicsError::NotConverged { residual: f64::NAN, iterations });

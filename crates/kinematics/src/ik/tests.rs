@@ -133,6 +133,24 @@ fn unreachable_target_is_reported() {
     }
 }
 
+/// Out of reach, the closest solution is the arm (nearly: damping slows the last of the stretch)
+/// stretched towards the target; within reach it is the converged one.
+#[test]
+fn closest_solution_of_an_unreachable_target_points_at_it() {
+    let arm = PlanarChain::uniform(4, 1.0).unwrap();
+    let options = IkOptions::default();
+    let target = [0.9, 1.2]; // 1.5 from the base
+    let sol = arm.solve_ik_closest(IkTarget::Position(target), &[0.1; 4], None, &options).unwrap();
+    let e = arm.effector(&sol.q);
+    assert!(e[0].hypot(e[1]) > 0.98, "not stretched: {e:?}");
+    assert!((e[1].atan2(e[0]) - target[1].atan2(target[0])).abs() < 0.01, "not towards the target: {e:?}");
+    assert!((sol.residual - 0.5).abs() < 0.02 && (dist(e, target) - sol.residual).abs() < 1e-9, "{sol:?}");
+    let pose = IkTarget::Pose { position: [0.5, 0.4], orientation: 0.7, orientation_weight: 1.0 };
+    let closest = arm.solve_ik_closest(pose, &[0.1; 4], None, &options).unwrap();
+    assert_eq!(Ok(closest.clone()), arm.solve_ik(pose, &[0.1; 4], None, &options));
+    assert!(closest.residual < options.tolerance);
+}
+
 #[test]
 fn bad_sizes_are_reported() {
     let arm = PlanarChain::uniform(4, 1.0).unwrap();
