@@ -37,7 +37,7 @@ pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{Mlp, MlpShape};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{OptimConfig, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
+pub use train::{OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_vae};
 
 #[cfg(test)]

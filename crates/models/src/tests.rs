@@ -59,13 +59,14 @@ fn fit_learns_a_regression_and_stops_on_nan() {
     let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
     let mse = |m: &Mlp, _: usize| {
         let err = (m.forward(x.clone()) - y.clone()).square().mean();
-        StepLoss { total: err.clone(), parts: vec![err] }
+        StepLoss { total: err.clone(), parts: vec![("mse", err)] }
     };
     let (_, history) = fit(model, 300, &optim, "regression", mse, &mut Silent).unwrap();
     let first = history[0].loss;
     let last = history.last().unwrap().loss;
     assert!(last < first * 0.05, "loss {first} -> {last}");
-    assert_eq!(history[10].parts.len(), 1);
+    assert_eq!(history[10].parts.names().collect::<Vec<_>>(), ["mse"]);
+    assert!((history[10].part("mse") - history[10].loss).abs() < 1e-12);
 
     let model = Mlp::new(&MlpShape::new(1, &[4], 1), &device);
     let nan_at_5 = |m: &Mlp, step: usize| {
@@ -75,6 +76,29 @@ fn fit_learns_a_regression_and_stops_on_nan() {
     };
     let err = fit(model, 10, &optim, "diverging", nan_at_5, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("diverging") && err.contains("step 5"), "{err}");
+}
+
+/// Parts keep their names and the loss's order, in the record, in JSON and in the NaN error.
+#[test]
+fn loss_parts_are_named_in_records_and_errors() {
+    let device = cpu().autodiff();
+    device.seed(4);
+    let x = matrix(lcg_values(32, 5), 32, 1, &device);
+    let optim = OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
+    let loss_at = |m: &Mlp, step: usize| {
+        let out = m.forward(x.clone()).square().mean();
+        let zeta = if step == 2 { out.clone().div_scalar(0.0) } else { out.clone().mul_scalar(2.0) };
+        StepLoss { total: out.clone(), parts: vec![("zeta", zeta), ("alpha", out.mul_scalar(3.0))] }
+    };
+    let model = Mlp::new(&MlpShape::new(1, &[4], 1), &device);
+    let (_, history) = fit(model.clone(), 2, &optim, "named", loss_at, &mut Silent).unwrap();
+    let r = &history[1];
+    assert!((r.part("zeta") - 2.0 * r.loss).abs() < 1e-6 && (r.part("alpha") - 3.0 * r.loss).abs() < 1e-6);
+    assert_eq!(r.parts.get("beta"), None);
+    let json = serde_json::to_string(&r.parts).unwrap();
+    assert!(json.starts_with("{\"zeta\":") && json.contains(",\"alpha\":"), "{json}");
+    let err = fit(model, 3, &optim, "named", loss_at, &mut Silent).unwrap_err().to_string();
+    assert!(err.contains("step 2") && err.contains("loss part `zeta`"), "{err}");
 }
 
 #[test]

@@ -15,7 +15,8 @@ use burn::module::Module;
 use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Bytes, Tensor};
-use serde::{Deserialize, Serialize};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Serialize, Serializer};
 
 use crate::ModelError;
 use crate::grad_clip::clip_global_norm;
@@ -74,15 +75,64 @@ impl Progress for Silent {
 /// The loss of one step: the total to minimise and named parts to record (all scalars, `[1]`).
 pub struct StepLoss {
     pub total: Tensor<1>,
-    pub parts: Vec<Tensor<1>>,
+    pub parts: Vec<(&'static str, Tensor<1>)>,
 }
 
 /// Values of one step, read back from the device.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepRecord {
     pub step: usize,
     pub loss: f64,
-    pub parts: Vec<f64>,
+    pub parts: Parts,
+}
+
+impl StepRecord {
+    /// The value of the part `name`.
+    ///
+    /// # Panics
+    /// When the loss gave no part of that name: the names are constants of the loss that made
+    /// the record, so asking for another is a programming error.
+    pub fn part(&self, name: &str) -> f64 {
+        self.parts.get(name).unwrap_or_else(|| {
+            panic!("no loss part `{name}` in this record (it has {:?})", self.parts.names().collect::<Vec<_>>())
+        })
+    }
+}
+
+/// Named values in the order the loss gave them; serialised as a map in that order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Parts(Vec<(&'static str, f64)>);
+
+impl Parts {
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.0.iter().map(|(n, _)| *n)
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.0.iter().copied()
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl Serialize for Parts {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
 }
 
 /// Adam with its moments kept across steps: one optimiser step `(model, loss) -> model`.
@@ -165,7 +215,7 @@ where
         let loss = loss_at(&model, step);
         // One read-back per step for the total and every part.
         let mut scalars = vec![loss.total.clone().detach()];
-        scalars.extend(loss.parts.iter().map(|p| p.clone().detach()));
+        scalars.extend(loss.parts.iter().map(|(_, p)| p.clone().detach()));
         let values: Vec<f64> = Tensor::cat(scalars, 0)
             .into_data()
             .try_into_vec::<f32>()
@@ -173,14 +223,20 @@ where
             .into_iter()
             .map(f64::from)
             .collect();
-        if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+        let (total, part_values) = values.split_first().expect("the total is read back");
+        let parts = Parts(loss.parts.iter().map(|(name, _)| *name).zip(part_values.iter().copied()).collect());
+        let bad_part = parts.iter().find(|(_, v)| !v.is_finite());
+        if !total.is_finite() || bad_part.is_some() {
             progress.end();
-            let what = if bad == 0 { "loss".to_string() } else { format!("loss part {bad}") };
+            let what = match bad_part {
+                Some((name, _)) if total.is_finite() => format!("loss part `{name}`"),
+                _ => "loss".to_string(),
+            };
             return Err(ModelError::NonFinite { label: label.to_string(), step, what });
         }
         model = trainer.step(model, loss.total, optim.lr_at(step, steps));
-        history.push(StepRecord { step, loss: values[0], parts: values[1..].to_vec() });
-        progress.step(step, values[0]);
+        history.push(StepRecord { step, loss: *total, parts });
+        progress.step(step, *total);
     }
     progress.end();
     Ok((model, history))

@@ -82,15 +82,15 @@ pub fn train_vae(
         let noise = matrix(rng.normals_f32(batch * shape.latent_dim), batch, shape.latent_dim, device);
         let out = vae.forward(s, a.clone(), noise);
         let loss = vae_loss(&out, a, config.kl_weight);
-        StepLoss { total: loss.total, parts: vec![loss.reconstruction, loss.kl] }
+        StepLoss { total: loss.total, parts: vec![("reconstruction", loss.reconstruction), ("kl", loss.kl)] }
     };
     let (model, history) = fit(model, steps, &config.optim, label, loss_at, progress)?;
     Ok((model, epoch_means(&history, per_epoch)))
 }
 
 fn epoch_means(history: &[StepRecord], per_epoch: usize) -> EpochLosses {
-    let mean_of = |part: usize| {
-        history.chunks(per_epoch).map(|c| c.iter().map(|r| r.parts[part]).sum::<f64>() / c.len() as f64).collect()
+    let mean_of = |part: &str| {
+        history.chunks(per_epoch).map(|c| c.iter().map(|r| r.part(part)).sum::<f64>() / c.len() as f64).collect()
     };
-    EpochLosses { reconstruction: mean_of(0), kl: mean_of(1) }
+    EpochLosses { reconstruction: mean_of("reconstruction"), kl: mean_of("kl") }
 }

@@ -15,7 +15,7 @@ use crate::PpoError;
 use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
+use crate::loss::{LossTargets, LossWeights, PpoLoss, normalize_advantages, ppo_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 
@@ -280,12 +280,12 @@ impl Ppo {
             rollout_seconds += rollout_start.elapsed().as_secs_f64();
             let update_start = Instant::now();
             let lr = c.lr_at(self.updates, total_updates);
-            let mut last = [0.0f32; 6];
+            let mut last = MinibatchStats::default();
             'epochs: for _ in 0..c.update_epochs {
                 rng.shuffle(&mut order);
                 for mb in order.chunks_exact(mb_size) {
                     last = self.minibatch_step(&buffer, mb, &weights, lr)?;
-                    if c.target_kl.is_some_and(|k| f64::from(last[4]) > k) {
+                    if c.target_kl.is_some_and(|k| f64::from(last.approx_kl) > k) {
                         break 'epochs;
                     }
                 }
@@ -301,17 +301,17 @@ impl Ppo {
                 seconds: self.train_seconds,
                 mean_return: finite(mean_return),
                 mean_length: finite(mean_length),
-                policy_loss: f64::from(last[1]),
-                value_loss: f64::from(last[2]),
-                entropy: f64::from(last[3]),
-                approx_kl: f64::from(last[4]),
+                policy_loss: f64::from(last.policy),
+                value_loss: f64::from(last.value),
+                entropy: f64::from(last.entropy),
+                approx_kl: f64::from(last.approx_kl),
             });
             let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
             progress.message(&format!(
                 "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s)",
-                self.env_steps, last[3], last[4]
+                self.env_steps, last.entropy, last.approx_kl
             ));
-            progress.step(self.updates - 1, f64::from(last[0]));
+            progress.step(self.updates - 1, f64::from(last.total));
             if let Some(path) = checkpoint
                 && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == total_updates)
             {
@@ -339,15 +339,14 @@ impl Ppo {
         }
     }
 
-    /// One Adam step on the rows `mb` of the rollout; returns total, policy, value, entropy,
-    /// approximate KL and clip fraction.
+    /// One Adam step on the rows `mb` of the rollout; returns the loss's statistics.
     fn minibatch_step(
         &mut self,
         buffer: &RolloutBuffer,
         mb: &[usize],
         weights: &LossWeights,
         lr: f64,
-    ) -> Result<[f32; 6], PpoError> {
+    ) -> Result<MinibatchStats, PpoError> {
         let d = &self.device;
         let pick = |v: &[f32]| mb.iter().map(|&i| v[i]).collect::<Vec<f32>>();
         let obs = matrix(gather_rows(&buffer.obs, buffer.obs_dim, mb), mb.len(), buffer.obs_dim, d);
@@ -365,15 +364,46 @@ impl Ppo {
         let (log_probs, entropy) = self.policy.evaluate(obs.clone(), actions);
         let values = self.policy.value(obs);
         let loss = ppo_loss(log_probs, values, entropy, targets, weights);
-        let parts = [&loss.total, &loss.policy, &loss.value, &loss.entropy, &loss.approx_kl, &loss.clip_fraction];
-        let stats = tsl_models::to_vec(Tensor::cat(parts.iter().map(|t| (*t).clone().detach()).collect(), 0));
-        const NAMES: [&str; 6] = ["loss", "policy loss", "value loss", "entropy", "approx KL", "clip fraction"];
-        if let Some(bad) = stats.iter().position(|v| !v.is_finite()) {
-            return Err(PpoError::NonFinite { update: self.updates, what: NAMES[bad] });
+        let stats = MinibatchStats::read(&loss);
+        if let Some((what, _)) = stats.named().into_iter().find(|(_, v)| !v.is_finite()) {
+            return Err(PpoError::NonFinite { update: self.updates, what });
         }
         let policy = self.policy.clone();
         self.policy = self.optimizer.step(policy, loss.total, lr);
-        Ok([stats[0], stats[1], stats[2], stats[3], stats[4], stats[5]])
+        Ok(stats)
+    }
+}
+
+/// The statistics of one minibatch step, read back from the device in one transfer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct MinibatchStats {
+    total: f32,
+    policy: f32,
+    value: f32,
+    entropy: f32,
+    approx_kl: f32,
+    clip_fraction: f32,
+}
+
+impl MinibatchStats {
+    fn read(loss: &PpoLoss) -> Self {
+        let parts = [&loss.total, &loss.policy, &loss.value, &loss.entropy, &loss.approx_kl, &loss.clip_fraction];
+        let values = tsl_models::to_vec(Tensor::cat(parts.iter().map(|t| (*t).clone().detach()).collect(), 0));
+        let [total, policy, value, entropy, approx_kl, clip_fraction] =
+            values.try_into().expect("six scalars were read back");
+        Self { total, policy, value, entropy, approx_kl, clip_fraction }
+    }
+
+    /// Every value with the name errors use.
+    fn named(&self) -> [(&'static str, f32); 6] {
+        [
+            ("loss", self.total),
+            ("policy loss", self.policy),
+            ("value loss", self.value),
+            ("entropy", self.entropy),
+            ("approx KL", self.approx_kl),
+            ("clip fraction", self.clip_fraction),
+        ]
     }
 }
 

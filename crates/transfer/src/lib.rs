@@ -21,7 +21,7 @@ mod tsl_loss;
 pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
 pub use rollout::decode_rollout;
 pub use start_states::{PoolConfig, StartPool};
-pub use student::{TransferConfig, train_student};
+pub use student::{DISTANCE_RATIO, TransferConfig, train_student};
 pub use tsl_loss::{effector_distance, tsl_loss};
 
 #[derive(Debug, thiserror::Error)]

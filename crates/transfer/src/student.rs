@@ -11,6 +11,9 @@ use crate::TransferError;
 use crate::start_states::StartPool;
 use crate::tsl_loss::{effector_distance, tsl_loss};
 
+/// The name of the recorded part: the mean effector distance after the horizon, / L.
+pub const DISTANCE_RATIO: &str = "distance_ratio";
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TransferConfig {
@@ -39,8 +42,8 @@ impl TransferConfig {
 
 /// Trains a fresh student decoder for `student_arm` on `pool`, which holds the frozen teacher's
 /// behaviour (its starts, codes and effector paths). `device` must have autodiff.
-/// Returns the student and the per-step records (parts: the mean effector distance after the
-/// horizon, in units of L).
+/// Returns the student and the per-step records (part [`DISTANCE_RATIO`]: the mean effector
+/// distance after the horizon, in units of L).
 #[allow(clippy::too_many_arguments)]
 pub fn train_student(
     student_arm: &Arm,
@@ -80,7 +83,7 @@ pub fn train_student(
             distances.push(effector_distance(student_fk.effector(qs.clone()), target.clone()));
         }
         let final_distance = distances.last().expect("horizon >= 1").clone().mean().div_scalar(length);
-        StepLoss { total: tsl_loss(&distances, config.alpha_task), parts: vec![final_distance] }
+        StepLoss { total: tsl_loss(&distances, config.alpha_task), parts: vec![(DISTANCE_RATIO, final_distance)] }
     };
     let label = format!("transfer {}", student_arm.name);
     let (student, history) = fit(student, config.steps, &config.optim, &label, loss_at, progress)?;

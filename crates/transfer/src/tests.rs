@@ -83,8 +83,8 @@ fn tsl_training_reduces_the_drift() {
     };
     let device = cpu().autodiff();
     let (student, history) = train_student(&student_arm, &pool, &transfer, task.dt, &device, 8, &mut Silent).unwrap();
-    let early: f64 = history[..10].iter().map(|r| r.parts[0]).sum::<f64>() / 10.0;
-    let late: f64 = history[140..].iter().map(|r| r.parts[0]).sum::<f64>() / 10.0;
+    let early: f64 = history[..10].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
+    let late: f64 = history[140..].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     assert!(late < 0.3 * early, "training distance {early} -> {late}");
     let trained =
         evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(student.mlp()), &student_arm, &task, 100, 5, 9, 0)

@@ -7,7 +7,7 @@ use anyhow::{Result, bail};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
-use tsl_transfer::{StartPool, train_student};
+use tsl_transfer::{DISTANCE_RATIO, StartPool, train_student};
 
 use super::{Context, seconds};
 
@@ -90,7 +90,7 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         horizon: cfg.transfer.horizon,
         final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
         loss: history.iter().map(|r| r.loss).collect(),
-        distance_ratio: history.iter().map(|r| r.parts[0]).collect(),
+        distance_ratio: history.iter().map(|r| r.part(DISTANCE_RATIO)).collect(),
     };
     ctx.save_record(&format!("transfer_{name}"), &record)?;
     Ok(record)
