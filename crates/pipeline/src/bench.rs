@@ -20,7 +20,7 @@ use tsl_models::{
     matrix, train_vae,
 };
 use tsl_ppo::{Ppo, PpoConfig};
-use tsl_transfer::{PoolConfig, StartPool, TransferConfig, train_student};
+use tsl_transfer::{CircleTransfer, PoolConfig, TransferConfig, TransferTask, train_student};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
@@ -82,19 +82,12 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     device.seed(2);
     let teacher = Decoder::new(&MlpShape::new(7, &[64, 64], 5), &ad);
     let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0 };
-    let pool = StartPool::build(
-        &pool_cfg,
-        &task,
-        &teacher_arm,
-        &DenseMlp::from_mlp(teacher.mlp()),
-        &student_arm,
-        1,
-        &mut rng,
-    )?;
+    let transfer = CircleTransfer::new(task, teacher_arm, student_arm, pool_cfg);
+    let pool = transfer.start_pairs(&DenseMlp::from_mlp(teacher.mlp()), 1, &mut rng)?;
     let tsl_cfg =
         TransferConfig { steps: warmup + steps, batch, horizon: 1, alpha_task: 10.0, hidden: vec![64, 64], optim };
     let mut clock = StepClock { ends: Vec::new() };
-    train_student(&student_arm, &pool, &tsl_cfg, task.dt, &ad, 3, &mut clock)?;
+    train_student(&transfer, &pool, &tsl_cfg, &ad, 3, &mut clock)?;
     let tsl_step_ms = median_step_ms(&clock, warmup);
 
     // (c) policy inference at batch 64.

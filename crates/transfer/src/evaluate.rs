@@ -2,11 +2,12 @@
 //! the same z for `steps` successive actions with no correction, and the distance between the
 //! effectors at the end is reported as a fraction of the body length L.
 
-use tsl_envs::{Arm, CircleTask};
+use tsl_envs::Arm;
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 
 use crate::TransferError;
+use crate::circle::CircleTransfer;
 use crate::rollout::decode_rollout;
 
 /// One evaluated pair, kept for drawing: joint angles at every step.
@@ -28,21 +29,19 @@ pub struct DriftReport {
     pub examples: Vec<DriftExample>,
 }
 
-/// Evaluates `student` (for `student_arm`) against `teacher` on `samples` starts of `task`,
-/// `steps` actions each, codes z ~ N(0, I). The same `seed` gives the same starts and codes
-/// for every student, so students are compared on identical cases.
-#[allow(clippy::too_many_arguments)]
+/// Evaluates `student` (a decoder for `task.student`) against `teacher` (for `task.teacher`) on
+/// `samples` starts in `task.region`, `steps` actions each, codes z ~ N(0, I). The same `seed`
+/// gives the same starts and codes for every student, so students are compared on identical cases.
 pub fn evaluate_drift(
+    task: &CircleTransfer,
     teacher: &DenseMlp,
-    teacher_arm: &Arm,
     student: &DenseMlp,
-    student_arm: &Arm,
-    task: &CircleTask,
     samples: usize,
     steps: usize,
     seed: u64,
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {
+    let (teacher_arm, student_arm) = (&task.teacher, &task.student);
     let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
     let latent = teacher.input_dim() - nt;
     if student.input_dim() != latent + ns || student.output_dim() != ns {
@@ -59,13 +58,13 @@ pub fn evaluate_drift(
     let mut teacher_starts = Vec::with_capacity(samples * nt);
     let mut student_starts = Vec::with_capacity(samples * ns);
     for _ in 0..samples {
-        let q = task.sample_start(teacher_arm, &mut rng)?;
+        let q = task.region.sample_start(teacher_arm, &mut rng)?;
         student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
         teacher_starts.extend(q);
     }
     let codes = rng.normals_f32(samples * latent);
-    let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.dt);
-    let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.dt);
+    let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.motion());
+    let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.motion());
     let length = teacher_arm.total_length();
     let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| {
         arm.chain.effector(&path[step][b * n..(b + 1) * n])

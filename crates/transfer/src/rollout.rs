@@ -1,17 +1,21 @@
-//! Running a decoder as a controller in plain Rust: the same z for every step, s' = s + dt * a.
+//! Running a decoder as a controller in plain Rust (the same z for every step), and spreading
+//! the work of building start pairs over the cores.
 
 use tsl_models::DenseMlp;
 
-/// Rolls `starts` (row-major `[batch, dof]`) forward `steps` times under `decoder` with the codes
-/// `codes` (`[batch, latent]`, held for the whole rollout). Returns every state, step 0 first:
-/// `steps + 1` row-major `[batch, dof]` blocks.
+use crate::motion::JointMotion;
+
+/// Rolls `starts` (row-major `[batch, dof]` joint angles, the decoder's whole state) forward
+/// `steps` times under `decoder` with the codes `codes` (`[batch, latent]`, held for the whole
+/// rollout), each step by `motion`. Returns every state, step 0 first: `steps + 1` row-major
+/// `[batch, dof]` blocks.
 pub fn decode_rollout(
     decoder: &DenseMlp,
     starts: &[f64],
     codes: &[f32],
     dof: usize,
     steps: usize,
-    dt: f64,
+    motion: JointMotion,
 ) -> Vec<Vec<f64>> {
     let batch = starts.len() / dof;
     let latent = decoder.input_dim() - dof;
@@ -28,8 +32,59 @@ pub fn decode_rollout(
             }
         }
         let actions = decoder.forward(&input);
-        let next = current.iter().zip(&actions).map(|(q, a)| q + dt * f64::from(*a)).collect();
+        let mut next = current.clone();
+        for (q, a) in next.chunks_exact_mut(dof).zip(actions.chunks_exact(dof)) {
+            motion.apply(q, a);
+        }
         states.push(next);
     }
     states
+}
+
+/// [`decode_rollout`] split over the cores by rows.
+pub(crate) fn parallel_rollout(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    codes: &[f32],
+    dof: usize,
+    latent: usize,
+    steps: usize,
+    motion: JointMotion,
+) -> Vec<Vec<f64>> {
+    let rows: Vec<usize> = (0..starts.len() / dof).collect();
+    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).max(1);
+    let chunk = rows.len().div_ceil(workers).max(1);
+    let parts: Vec<&[usize]> = rows.chunks(chunk).collect();
+    let pieces = parallel_map(&parts, |_, part| -> Result<Vec<Vec<f64>>, std::convert::Infallible> {
+        let (a, b) = (part[0], part[part.len() - 1] + 1);
+        Ok(decode_rollout(decoder, &starts[a * dof..b * dof], &codes[a * latent..b * latent], dof, steps, motion))
+    })
+    .unwrap_or_else(|never| match never {});
+    (0..=steps).map(|t| pieces.iter().flat_map(|p| p[t].iter().copied()).collect()).collect()
+}
+
+/// Maps `f` over `items` on every core, keeping order; the first error wins.
+pub(crate) fn parallel_map<T: Sync, R: Send, E: Send>(
+    items: &[T],
+    f: impl Fn(usize, &T) -> Result<R, E> + Sync,
+) -> Result<Vec<R>, E> {
+    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).max(1);
+    let chunk = items.len().div_ceil(workers).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .enumerate()
+            .map(|(c, part)| {
+                let f = &f;
+                scope.spawn(move || {
+                    part.iter().enumerate().map(|(i, t)| f(c * chunk + i, t)).collect::<Result<Vec<R>, E>>()
+                })
+            })
+            .collect();
+        let mut out = Vec::with_capacity(items.len());
+        for h in handles {
+            out.extend(h.join().expect("a pool worker panicked")?);
+        }
+        Ok(out)
+    })
 }

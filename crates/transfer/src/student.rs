@@ -1,18 +1,13 @@
-//! Distilling the frozen teacher decoder into a student decoder with the TSL.
+//! Distilling the frozen teacher decoder into a student decoder with the TSL, for any
+//! [`TransferTask`].
 
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
-use tsl_envs::Arm;
-use tsl_kinematics::TensorChain;
-use tsl_models::{Decoder, MlpShape, OptimConfig, Progress, StepLoss, StepRecord, fit, gather_rows, matrix};
+use tsl_models::{Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix};
 use tsl_rng::Rng;
 
 use crate::TransferError;
-use crate::start_states::StartPool;
-use crate::tsl_loss::{effector_distance, tsl_loss};
-
-/// The name of the recorded part: the mean effector distance after the horizon, / L.
-pub const DISTANCE_RATIO: &str = "distance_ratio";
+use crate::task::{StartPool, TransferTask};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,31 +35,29 @@ impl TransferConfig {
     }
 }
 
-/// Trains a fresh student decoder for `student_arm` on `pool`, which holds the frozen teacher's
-/// behaviour (its starts, codes and effector paths). `device` must have autodiff.
-/// Returns the student and the per-step records (part [`DISTANCE_RATIO`]: the mean effector
-/// distance after the horizon, in units of L).
-#[allow(clippy::too_many_arguments)]
-pub fn train_student(
-    student_arm: &Arm,
+/// Trains a fresh student decoder for `task` on `pool` (from [`TransferTask::start_pairs`]),
+/// which holds the frozen teacher's behaviour (its starts, codes and paths). `device` must have
+/// autodiff. Returns the student and the per-step records, whose parts are the task's.
+pub fn train_student<T: TransferTask>(
+    task: &T,
     pool: &StartPool,
     config: &TransferConfig,
-    dt: f64,
     device: &Device,
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
-    let (latent, ns, horizon) = (pool.latent_dim, student_arm.dof(), config.horizon);
-    if pool.student_dof != ns || pool.horizon != horizon {
+    let (latent, ns, horizon) = (pool.latent_dim, task.student_state_dim(), config.horizon);
+    let width = task.path_width();
+    if pool.student_state_dim != ns || pool.path_width != width || pool.horizon != horizon {
         return Err(TransferError::Config(format!(
-            "the start pool was built for a {}-joint student and horizon {}, not {ns} and {horizon}",
-            pool.student_dof, pool.horizon
+            "the start pool was built for student states of {} values, paths of {} per step and horizon {}, \
+             not {ns}, {width} and {horizon}",
+            pool.student_state_dim, pool.path_width, pool.horizon
         )));
     }
-    let student_fk = TensorChain::new(&student_arm.chain, device);
-    let length = student_arm.total_length();
+    let model = task.model(device);
     device.seed(seed);
-    let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, ns), device);
+    let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, task.student_action_dim()), device);
     let mut rng = Rng::seed_from(seed);
     let batch = config.batch;
     let rows =
@@ -73,19 +66,19 @@ pub fn train_student(
     let loss_at = |student: &Decoder, _step: usize| {
         let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();
         let z = rows(&pool.codes, latent, &idx);
-        let path = rows(&pool.teacher_path, 2 * (horizon + 1), &idx);
+        let path = rows(&pool.teacher_path, width * (horizon + 1), &idx);
         let teacher_path: Vec<Tensor<2>> =
-            (0..=horizon).map(|i| path.clone().slice([0..batch, 2 * i..2 * i + 2])).collect();
-        let mut qs = rows(&pool.student, ns, &idx);
-        let mut distances = vec![effector_distance(student_fk.effector(qs.clone()), teacher_path[0].clone())];
+            (0..=horizon).map(|i| path.clone().slice([0..batch, width * i..width * (i + 1)])).collect();
+        let mut state = rows(&pool.student, ns, &idx);
+        let mut terms = vec![task.terms(&model, state.clone(), None, teacher_path[0].clone())];
         for target in &teacher_path[1..] {
-            qs = qs.clone() + student.forward(z.clone(), qs).mul_scalar(dt);
-            distances.push(effector_distance(student_fk.effector(qs.clone()), target.clone()));
+            let action = student.forward(z.clone(), state.clone());
+            state = task.step(&model, state, action.clone(), target);
+            terms.push(task.terms(&model, state.clone(), Some(action), target.clone()));
         }
-        let final_distance = distances.last().expect("horizon >= 1").clone().mean().div_scalar(length);
-        StepLoss { total: tsl_loss(&distances, config.alpha_task), parts: vec![(DISTANCE_RATIO, final_distance)] }
+        task.loss(terms, config.alpha_task)
     };
-    let label = format!("transfer {}", student_arm.name);
+    let label = format!("transfer {}", task.student_name());
     let (student, history) = fit(student, config.steps, &config.optim, &label, loss_at, progress)?;
     Ok((student, history))
 }

@@ -16,6 +16,11 @@ fn arms() -> (CircleTask, Arm, Arm) {
     (task, teacher, student)
 }
 
+fn circle(pool: PoolConfig) -> CircleTransfer {
+    let (region, teacher, student) = arms();
+    CircleTransfer::new(region, teacher, student, pool)
+}
+
 fn random_teacher(seed: u64) -> Decoder {
     let device = cpu();
     device.seed(seed);
@@ -30,9 +35,9 @@ fn pool(
     horizon: usize,
     seed: u64,
 ) -> StartPool {
-    let (task, teacher_arm, student_arm) = arms();
-    let config = PoolConfig { size, burn_in_steps, posture_noise };
-    StartPool::build(&config, &task, &teacher_arm, teacher, &student_arm, horizon, &mut Rng::seed_from(seed)).unwrap()
+    circle(PoolConfig { size, burn_in_steps, posture_noise })
+        .start_pairs(teacher, horizon, &mut Rng::seed_from(seed))
+        .unwrap()
 }
 
 #[test]
@@ -59,9 +64,15 @@ fn pool_pairs_start_together_with_varied_student_postures() {
 
 #[test]
 fn a_student_identical_to_the_teacher_does_not_drift() {
-    let (task, teacher_arm, _) = arms();
+    let (region, teacher_arm, _) = arms();
     let teacher = DenseMlp::from_mlp(random_teacher(4).mlp());
-    let report = evaluate_drift(&teacher, &teacher_arm, &teacher, &teacher_arm, &task, 50, 10, 5, 2).unwrap();
+    let same = CircleTransfer::new(
+        region,
+        teacher_arm.clone(),
+        teacher_arm,
+        PoolConfig { size: 1, burn_in_steps: 0, posture_noise: 0.0 },
+    );
+    let report = evaluate_drift(&same, &teacher, &teacher, 50, 10, 5, 2).unwrap();
     assert!(report.distance_ratio.iter().all(|d| *d < 1e-5), "{:?}", &report.distance_ratio[..5]);
     assert!(report.travel_ratio.iter().all(|t| *t > 0.0));
     assert_eq!(report.examples.len(), 2);
@@ -70,7 +81,7 @@ fn a_student_identical_to_the_teacher_does_not_drift() {
 
 #[test]
 fn tsl_training_reduces_the_drift() {
-    let (task, teacher_arm, student_arm) = arms();
+    let task = circle(PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05 });
     let teacher = DenseMlp::from_mlp(random_teacher(6).mlp());
     let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
     let transfer = TransferConfig {
@@ -82,18 +93,14 @@ fn tsl_training_reduces_the_drift() {
         optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None },
     };
     let device = cpu().autodiff();
-    let (student, history) = train_student(&student_arm, &pool, &transfer, task.dt, &device, 8, &mut Silent).unwrap();
+    let (student, history) = train_student(&task, &pool, &transfer, &device, 8, &mut Silent).unwrap();
     let early: f64 = history[..10].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     let late: f64 = history[140..].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     assert!(late < 0.3 * early, "training distance {early} -> {late}");
-    let trained =
-        evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(student.mlp()), &student_arm, &task, 100, 5, 9, 0)
-            .unwrap();
+    let trained = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(student.mlp()), 100, 5, 9, 0).unwrap();
     device.seed(10);
     let untrained = Decoder::new(&student.shape(), &device);
-    let baseline =
-        evaluate_drift(&teacher, &teacher_arm, &DenseMlp::from_mlp(untrained.mlp()), &student_arm, &task, 100, 5, 9, 0)
-            .unwrap();
+    let baseline = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(untrained.mlp()), 100, 5, 9, 0).unwrap();
     let median = |v: &[f64]| {
         let mut s = v.to_vec();
         s.sort_by(f64::total_cmp);
@@ -104,7 +111,7 @@ fn tsl_training_reduces_the_drift() {
 
 #[test]
 fn a_pool_for_another_horizon_is_refused() {
-    let (task, _, student_arm) = arms();
+    let task = circle(PoolConfig { size: 8, burn_in_steps: 0, posture_noise: 0.0 });
     let teacher = DenseMlp::from_mlp(random_teacher(11).mlp());
     let pool = pool(&teacher, 8, 0, 0.0, 1, 12);
     let transfer = TransferConfig {
@@ -115,8 +122,6 @@ fn a_pool_for_another_horizon_is_refused() {
         hidden: vec![8],
         optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None },
     };
-    let err = train_student(&student_arm, &pool, &transfer, task.dt, &cpu().autodiff(), 1, &mut Silent)
-        .unwrap_err()
-        .to_string();
+    let err = train_student(&task, &pool, &transfer, &cpu().autodiff(), 1, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("horizon"), "{err}");
 }

@@ -10,7 +10,7 @@ use tsl_report::percentiles;
 use tsl_transfer::{DriftReport, evaluate_drift};
 
 use super::teacher::{ExpertRecord, VaeRecord};
-use super::transfer::{TransferRecord, load_teacher, require};
+use super::transfer::{TransferRecord, circle_transfer, load_teacher, require};
 use super::{Context, seconds};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
 
@@ -25,26 +25,15 @@ pub struct StudentEval {
 fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEval>> {
     let cfg = &ctx.config.config;
     let device = ctx.device()?;
-    let teacher_arm = cfg.teacher_arm()?;
     let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
     let eval_seed = ctx.seed_for("eval");
     let bar = ctx.bars.task("eval", students.len() as u64);
     let mut out = Vec::new();
     for name in students {
-        let arm = cfg.student_arm(name)?;
-        let expect = Expectation { task: Some(&cfg.task), robot: Some(name), links: Some(arm.chain.links()) };
+        let task = circle_transfer(cfg, name)?;
+        let expect = Expectation { task: Some(&cfg.task), robot: Some(name), links: Some(task.student.chain.links()) };
         let drift = |student: &DenseMlp, keep: usize| {
-            evaluate_drift(
-                &teacher,
-                &teacher_arm,
-                student,
-                &arm,
-                &cfg.circle,
-                cfg.eval.samples,
-                cfg.eval.steps,
-                eval_seed,
-                keep,
-            )
+            evaluate_drift(&task, &teacher, student, cfg.eval.samples, cfg.eval.steps, eval_seed, keep)
         };
         let path = ctx.dir.student(name);
         require(&path, &format!("transfer --student {name}"))?;

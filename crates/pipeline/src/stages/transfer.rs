@@ -7,9 +7,10 @@ use anyhow::{Result, bail};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
-use tsl_transfer::{DISTANCE_RATIO, StartPool, train_student};
+use tsl_transfer::{CircleTransfer, DISTANCE_RATIO, TransferTask, train_student};
 
 use super::{Context, seconds};
+use crate::config::Config;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TransferRecord {
@@ -35,6 +36,11 @@ pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Resu
     Ok(load_decoder(&path, &expect, device)?.0)
 }
 
+/// The Circle transfer from the config's teacher to its student `name`.
+pub(crate) fn circle_transfer(cfg: &Config, name: &str) -> Result<CircleTransfer> {
+    Ok(CircleTransfer::new(cfg.circle.clone(), cfg.teacher_arm()?, cfg.student_arm(name)?, cfg.pool.clone()))
+}
+
 /// A clear error for a missing input file, naming the command that makes it.
 pub(crate) fn require(path: &Path, command: &str) -> Result<()> {
     if !path.exists() {
@@ -45,26 +51,20 @@ pub(crate) fn require(path: &Path, command: &str) -> Result<()> {
 
 pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
     let cfg = &ctx.config.config;
-    let teacher_arm = cfg.teacher_arm()?;
-    let student_arm = cfg.student_arm(name)?;
+    let task = circle_transfer(cfg, name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
     let teacher = load_teacher(ctx, &device)?;
-    let pool = StartPool::build(
-        &cfg.pool,
-        &cfg.circle,
-        &teacher_arm,
+    let pool = task.start_pairs(
         &DenseMlp::from_mlp(teacher.mlp()),
-        &student_arm,
         cfg.transfer.horizon,
         &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
     )?;
     let pool_seconds = seconds(start);
     let (student, history) = train_student(
-        &student_arm,
+        &task,
         &pool,
         &cfg.transfer,
-        cfg.circle.dt,
         &device,
         ctx.seed_for(&format!("tsl {name}")),
         &mut ctx.bars.clone(),
@@ -73,7 +73,7 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
     let meta = CheckpointMeta {
         task: cfg.task.clone(),
         robot: name.to_string(),
-        links: student_arm.chain.links().to_vec(),
+        links: task.student.chain.links().to_vec(),
         latent_dim: cfg.teacher_training.latent_dim,
         architecture: Architecture::Decoder(student.shape()),
         config_hash: ctx.config.hash.clone(),
