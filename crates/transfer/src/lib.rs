@@ -6,14 +6,15 @@
 //!
 //! - [`TransferTask`] (file `task.rs`): what a task tells the transfer (decoder states, the
 //!   differentiable step, the loss terms, how start pairs are made) and the [`StartPool`].
-//! - [`tsl_loss`] (file `tsl_loss.rs`): Eq. 5-10 and 12.
-//! - [`CircleTransfer`]: the Circle task.
+//! - [`tsl_loss`] (file `tsl_loss.rs`): Eq. 5-10 and 12, Circle's Eq. 11-12, Tennis's Eq. 13.
+//! - [`CircleTransfer`] and [`TennisTransfer`]: the two tasks; Tennis start pairs come from
+//!   [`TeacherVisits`] the caller records while the frozen teacher plays.
 //! - [`train_student`]: the distillation for any task, run in `tsl_models::fit`.
 //! - [`evaluate_drift`]: the Circle Fig. 10 measurement (effector distance after 10 shared
 //!   commands).
 //! - [`JointMotion`]: the joint step of both tasks, in plain Rust and on tensors.
 //!
-//! Depends on `kinematics` (differentiable FK), `models` (decoders, training loop),
+//! Depends on `kinematics` (FK, IK, differentiable FK), `models` (decoders, training loop),
 //! `envs` (arms and the Circle task's start region) and `rng`. The student never sees the expert
 //! or its data.
 
@@ -23,6 +24,8 @@ mod motion;
 mod rollout;
 mod student;
 mod task;
+mod tennis;
+mod tennis_pairs;
 mod tsl_loss;
 
 pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
@@ -31,7 +34,11 @@ pub use motion::JointMotion;
 pub use rollout::decode_rollout;
 pub use student::{TransferConfig, train_student};
 pub use task::{StartPool, TransferTask};
-pub use tsl_loss::{effector_distance, tsl_loss};
+pub use tennis::{TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
+pub use tennis_pairs::TeacherVisits;
+pub use tsl_loss::{
+    TennisLoss, TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, tsl_loss, wrapped_angle_distance,
+};
 
 #[derive(Debug, thiserror::Error)]
 pub enum TransferError {
@@ -43,5 +50,7 @@ pub enum TransferError {
     Config(String),
 }
 
+#[cfg(test)]
+mod tennis_tests;
 #[cfg(test)]
 mod tests;

@@ -1,14 +1,28 @@
-//! The Task-Specific Loss, Eq. 5-10 and 12 of the paper.
+//! The Task-Specific Loss: Eq. 5-10 and 12 of the paper for any task, Eq. 11-12 for Circle and
+//! Eq. 13 for Tennis.
 //!
 //! For start states s_S, s_T of student and teacher, d_0 = ||f_ISV(s_S) - f_ISV(s_T)|| (Eq. 5).
 //! Both decode the same z and step through their differentiable models (Eq. 6), giving
 //! d_1 = ||f_ISV(s'_S) - f_ISV(s'_T)|| (Eq. 7). The loss is |d_1 - d_0| (Eq. 8), weighted by
 //! w = exp(-alpha_task * d_0) (Eq. 9) so only pairs that start close teach, averaged over the
 //! batch (Eq. 10). Over an unrolled horizon of k steps it is Eq. 12:
-//! E_i [w_i |d_i - d_{i+1}|]. For the Circle task f_ISV is the effector position through the
-//! batched forward kinematics F (Eq. 11).
+//! E_i [w_i |d_i - d_{i+1}|] ([`tsl_loss`]).
+//!
+//! - Circle: f_ISV is the effector position through the batched forward kinematics F (Eq. 11),
+//!   and the loss is Eq. 12 on [`effector_distance`].
+//! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on the bat tip (the effector of the
+//!   chain whose last link is the bat) + the same Eq. 12 term on the bat orientation (the
+//!   absolute angle of the last link, differences wrapped to (-pi, pi],
+//!   [`wrapped_angle_distance`]) + an action term. The paper writes that term ||A_t - A_s||, a
+//!   difference of vectors of different sizes when the robots differ; its text speaks of "the
+//!   difference between the magnitude of the actions", which is what is implemented:
+//!   | ||a_T|| - ||a_S|| | ([`action_magnitude_gap`]), averaged over steps and batch, not weighted
+//!   by w_i (an action is not a distance that starts small). Each of the three terms has a weight
+//!   ([`TennisWeights`], the paper's 1, 1, 1); the orientation term's w_i uses the orientation
+//!   distance itself, with the same alpha_task (in 1/rad there).
 
 use burn::tensor::Tensor;
+use serde::{Deserialize, Serialize};
 
 /// Eq. 5, 7 and 11: the Euclidean distance `[batch, 1]` between two ISV batches `[batch, k]`.
 /// A tiny constant under the root keeps the gradient finite when the two coincide.
@@ -30,6 +44,67 @@ pub fn tsl_loss(distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
         })
         .collect();
     Tensor::cat(terms, 0).sum().div_scalar(steps as f64)
+}
+
+/// The orientation distance of Eq. 13: |theta_S - theta_T| with the difference wrapped to
+/// (-pi, pi], `[batch, 1]` from two `[batch, 1]` angle batches. The wrap subtracts a whole number
+/// of turns taken from the detached difference, so the gradient is that of the plain difference.
+pub fn wrapped_angle_distance(student: Tensor<2>, teacher: Tensor<2>) -> Tensor<2> {
+    let turn = 2.0 * std::f64::consts::PI;
+    let difference = student - teacher;
+    // ceil((d - pi) / 2 pi) turns map d into (-pi, pi].
+    let turns = difference.clone().detach().sub_scalar(std::f64::consts::PI).div_scalar(turn).ceil();
+    (difference - turns.mul_scalar(turn)).abs()
+}
+
+/// The action term of Eq. 13 for one step: | ||a_T|| - ||a_S|| | `[batch, 1]`, from the student's
+/// actions `[batch, n_S]` and the magnitudes of the teacher's `[batch, 1]`. The tiny constant under
+/// the root keeps the gradient finite at a zero action.
+pub fn action_magnitude_gap(student: Tensor<2>, teacher_magnitude: Tensor<2>) -> Tensor<2> {
+    (student.square().sum_dim(1).add_scalar(1e-12).sqrt() - teacher_magnitude).abs()
+}
+
+/// Weights of the three terms of Eq. 13 (the paper's are 1, 1, 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TennisWeights {
+    pub position: f64,
+    pub orientation: f64,
+    pub action: f64,
+}
+
+impl Default for TennisWeights {
+    fn default() -> Self {
+        Self { position: 1.0, orientation: 1.0, action: 1.0 }
+    }
+}
+
+/// Eq. 13 and its three terms before weighting (all `[1]`).
+pub struct TennisLoss {
+    pub total: Tensor<1>,
+    pub position: Tensor<1>,
+    pub orientation: Tensor<1>,
+    pub action: Tensor<1>,
+}
+
+/// Eq. 13: Eq. 12 on the bat tip distances `position` and on the bat orientation distances
+/// `orientation` (steps 0..=k), plus the mean of the per-step action gaps `action_gaps` (steps
+/// 1..=k), each weighted by `weights`.
+pub fn tennis_loss(
+    position: &[Tensor<2>],
+    orientation: &[Tensor<2>],
+    action_gaps: &[Tensor<2>],
+    weights: &TennisWeights,
+    alpha_task: f64,
+) -> TennisLoss {
+    assert!(!action_gaps.is_empty(), "the action term needs at least one step");
+    let position = tsl_loss(position, alpha_task);
+    let orientation = tsl_loss(orientation, alpha_task);
+    let action = Tensor::cat(action_gaps.iter().map(|g| g.clone().mean()).collect(), 0).mean();
+    let total = position.clone().mul_scalar(weights.position)
+        + orientation.clone().mul_scalar(weights.orientation)
+        + action.clone().mul_scalar(weights.action);
+    TennisLoss { total, position, orientation, action }
 }
 
 #[cfg(test)]
@@ -94,5 +169,46 @@ mod tests {
             let fd = (eval(&p) - eval(&m)) / (2.0 * h as f64);
             assert!((fd - g[j] as f64).abs() < 2e-3, "coordinate {j}: autodiff {} vs finite difference {fd}", g[j]);
         }
+    }
+
+    #[test]
+    fn wrapped_angle_distance_takes_the_short_way_round() {
+        let dev = device();
+        let pi = std::f32::consts::PI;
+        let s = matrix(vec![0.1, 3.0, -3.0, 7.0, 0.0], 5, 1, &dev);
+        let t = matrix(vec![0.3, -3.0, 3.0, 0.0, pi], 5, 1, &dev);
+        let d = to_vec(wrapped_angle_distance(s, t));
+        let two_pi = 2.0 * pi;
+        let expected = [0.2, two_pi - 6.0, two_pi - 6.0, 7.0 - two_pi, pi];
+        for (got, want) in d.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-5, "{d:?} vs {expected:?}");
+        }
+    }
+
+    #[test]
+    fn action_gap_compares_magnitudes_of_different_sizes() {
+        let dev = device();
+        // 3-joint actions of norms 5 and 0 against teacher magnitudes 2 and 0.
+        let a = matrix(vec![3.0, 4.0, 0.0, 0.0, 0.0, 0.0], 2, 3, &dev);
+        let gap = to_vec(action_magnitude_gap(a, matrix(vec![2.0, 0.0], 2, 1, &dev)));
+        assert!((gap[0] - 3.0).abs() < 1e-5 && gap[1].abs() < 1e-5, "{gap:?}");
+    }
+
+    #[test]
+    fn tennis_loss_weighs_its_three_terms() {
+        let dev = device();
+        let d = |v: Vec<f32>| matrix(v, 2, 1, &dev);
+        let (p, o, g) =
+            ([d(vec![0.0, 0.5]), d(vec![0.1, 0.2])], [d(vec![0.0, 0.0]), d(vec![0.3, 0.1])], [d(vec![0.4, 0.2])]);
+        let weights = TennisWeights { position: 2.0, orientation: 0.5, action: 3.0 };
+        let loss = tennis_loss(&p, &o, &g, &weights, 2.0);
+        let position = (0.1 + (-1.0f64).exp() * 0.3) / 2.0;
+        let orientation = (0.3 + 0.1) / 2.0;
+        let action = 0.3;
+        let total = to_vec(loss.total)[0] as f64;
+        assert!((to_vec(loss.position)[0] as f64 - position).abs() < 1e-6);
+        assert!((to_vec(loss.orientation)[0] as f64 - orientation).abs() < 1e-6);
+        assert!((to_vec(loss.action)[0] as f64 - action).abs() < 1e-6);
+        assert!((total - (2.0 * position + 0.5 * orientation + 3.0 * action)).abs() < 1e-6, "{total}");
     }
 }

@@ -1,0 +1,199 @@
+//! The Tennis task as a [`TransferTask`] (Sect. 5.1, 6.2 of the paper): the last link of each arm
+//! is a bat, and the student learns to move its bat as the teacher moves its own.
+//!
+//! - Decoder state: joint angles and the ball's position and velocity (x, y, vx, vy), which are
+//!   the same for both agents. The ball does not depend on the action except through bat
+//!   contacts, which are not differentiable, so within a step it is a constant of the pair: the
+//!   student's ball is taken from the teacher's recorded path at every step.
+//! - Step: as the environment, q' = q + dt * clamp(a, -1, 1) * max_joint_speed with each robot's
+//!   own limit ([`JointMotion::Limited`]).
+//! - Terms (Eq. 13, see [`tennis_loss`]): the bat tip distance, the wrapped bat orientation
+//!   distance, and the gap between the magnitudes of the executed (clamped) actions.
+//! - Start pairs: from states the teacher visited while playing, see [`TeacherVisits`].
+
+use burn::tensor::{Device, Tensor};
+use serde::{Deserialize, Serialize};
+use tsl_envs::Arm;
+use tsl_kinematics::TensorChain;
+use tsl_models::StepLoss;
+use tsl_rng::Rng;
+
+use crate::TransferError;
+use crate::motion::JointMotion;
+use crate::task::{StartPool, TransferTask};
+use crate::tennis_pairs::{TeacherVisits, build_pairs};
+use crate::tsl_loss::{TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, wrapped_angle_distance};
+
+/// Ball position and velocity: the part of the decoder state both agents share.
+pub(crate) const BALL: usize = 4;
+/// Per step of the teacher's path: bat tip x, y, bat orientation, the ball (4), and the magnitude
+/// of the executed action that led to the step (0 at the start).
+pub(crate) const PATH_WIDTH: usize = 8;
+pub(crate) const PATH_TIP: std::ops::Range<usize> = 0..2;
+pub(crate) const PATH_ORIENTATION: std::ops::Range<usize> = 2..3;
+pub(crate) const PATH_BALL: std::ops::Range<usize> = 3..7;
+pub(crate) const PATH_ACTION: std::ops::Range<usize> = 7..8;
+
+/// Names of the recorded parts: the three terms of Eq. 13 before their weights, the mean bat tip
+/// distance after the horizon / L, and the mean bat orientation gap after the horizon (rad).
+pub mod parts {
+    pub const POSITION: &str = "position";
+    pub const ORIENTATION: &str = "orientation";
+    pub const ACTION: &str = "action";
+    pub const DISTANCE_RATIO: &str = "distance_ratio";
+    pub const ORIENTATION_GAP: &str = "orientation_gap";
+}
+
+/// An arm and its joint-speed limit (rad/s at a full action).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TennisRobot {
+    pub arm: Arm,
+    pub max_joint_speed: f64,
+}
+
+/// How start pairs are made from the teacher's visits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TennisPairConfig {
+    /// Gaussian noise (rad) on the student's joints, pulled back onto the teacher's bat pose by IK
+    /// so that it survives only in the null space; used for students with more than 3 joints
+    /// (a 3-joint arm has no null space for a planar pose).
+    pub posture_noise: f64,
+    /// A pair counts as unreachable when the student's IK residual, in units of its length L
+    /// (the orientation error counting as L per radian), stays above this.
+    #[serde(default = "default_reach_tolerance")]
+    pub reach_tolerance: f64,
+}
+
+fn default_reach_tolerance() -> f64 {
+    1e-4
+}
+
+/// The Tennis transfer from `teacher` to `student`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TennisTransfer {
+    pub teacher: Arm,
+    pub student: Arm,
+    pub teacher_motion: JointMotion,
+    pub student_motion: JointMotion,
+    pub weights: TennisWeights,
+    pub pairs: TennisPairConfig,
+}
+
+/// The Eq. 13 terms of one step, `[batch, 1]` each.
+pub struct TennisTerms {
+    pub position: Tensor<2>,
+    pub orientation: Tensor<2>,
+    /// `None` at the start, where no action has been taken.
+    pub action: Option<Tensor<2>>,
+}
+
+impl TennisTransfer {
+    /// `dt` is the control period (s) of the environment.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
+    pub fn new(
+        teacher: TennisRobot,
+        student: TennisRobot,
+        dt: f64,
+        weights: TennisWeights,
+        pairs: TennisPairConfig,
+    ) -> Result<Self, TransferError> {
+        let bad = |what: &str| Err(TransferError::Config(format!("tennis transfer: {what}")));
+        if !(dt > 0.0 && dt.is_finite()) {
+            return bad("dt must be a positive number of seconds");
+        }
+        for r in [&teacher, &student] {
+            if !(r.max_joint_speed > 0.0 && r.max_joint_speed.is_finite()) {
+                return bad(&format!("robot `{}`: max_joint_speed must be positive", r.arm.name));
+            }
+        }
+        if ![weights.position, weights.orientation, weights.action].iter().all(|w| *w >= 0.0 && w.is_finite()) {
+            return bad("the term weights must be finite and >= 0");
+        }
+        if !(pairs.posture_noise >= 0.0 && pairs.reach_tolerance > 0.0) {
+            return bad("posture_noise must be >= 0 and reach_tolerance > 0");
+        }
+        let motion = |r: &TennisRobot| JointMotion::Limited { dt, max_joint_speed: r.max_joint_speed };
+        Ok(Self {
+            teacher_motion: motion(&teacher),
+            student_motion: motion(&student),
+            teacher: teacher.arm,
+            student: student.arm,
+            weights,
+            pairs,
+        })
+    }
+}
+
+impl TransferTask for TennisTransfer {
+    type Source = TeacherVisits;
+    type Terms = TennisTerms;
+    type Model = TensorChain;
+
+    fn student_name(&self) -> &str {
+        &self.student.name
+    }
+
+    /// Joint angles, then the ball.
+    fn student_state_dim(&self) -> usize {
+        self.student.dof() + BALL
+    }
+
+    fn student_action_dim(&self) -> usize {
+        self.student.dof()
+    }
+
+    fn path_width(&self) -> usize {
+        PATH_WIDTH
+    }
+
+    /// One pair per visit; see [`TeacherVisits`].
+    fn start_pairs(&self, visits: &TeacherVisits, horizon: usize, rng: &mut Rng) -> Result<StartPool, TransferError> {
+        build_pairs(self, visits, horizon, rng)
+    }
+
+    fn model(&self, device: &Device) -> TensorChain {
+        TensorChain::new(&self.student.chain, device)
+    }
+
+    fn step(&self, _: &TensorChain, state: Tensor<2>, action: Tensor<2>, next: &Tensor<2>) -> Tensor<2> {
+        let (batch, n) = (state.dims()[0], self.student.dof());
+        let q = self.student_motion.apply_tensor(state.slice([0..batch, 0..n]), action);
+        Tensor::cat(vec![q, next.clone().slice([0..batch, PATH_BALL])], 1)
+    }
+
+    fn terms(&self, fk: &TensorChain, state: Tensor<2>, action: Option<Tensor<2>>, teacher: Tensor<2>) -> TennisTerms {
+        let (batch, n) = (state.dims()[0], self.student.dof());
+        let (tip, orientation) = fk.pose(state.slice([0..batch, 0..n]));
+        let column = |range: std::ops::Range<usize>| teacher.clone().slice([0..batch, range]);
+        TennisTerms {
+            position: effector_distance(tip, column(PATH_TIP)),
+            orientation: wrapped_angle_distance(orientation, column(PATH_ORIENTATION)),
+            // The executed action, as the teacher's magnitude is of its executed action.
+            action: action.map(|a| action_magnitude_gap(a.clamp(-1.0, 1.0), column(PATH_ACTION))),
+        }
+    }
+
+    fn loss(&self, terms: Vec<TennisTerms>, alpha_task: f64) -> StepLoss {
+        let last = terms.last().expect("horizon >= 1");
+        let distance_ratio = last.position.clone().mean().div_scalar(self.student.total_length());
+        let orientation_gap = last.orientation.clone().mean();
+        let (mut position, mut orientation, mut actions) = (Vec::new(), Vec::new(), Vec::new());
+        for t in terms {
+            position.push(t.position);
+            orientation.push(t.orientation);
+            actions.extend(t.action);
+        }
+        let loss = tennis_loss(&position, &orientation, &actions, &self.weights, alpha_task);
+        StepLoss {
+            total: loss.total,
+            parts: vec![
+                (parts::POSITION, loss.position),
+                (parts::ORIENTATION, loss.orientation),
+                (parts::ACTION, loss.action),
+                (parts::DISTANCE_RATIO, distance_ratio),
+                (parts::ORIENTATION_GAP, orientation_gap),
+            ],
+        }
+    }
+}

@@ -1,0 +1,175 @@
+//! Tennis start pairs: the teacher's visited states, and a student that holds its bat as the
+//! teacher holds its own.
+//!
+//! The caller plays the frozen teacher and hands in what it saw ([`TeacherVisits`]): for each
+//! visited state the code z it played under and the states of the next `horizon` steps (the
+//! teacher is frozen and the ball does not depend on the student, so that path is a constant of
+//! the pair). For each visit:
+//! 1. the student reaches the teacher's bat pose (tip position and bat orientation) by
+//!    damped-least-squares IK with its posture term, from its rest posture turned towards the tip
+//!    (and from the mirror-image bend if that does not reach);
+//! 2. a redundant student (more than 3 joints) gets Gaussian noise (`posture_noise`, radians) on
+//!    its joints, and IK without the posture term moves the bat back onto the pose: the noise
+//!    survives only in the null space, as in the Circle pairs;
+//! 3. the student gets the same ball.
+//!
+//! A pose the student cannot reach (IK residual above `reach_tolerance` L) keeps the closest
+//! configuration IK found and is counted in [`StartPool::unreachable`].
+
+use tsl_envs::{Arm, ArmError};
+use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError};
+use tsl_rng::Rng;
+
+use crate::TransferError;
+use crate::rollout::parallel_map;
+use crate::task::StartPool;
+use crate::tennis::{BALL, PATH_WIDTH, TennisTransfer};
+
+/// States the frozen teacher visited while it played, row-major, one row per visit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeacherVisits {
+    /// The teacher's joints.
+    pub dof: usize,
+    pub latent_dim: usize,
+    /// Steps recorded after each visited state.
+    pub horizon: usize,
+    /// `[visits, (horizon + 1) * dof]`: the joint angles at the visit, then after each of the next
+    /// `horizon` steps.
+    pub joints: Vec<f64>,
+    /// `[visits, (horizon + 1) * 4]`: the ball's x, y, vx, vy at the same steps.
+    pub balls: Vec<f64>,
+    /// `[visits, latent_dim]`: the code the teacher played under.
+    pub codes: Vec<f32>,
+}
+
+impl TeacherVisits {
+    pub fn len(&self) -> usize {
+        self.codes.len() / self.latent_dim.max(1)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let n = self.len();
+        let steps = self.horizon + 1;
+        if self.latent_dim == 0 || self.codes.len() != n * self.latent_dim {
+            return Err(format!("{} code values do not make rows of {}", self.codes.len(), self.latent_dim));
+        }
+        if self.joints.len() != n * steps * self.dof || self.balls.len() != n * steps * BALL {
+            return Err(format!(
+                "{n} visits of {steps} steps need {} joint and {} ball values, not {} and {}",
+                n * steps * self.dof,
+                n * steps * BALL,
+                self.joints.len(),
+                self.balls.len()
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The pairs of [`TennisTransfer::start_pairs`](crate::TransferTask::start_pairs).
+pub(crate) fn build_pairs(
+    task: &TennisTransfer,
+    visits: &TeacherVisits,
+    horizon: usize,
+    rng: &mut Rng,
+) -> Result<StartPool, TransferError> {
+    let (teacher, student) = (&task.teacher, &task.student);
+    let (nt, ns, latent) = (teacher.dof(), student.dof(), visits.latent_dim);
+    visits.check().map_err(|e| TransferError::Config(format!("teacher visits: {e}")))?;
+    if visits.dof != nt || visits.horizon < horizon {
+        return Err(TransferError::Config(format!(
+            "the teacher visits are of a {}-joint teacher with {} steps recorded; \
+             the transfer needs {nt} joints and {horizon}",
+            visits.dof, visits.horizon
+        )));
+    }
+    let size = visits.len();
+    let recorded = visits.horizon + 1;
+    let mut teacher_states = Vec::with_capacity(size * (nt + BALL));
+    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * PATH_WIDTH);
+    let mut poses = Vec::with_capacity(size);
+    for v in 0..size {
+        let q = |i: usize| &visits.joints[(v * recorded + i) * nt..(v * recorded + i + 1) * nt];
+        let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
+        teacher_states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
+        for i in 0..=horizon {
+            let tip = teacher.chain.effector(q(i));
+            let orientation = teacher.chain.orientation(q(i));
+            let action = if i == 0 { 0.0 } else { norm(&task.teacher_motion.executed_action(q(i - 1), q(i))) };
+            teacher_path
+                .extend([tip[0], tip[1], orientation].iter().chain(ball(i)).chain([&action]).map(|&x| x as f32));
+        }
+        poses.push((teacher.chain.effector(q(0)), teacher.chain.orientation(q(0))));
+    }
+    let noise: Vec<f64> = (0..size * ns).map(|_| rng.normal() * task.pairs.posture_noise).collect();
+    let tolerance = task.pairs.reach_tolerance * student.total_length();
+    let reached = parallel_map(&poses, |v, &(tip, orientation)| -> Result<IkSolution, KinematicsError> {
+        let target = pose_target(student, tip, orientation);
+        let solution = reach_pose(student, target, tip, tolerance)?;
+        if ns <= 3 || task.pairs.posture_noise == 0.0 || solution.residual > tolerance {
+            return Ok(solution);
+        }
+        let noisy: Vec<f64> = solution.q.iter().zip(&noise[v * ns..(v + 1) * ns]).map(|(a, n)| a + n).collect();
+        let moved = student.chain.solve_ik_closest(target, &noisy, None, &ik_options(student))?;
+        // Noise that pushed the arm out of reach of the pose is dropped rather than the pair.
+        Ok(if moved.residual <= tolerance { moved } else { solution })
+    })
+    .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
+    let mut student_states = Vec::with_capacity(size * (ns + BALL));
+    let mut unreachable = 0;
+    for (v, solution) in reached.iter().enumerate() {
+        unreachable += usize::from(solution.residual > tolerance);
+        let ball = &visits.balls[v * recorded * BALL..(v * recorded + 1) * BALL];
+        student_states.extend(solution.q.iter().chain(ball).map(|&x| x as f32));
+    }
+    Ok(StartPool {
+        teacher: teacher_states,
+        student: student_states,
+        codes: visits.codes.clone(),
+        teacher_path,
+        teacher_state_dim: nt + BALL,
+        student_state_dim: ns + BALL,
+        latent_dim: latent,
+        horizon,
+        path_width: PATH_WIDTH,
+        unreachable,
+    })
+}
+
+/// The bat pose as an IK target; the orientation weighs L per radian, so the residual is in L.
+fn pose_target(arm: &Arm, position: [f64; 2], orientation: f64) -> IkTarget {
+    IkTarget::Pose { position, orientation, orientation_weight: arm.total_length() }
+}
+
+fn ik_options(arm: &Arm) -> IkOptions {
+    IkOptions { max_iterations: 500, tolerance: 1e-6 * arm.total_length(), ..IkOptions::default() }
+}
+
+/// IK to `target` (a pose with its tip at `tip`) with the posture term, from the rest posture
+/// turned towards the tip, then from its mirror image if that does not reach (the pose may need
+/// the other elbow); the closer of the two.
+fn reach_pose(arm: &Arm, target: IkTarget, tip: [f64; 2], tolerance: f64) -> Result<IkSolution, KinematicsError> {
+    let n = arm.dof();
+    let bend = arm.posture.rest.get(1).copied().unwrap_or(0.0);
+    let mut best: Option<IkSolution> = None;
+    for sign in [1.0, -1.0] {
+        let mut guess = vec![sign * bend; n];
+        guess[0] = tip[1].atan2(tip[0]) - sign * bend * (n as f64 - 1.0) / 2.0;
+        let solution = arm.chain.solve_ik_closest(target, &guess, Some(&arm.posture), &ik_options(arm))?;
+        if best.as_ref().is_none_or(|b| solution.residual < b.residual) {
+            best = Some(solution);
+        }
+        if best.as_ref().is_some_and(|b| b.residual <= tolerance) {
+            break;
+        }
+    }
+    Ok(best.expect("two attempts were made"))
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}

@@ -1,0 +1,280 @@
+//! Tests of the Tennis transfer on a synthetic teacher: a random decoder playing against a ball in
+//! ballistic flight (no bat contacts), recorded as the caller would record real games.
+
+use std::f64::consts::PI;
+
+use burn::tensor::{Device, Tensor};
+use tsl_envs::Arm;
+use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, OptimConfig, Silent, matrix, to_vec};
+use tsl_rng::Rng;
+
+use super::*;
+use crate::tennis::{PATH_WIDTH, parts};
+
+const DT: f64 = 0.02;
+
+fn cpu() -> Device {
+    DeviceKind::Ndarray.device().unwrap()
+}
+
+fn arm(name: &str, links: Vec<f64>) -> Arm {
+    Arm::new(name, links, None, 0.65, 1.0).unwrap()
+}
+
+fn teacher_arm() -> Arm {
+    arm("4r", vec![0.25; 4])
+}
+
+fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTransfer {
+    let teacher = TennisRobot { arm: teacher_arm(), max_joint_speed: 5.0 };
+    let student = TennisRobot { arm: student, max_joint_speed: 4.0 };
+    TennisTransfer::new(teacher, student, DT, weights, TennisPairConfig { posture_noise, reach_tolerance: 1e-4 })
+        .unwrap()
+}
+
+fn random_teacher(seed: u64) -> DenseMlp {
+    let device = cpu();
+    device.seed(seed);
+    DenseMlp::from_mlp(Decoder::new(&MlpShape::new(2 + 4 + 4, &[16, 16], 4), &device).mlp())
+}
+
+/// `count` visits of the 4R teacher: a start near its ready posture and a ball in flight, run
+/// for 0..=5 steps under a random code, then recorded for `horizon` more steps.
+fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64) -> TeacherVisits {
+    let motion = JointMotion::Limited { dt: DT, max_joint_speed: 5.0 };
+    let mut rng = Rng::seed_from(seed);
+    let mut out =
+        TeacherVisits { dof: 4, latent_dim: 2, horizon, joints: Vec::new(), balls: Vec::new(), codes: Vec::new() };
+    for _ in 0..count {
+        let mut q: Vec<f64> = tsl_envs::tennis::default_posture(4).iter().map(|v| v + 0.3 * rng.normal()).collect();
+        let mut ball = [rng.uniform(0.4, 1.2), rng.uniform(0.3, 1.0), rng.uniform(-3.0, 3.0), rng.uniform(-2.0, 3.0)];
+        let z = rng.normals_f32(2);
+        let burn_in = rng.below(6);
+        for step in 0..=burn_in + horizon {
+            if step >= burn_in {
+                out.joints.extend(&q);
+                out.balls.extend(ball);
+            }
+            let input: Vec<f32> = z.iter().copied().chain(q.iter().chain(&ball).map(|&v| v as f32)).collect();
+            motion.apply(&mut q, &teacher.forward(&input));
+            ball = [ball[0] + DT * ball[2], ball[1] + DT * ball[3], ball[2], ball[3] - 9.81 * DT];
+        }
+        out.codes.extend(z);
+    }
+    out
+}
+
+fn wrap(a: f64) -> f64 {
+    let r = a.rem_euclid(2.0 * PI);
+    if r > PI { r - 2.0 * PI } else { r }
+}
+
+#[test]
+fn ik_pairs_start_at_the_teachers_bat_pose_with_the_same_ball() {
+    let teacher = random_teacher(1);
+    let visits = visits(&teacher, 48, 2, 2);
+    let teacher_chain = teacher_arm().chain;
+    for (student, noise) in [(arm("5r", vec![0.2; 5]), 0.2), (arm("3r", vec![0.4, 0.35, 0.25]), 0.0)] {
+        let task = task(student.clone(), noise, TennisWeights::default());
+        let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(3)).unwrap();
+        assert_eq!((pool.len(), pool.student_state_dim, pool.path_width), (48, student.dof() + 4, PATH_WIDTH));
+        assert!(pool.unreachable <= 2, "{}: {} of 48 unreachable", student.name, pool.unreachable);
+        let (ns, mut checked) = (student.dof(), 0);
+        for b in 0..48 {
+            let qt: Vec<f64> = visits.joints[b * 3 * 4..b * 3 * 4 + 4].to_vec();
+            let row = &pool.student[b * (ns + 4)..(b + 1) * (ns + 4)];
+            let qs: Vec<f64> = row[..ns].iter().map(|&v| f64::from(v)).collect();
+            for (s, t) in row[ns..].iter().zip(&visits.balls[b * 3 * 4..b * 3 * 4 + 4]) {
+                assert_eq!(*s, *t as f32, "pair {b}: the student's ball is not the teacher's");
+            }
+            let (et, es) = (teacher_chain.effector(&qt), student.chain.effector(&qs));
+            let tip = (et[0] - es[0]).hypot(et[1] - es[1]);
+            let turn = wrap(teacher_chain.orientation(&qt) - student.chain.orientation(&qs)).abs();
+            if tip.max(turn) > 1e-4 {
+                continue; // one of the counted unreachable pairs
+            }
+            checked += 1;
+            // The stored path starts at the teacher's pose, with no action yet.
+            let path = &pool.teacher_path[b * 3 * PATH_WIDTH..];
+            assert!((f64::from(path[0]) - et[0]).abs() < 1e-5 && (f64::from(path[1]) - et[1]).abs() < 1e-5);
+            assert!((f64::from(path[2]) - teacher_chain.orientation(&qt)).abs() < 1e-5 && path[7] == 0.0);
+        }
+        assert_eq!(checked, 48 - pool.unreachable, "{}: pairs apart that were not counted", student.name);
+    }
+}
+
+#[test]
+fn null_space_noise_changes_a_redundant_students_posture_only() {
+    let teacher = random_teacher(4);
+    let visits = visits(&teacher, 32, 1, 5);
+    let noisy = task(arm("5r", vec![0.2; 5]), 0.3, TennisWeights::default());
+    let quiet = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights::default());
+    let a = noisy.start_pairs(&visits, 1, &mut Rng::seed_from(6)).unwrap();
+    let b = quiet.start_pairs(&visits, 1, &mut Rng::seed_from(6)).unwrap();
+    let change: f64 = a.student.iter().zip(&b.student).map(|(x, y)| f64::from((x - y).abs())).sum::<f64>() / 32.0;
+    assert!(change > 0.05, "the posture noise left no trace: {change}");
+    assert_eq!(a.unreachable, b.unreachable);
+}
+
+#[test]
+fn a_pose_out_of_the_students_reach_is_counted_and_kept() {
+    let teacher = random_teacher(7);
+    let visits = visits(&teacher, 40, 1, 8);
+    let short = arm("3r", vec![0.3, 0.3, 0.25]);
+    let pool =
+        task(short.clone(), 0.0, TennisWeights::default()).start_pairs(&visits, 1, &mut Rng::seed_from(9)).unwrap();
+    let chain = teacher_arm().chain;
+    let beyond = (0..40)
+        .filter(|b| {
+            let e = chain.effector(&visits.joints[b * 2 * 4..b * 2 * 4 + 4]);
+            e[0].hypot(e[1]) > short.total_length() + 1e-3
+        })
+        .count();
+    assert!(beyond > 5 && beyond < 35, "the test needs poses in and out of reach: {beyond}");
+    assert!(
+        pool.unreachable >= beyond && pool.unreachable < 40,
+        "{} unreachable, {beyond} beyond reach",
+        pool.unreachable
+    );
+    assert_eq!(pool.len(), 40);
+}
+
+/// The Tennis loss of one step: student state `[2, 3 + 4]`, actions `[2, 3]`, path rows 0 and 1.
+fn one_step_loss(task: &TennisTransfer, device: &Device, actions: Tensor<2>, alpha: f64) -> Tensor<1> {
+    let fk = task.model(device);
+    let state = matrix(vec![0.3, 0.4, -0.2, 0.5, 0.6, 1.0, -1.0, -0.8, 1.1, 0.9, 0.7, 0.5, 0.2, -0.3], 2, 7, device);
+    // Teacher: tip near the student's, orientations 2 pi (row 0) and -4 pi (row 1) away from
+    // nearby values, so only the wrap makes them close; ball at steps 0 and 1; |a_T| at step 1.
+    #[rustfmt::skip]
+    let path0 = matrix(vec![
+        0.75, 0.45, 0.5 + 2.0 * PI as f32, 0.5, 0.6, 1.0, -1.0, 0.0,
+        0.1, 0.65, 1.1 - 4.0 * PI as f32, 0.5, 0.2, -0.3, 0.0, 0.0,
+    ], 2, 8, device);
+    #[rustfmt::skip]
+    let path1 = matrix(vec![
+        0.72, 0.5, 0.6 + 2.0 * PI as f32, 0.52, 0.58, 1.0, -1.2, 0.9,
+        0.12, 0.6, 1.3 - 4.0 * PI as f32, 0.5, 0.2, -0.3, -0.2, 0.4,
+    ], 2, 8, device);
+    let start = task.terms(&fk, state.clone(), None, path0);
+    let next = task.step(&fk, state, actions.clone(), &path1);
+    let after = task.terms(&fk, next, Some(actions), path1);
+    task.loss(vec![start, after], alpha).total
+}
+
+/// Autodiff against central differences of the whole one-step Tennis loss in the student's
+/// action: tip and orientation TSL terms (through the wrap) and the action-magnitude term.
+#[test]
+fn tennis_loss_gradient_matches_finite_differences() {
+    let device = cpu().autodiff();
+    let task =
+        task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, TennisWeights { position: 1.0, orientation: 0.7, action: 1.3 });
+    // One saturated component (1.6): no gradient through the clamp, and none by differences.
+    let actions = vec![0.4f32, -0.3, 0.6, -0.5, 1.6, 0.2];
+    let alpha = 2.0;
+    let eval =
+        |a: &[f32]| f64::from(to_vec(one_step_loss(&task, &device, matrix(a.to_vec(), 2, 3, &device), alpha))[0]);
+    let a = matrix(actions.clone(), 2, 3, &device).require_grad();
+    let grads = one_step_loss(&task, &device, a.clone(), alpha).backward();
+    let g = to_vec(a.grad(&grads).unwrap());
+    let h = 1e-3f32;
+    for j in 0..6 {
+        let (mut p, mut m) = (actions.clone(), actions.clone());
+        p[j] += h;
+        m[j] -= h;
+        let fd = (eval(&p) - eval(&m)) / (2.0 * f64::from(h));
+        assert!((fd - f64::from(g[j])).abs() < 2e-3, "component {j}: autodiff {} vs finite difference {fd}", g[j]);
+    }
+    assert_eq!(g[4], 0.0, "a saturated action has no gradient");
+    assert!(g.iter().filter(|v| v.abs() > 1e-3).count() >= 4, "the gradient is mostly zero: {g:?}");
+}
+
+/// The orientation part is the wrapped distance, not the raw one (which is over 2 pi).
+#[test]
+fn orientation_part_is_wrapped() {
+    let device = cpu().autodiff();
+    let task = task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, TennisWeights::default());
+    let fk = task.model(&device);
+    let state = matrix(vec![0.3, 0.4, -0.2, 0.5, 0.6, 1.0, -1.0], 1, 7, &device);
+    let mut row = vec![0.0f32; 8];
+    row[2] = 0.5 + 0.25 + 2.0 * PI as f32; // student orientation 0.5, 0.25 away after the wrap
+    let terms = task.terms(&fk, state, None, matrix(row, 1, 8, &device));
+    let d = to_vec(terms.orientation)[0];
+    assert!((d - 0.25).abs() < 1e-5, "{d}");
+}
+
+/// 150 steps on 512 pairs, with the paper's weights and without the action term. With the paper's
+/// weights the action term (in action units) outweighs the tip and orientation terms and pulls
+/// against them, as a 5R follows a 4R's bat with other joint speeds: the loss falls about 4-fold
+/// but the tip distance after the horizon only by about 40 %; without it the tip distance falls
+/// about 4-fold.
+#[test]
+fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
+    let teacher = random_teacher(10);
+    let visits = visits(&teacher, 512, 2, 11);
+    let config = TransferConfig {
+        steps: 150,
+        batch: 256,
+        horizon: 2,
+        alpha_task: 10.0,
+        hidden: vec![32, 32],
+        optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None },
+    };
+    let device = cpu().autodiff();
+    let run = |weights: TennisWeights| {
+        // The student as fast as the teacher, so it can follow a saturated teacher.
+        let robot = |arm: Arm| TennisRobot { arm, max_joint_speed: 5.0 };
+        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4 };
+        let task =
+            TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
+        let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
+        let (student, history) = train_student(&task, &pool, &config, &device, 13, &mut Silent).unwrap();
+        assert_eq!(student.shape(), MlpShape::new(2 + 5 + 4, &[32, 32], 5));
+        // The untrained student's step against the mean of the last 10.
+        let late = |part: Option<&str>| {
+            let value = |r: &tsl_models::StepRecord| part.map_or(r.loss, |p| r.part(p));
+            (value(&history[0]), history[140..].iter().map(value).sum::<f64>() / 10.0)
+        };
+        (late(None), late(Some(parts::DISTANCE_RATIO)))
+    };
+    let (loss, tip) = run(TennisWeights::default());
+    assert!(loss.1 < 0.4 * loss.0, "loss {loss:?}");
+    assert!(tip.1 < 0.75 * tip.0, "tip distance {tip:?}");
+    let (loss, tip) = run(TennisWeights { action: 0.0, ..TennisWeights::default() });
+    assert!(loss.1 < 0.3 * loss.0, "loss without the action term {loss:?}");
+    assert!(tip.1 < 0.35 * tip.0, "tip distance without the action term {tip:?}");
+}
+
+/// The student's joints move by its own clamped speed; its ball is the teacher's at the next step.
+#[test]
+fn tennis_step_moves_the_joints_and_takes_the_next_ball() {
+    let device = cpu();
+    let task = task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, TennisWeights::default());
+    let fk = task.model(&device);
+    let state = matrix(vec![0.3, 0.4, -0.2, 0.5, 0.6, 1.0, -1.0], 1, 7, &device);
+    let next_path = matrix(vec![0.0, 0.0, 0.0, 0.52, 0.58, 1.0, -1.2, 0.0], 1, 8, &device);
+    let next = to_vec(task.step(&fk, state, matrix(vec![0.5, -2.0, 0.0], 1, 3, &device), &next_path));
+    // Speed limit 4 rad/s, dt 0.02: 0.5 -> 0.04 rad, -2 (clamped to -1) -> -0.08 rad.
+    let expected = [0.34, 0.32, -0.2, 0.52, 0.58, 1.0, -1.2];
+    for (got, want) in next.iter().zip(expected) {
+        assert!((got - want).abs() < 1e-6, "{next:?} vs {expected:?}");
+    }
+}
+
+#[test]
+fn mismatched_visits_and_settings_are_refused() {
+    let teacher = random_teacher(14);
+    let short = visits(&teacher, 4, 1, 15);
+    let task = task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, TennisWeights::default());
+    let err = task.start_pairs(&short, 2, &mut Rng::seed_from(16)).unwrap_err().to_string();
+    assert!(err.contains("1 steps recorded") && err.contains("needs 4 joints and 2"), "{err}");
+    let mut broken = short.clone();
+    broken.balls.pop();
+    let err = task.start_pairs(&broken, 1, &mut Rng::seed_from(16)).unwrap_err().to_string();
+    assert!(err.contains("ball values"), "{err}");
+    let robot = |max_joint_speed| TennisRobot { arm: teacher_arm(), max_joint_speed };
+    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4 };
+    let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
+    assert!(err.to_string().contains("max_joint_speed"), "{err}");
+    let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
+    assert!(TennisTransfer::new(robot(5.0), robot(5.0), DT, negative, pairs).is_err());
+}
