@@ -1,7 +1,8 @@
 //! A plain-Rust forward pass over weights copied out of a Burn [`Mlp`](crate::Mlp).
 //!
 //! Rollouts and evaluation only need inference on small batches, where Burn's per-operation
-//! overhead dominates (see shared/notes/burn-performance.md); this forward allocates one buffer
+//! overhead dominates (Burn 0.22's CPU backends run every small op through its own allocation and
+//! dispatch); this forward allocates one buffer
 //! per layer per call, keeps its accumulators in registers, and matches Burn's to 1e-5 (tested).
 
 use crate::mlp::Mlp;

@@ -1,5 +1,5 @@
 //! Every constant of the Tennis task, with the calibrated defaults of
-//! `/work/shared/notes/tennis-calibration.md`.
+//! a PPO feasibility run on these cores (the README's Tennis section has what was tuned since).
 
 use serde::{Deserialize, Serialize};
 
