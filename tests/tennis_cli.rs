@@ -101,6 +101,23 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!(out.join(format!("plots/{plot}.svg")).exists(), "{plot}");
         assert!(html.contains(&format!("plots/{plot}.svg")), "report.html shows {plot}");
     }
+    // Every teacher's 3R student, distilled and playing the same games.
+    assert!(t["transfer"]["aim/3r"].as_f64().unwrap() > 0.0);
+    for kind in ["paper", "aim"] {
+        let s = &summary["teachers"][kind]["students"]["3r"];
+        for player in ["const", "tremor", "lookahead"] {
+            let (m, r) = (s["mean_bounces"][player].as_f64().unwrap(), s["retention"][player].as_f64().unwrap());
+            let teacher = summary["teachers"][kind]["mean_bounces"][player].as_f64().unwrap();
+            assert!((r - m / teacher).abs() < 1e-12, "{kind} {player}: retention {r} = {m} / {teacher}");
+            assert!(s["random_init_mean_bounces"][player].as_f64().unwrap() >= 1.0);
+        }
+        assert_eq!(s["max_joint_speed"].as_f64(), Some(10.0));
+        assert_eq!(s["unreachable_pairs"].as_u64(), Some(0), "the ready pose and play stay within a 3R's reach");
+        let tip = s["tip_distance"]["after_10"].as_f64().unwrap();
+        assert!(tip > 0.0 && tip < 2.0, "{kind}: bat tips {tip} L apart");
+        let student = read_json(&out.join(format!("teachers/{kind}/students/3r/student.json")));
+        assert_eq!((student["robot"].as_str(), student["links"].as_array().unwrap().len()), (Some("3r"), 3));
+    }
     let teacher = read_json(&out.join("teachers/aim/teacher.json"));
     assert_eq!((teacher["task"].as_str(), teacher["latent_dim"].as_u64()), (Some("tennis"), Some(1)));
 
@@ -163,9 +180,16 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let err = stderr(&tsl(&["train-teacher", "--config", &no_noise, "--out", out_s]));
     assert!(err.contains("edited.toml") && err.contains("[teachers.aim] `code_std`"), "{err}");
 
-    // Each command says which task it needs.
+    // A transfer needs its teacher, and a student the config names.
     let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &cfg, "--out", out_s]));
-    assert!(err.contains("tennis-small.toml") && err.contains("transfer"), "{err}");
+    assert!(err.contains("teacher.json") && err.contains("tsl train-teacher"), "{err}");
+    let err = stderr(&tsl(&["transfer", "--student", "9r", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("no student `9r`") && err.contains("3r"), "{err}");
+    let slow = edited_config(&dir, &cfg, "max_joint_speed = 10.0", "max_joint_speed = -1.0");
+    let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &slow, "--out", out_s]));
+    assert!(err.contains("[students.3r] `max_joint_speed`"), "{err}");
+
+    // Each command says which task it needs.
     let circle = root().join("configs/circle-small.toml");
     let err = stderr(&tsl(&["train-expert", "--config", circle.to_str().unwrap(), "--out", out_s]));
     assert!(err.contains("circle-small.toml") && err.contains("Tennis config"), "{err}");

@@ -1,6 +1,8 @@
 //! Seeded whole games of an agent steered by a player, and the z sweep that tells what z does.
 
 use tsl_envs::tennis::{Played, TennisEnv, play_games};
+use tsl_envs::{StepOutput, VecEnv};
+use tsl_kinematics::PlanarChain;
 
 use crate::agent::DecoderAgent;
 use crate::players::Player;
@@ -19,6 +21,56 @@ pub fn play_assisted(
         let z = player.codes(obs, agent);
         agent.act(&z, obs)
     })
+}
+
+/// The Fig. 10 of Tennis: `lead` plays the first `steps` steps of every slot of `lead_env`
+/// (reset with `seed`) steered by `player`; `follower` then replays the same code sequence in
+/// `follow_env` from the same serves. Returns, per step 1..=`steps`, the distance between the two
+/// bat tips in every game, `None` from the step either game ended (its ball dropped).
+pub fn replay_codes(
+    lead_env: &mut TennisEnv,
+    lead: &DecoderAgent,
+    player: &mut Player,
+    follow_env: &mut TennisEnv,
+    follower: &DecoderAgent,
+    seed: u64,
+    steps: usize,
+) -> Vec<Vec<Option<f64>>> {
+    let games = lead_env.num_envs();
+    assert_eq!(follow_env.num_envs(), games, "replay_codes: both envs play the same games");
+    let mut lead_codes = Vec::with_capacity(steps);
+    let tips = |env: &mut TennisEnv, agent: &DecoderAgent, codes: &mut dyn FnMut(usize, &[f32]) -> Vec<f32>| {
+        let chain = PlanarChain::new(env.links().to_vec()).expect("a game's arm is a valid chain");
+        let mut obs = vec![0.0; games * env.obs_dim()];
+        env.reset(seed, &mut obs);
+        let mut out = StepOutput::new(games, env.obs_dim());
+        let mut alive = vec![true; games];
+        let mut path = Vec::with_capacity(steps);
+        for t in 0..steps {
+            let z = codes(t, &obs);
+            env.step(&agent.act(&z, &obs), &mut out);
+            let row: Vec<Option<[f64; 2]>> = (0..games)
+                .map(|g| {
+                    alive[g] &= !(out.terminated[g] || out.truncated[g]);
+                    alive[g].then(|| chain.effector(&env.state(g).q))
+                })
+                .collect();
+            path.push(row);
+            obs.copy_from_slice(&out.obs);
+        }
+        path
+    };
+    let lead_path = tips(lead_env, lead, &mut |_, obs| {
+        let z = player.codes(obs, lead);
+        lead_codes.push(z.clone());
+        z
+    });
+    let follow_path = tips(follow_env, follower, &mut |t, _| lead_codes[t].clone());
+    lead_path
+        .iter()
+        .zip(&follow_path)
+        .map(|(a, b)| a.iter().zip(b).map(|(p, q)| Some(((*p)?[0] - (*q)?[0]).hypot((*p)?[1] - (*q)?[1]))).collect())
+        .collect()
 }
 
 /// The games played at one constant z.

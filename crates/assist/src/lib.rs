@@ -9,7 +9,8 @@
 //!   simulation every few steps and keeps the best.
 //! - [`ZCurve`]: what z does to the impact height (whole games at each z of a grid), the
 //!   players' knowledge of an agent and the figure "impact height against z".
-//! - [`play_assisted`], [`sweep_z`]: seeded whole games, the same serves for every agent.
+//! - [`play_assisted`], [`sweep_z`]: seeded whole games, the same serves for every agent;
+//!   [`replay_codes`]: a student replays the codes a player gave the teacher (Fig. 10 of Tennis).
 //!
 //! Depends on `envs` (the Tennis simulation), `models` (the plain-Rust decoder forward),
 //! `kinematics` and `rng`; knows nothing of training.
@@ -19,5 +20,5 @@ mod games;
 mod players;
 
 pub use agent::DecoderAgent;
-pub use games::{ZCurve, ZPoint, play_assisted, sweep_z};
+pub use games::{ZCurve, ZPoint, play_assisted, replay_codes, sweep_z};
 pub use players::{LookaheadConfig, Player, PlayerConfig, TremorConfig};

@@ -32,6 +32,10 @@ impl RunDir {
     pub fn tennis_teacher(&self, kind: &str) -> PathBuf {
         self.root.join("teachers").join(kind).join("teacher.json")
     }
+    /// A Tennis student of one teacher kind.
+    pub fn tennis_student(&self, kind: &str, name: &str) -> PathBuf {
+        self.root.join("teachers").join(kind).join("students").join(name).join("student.json")
+    }
     /// The RL expert's policy checkpoint (Tennis).
     pub fn expert_policy(&self) -> PathBuf {
         self.root.join("expert/policy.json")

@@ -21,6 +21,7 @@ pub mod task;
 pub mod tennis_config;
 pub mod tennis_figures;
 mod tennis_report;
+pub mod tennis_students;
 pub mod tennis_summary;
 
 pub use config::{Config, LoadedConfig};

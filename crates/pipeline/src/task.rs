@@ -117,11 +117,23 @@ impl TaskRun {
                 let r = stages::transfer(ctx, student)?;
                 Ok(format!("transfer {student}: final TSL loss {:.3e}, {:.1} s", r.final_loss, r.seconds))
             }
-            Self::Tennis(_) => bail!(
-                "{}: `tsl transfer` is not built for the Tennis task yet (it has train-expert, gen-expert, \
-                 train-teacher, eval, eval --expert, run)",
-                self.path().display()
-            ),
+            Self::Tennis(ctx) => {
+                let lines: Vec<String> = stages::transfer_tennis(ctx, student)?
+                    .iter()
+                    .map(|r| {
+                        format!(
+                            "transfer {}/{student}: final loss {:.3e}, bat tip {:.4} L after the horizon, {} of {} pairs unreachable, {:.1} s",
+                            r.teacher,
+                            r.final_loss,
+                            r.distance_ratio.last().copied().unwrap_or(f64::NAN),
+                            r.unreachable_pairs,
+                            r.pairs,
+                            r.seconds
+                        )
+                    })
+                    .collect();
+                Ok(lines.join("\n"))
+            }
         }
     }
 

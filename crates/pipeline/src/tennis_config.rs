@@ -13,8 +13,10 @@ use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_ppo::PpoConfig;
+use tsl_transfer::{TennisWeights, TransferConfig};
 
 use crate::settings::{RunHeader, RunSettings};
+use crate::tennis_students::{TennisPool, TennisStudent};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -37,6 +39,13 @@ pub struct TennisRun {
     pub teachers: BTreeMap<String, TeacherKind>,
     /// The assistive games (Fig. 13) and the z sweep.
     pub eval: AssistEval,
+    /// The TSL training of every student (Eq. 13), the same keys as Circle's.
+    pub transfer: TransferConfig,
+    /// The weights of Eq. 13's terms (the paper's: 1, 1, 1).
+    pub loss: TennisWeights,
+    pub pool: TennisPool,
+    /// Students by name: `[students.3r] links = [...], max_joint_speed = ...`.
+    pub students: BTreeMap<String, TennisStudent>,
 }
 
 /// Where a Tennis teacher's code z comes from.
@@ -210,7 +219,8 @@ impl RunSettings for TennisRun {
             bail!("[dataset] `dart_noise`: expected a value >= 0 (rad/s), got {}", d.dart_noise);
         }
         self.validate_teachers()?;
-        self.validate_eval()
+        self.validate_eval()?;
+        self.validate_students()
     }
 
     fn header(&self) -> RunHeader<'_> {

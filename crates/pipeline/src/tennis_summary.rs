@@ -24,6 +24,8 @@ pub struct TennisTimings {
     /// Both datasets (clean and DART).
     pub dataset: f64,
     pub teacher: BTreeMap<String, f64>,
+    /// Per `KIND/NAME`: playing the teacher for the start pairs, building them and training.
+    pub transfer: BTreeMap<String, f64>,
     pub eval: f64,
 }
 
@@ -51,6 +53,36 @@ pub struct TeacherRow {
     pub noise_tolerance: Vec<NoisePoint>,
     /// The z sweep itself: mean impact height and contacts per game at each z.
     pub z_curve: Vec<ZCurvePoint>,
+    /// This teacher's TSL students.
+    pub students: BTreeMap<String, StudentRow>,
+}
+
+/// A student of one teacher kind in the same games.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StudentRow {
+    pub mean_bounces: BTreeMap<String, f64>,
+    /// A randomly initialised decoder of the student's shape, with the same players.
+    pub random_init_mean_bounces: BTreeMap<String, f64>,
+    /// The student's mean contacts / its teacher's, same player and serves (null when the
+    /// teacher made none).
+    pub retention: BTreeMap<String, Option<f64>>,
+    pub z_impact_spearman: Option<f64>,
+    /// Mean over the z grid of |student's mean impact height - teacher's| / L, over the z at
+    /// which both reached the wall (`z_points_compared`); null when there is none.
+    pub z_impact_gap: Option<f64>,
+    pub z_points_compared: usize,
+    /// Median bat-tip distance / L after 10 and 25 steps of the teacher's recorded codes.
+    pub tip_distance: TipDistanceRow,
+    pub unreachable_pairs: usize,
+    /// The student's joint-speed limit (rad/s).
+    pub max_joint_speed: f64,
+    pub z_curve: Vec<ZCurvePoint>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TipDistanceRow {
+    pub after_10: Option<f64>,
+    pub after_25: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -170,6 +170,20 @@ fn reach_pose(arm: &Arm, target: IkTarget, tip: [f64; 2], tolerance: f64) -> Res
     Ok(best.expect("two attempts were made"))
 }
 
+impl TennisTransfer {
+    /// The student's joints that hold its bat as the teacher holds its own at `teacher_q` (the IK
+    /// of the pairs, without noise), and the IK residual in units of the student's length L
+    /// (orientation counting L per radian). Used for the student's ready pose at a serve.
+    pub fn student_posture(&self, teacher_q: &[f64]) -> Result<(Vec<f64>, f64), TransferError> {
+        let (teacher, student) = (&self.teacher, &self.student);
+        let (tip, orientation) = (teacher.chain.effector(teacher_q), teacher.chain.orientation(teacher_q));
+        let tolerance = self.pairs.reach_tolerance * student.total_length();
+        let solution = reach_pose(student, pose_target(student, tip, orientation), tip, tolerance)
+            .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
+        Ok((solution.q, solution.residual / student.total_length()))
+    }
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

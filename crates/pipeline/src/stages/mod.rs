@@ -10,6 +10,7 @@ mod teacher;
 mod tennis_dataset;
 mod tennis_eval;
 mod tennis_teacher;
+mod tennis_transfer;
 mod transfer;
 
 use std::path::Path;
@@ -26,6 +27,7 @@ pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher
 pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
 pub use tennis_eval::{AgentGames, RANDOM_INIT, TennisEvalRecord, ZSweepPoint, agent_name, eval_tennis, run_tennis};
 pub use tennis_teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
+pub use tennis_transfer::{TennisTransferRecord, transfer_tennis};
 pub use transfer::{TransferRecord, transfer};
 
 use crate::config::Config;

@@ -12,18 +12,22 @@ use std::time::Instant;
 use anyhow::{Context as _, Result};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
-use tsl_assist::{DecoderAgent, Player, PlayerConfig, ZCurve, play_assisted, sweep_z};
+use tsl_assist::{DecoderAgent, Player, PlayerConfig, ZCurve, ZPoint, play_assisted, replay_codes, sweep_z};
+use tsl_envs::tennis::TennisEnv;
 use tsl_envs::tennis::play_games;
-use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
-use tsl_report::{mean, spearman};
+use tsl_models::{Decoder, DenseMlp, Expectation, MlpShape, load_decoder};
+use tsl_report::{mean, median, spearman};
 
 use super::expert_training::load_expert;
 use super::tennis_dataset::TennisDatasetsRecord;
 use super::tennis_teacher::TennisTeacherRecord;
+use super::tennis_transfer::{TennisTransferRecord, load_student_agent};
 use super::transfer::require;
 use super::{Context, seconds};
 use crate::tennis_config::TennisRun;
-use crate::tennis_summary::{ExpertRow, NoisePoint, TeacherRow, TennisSummary, TennisTimings, ZCurvePoint};
+use crate::tennis_summary::{
+    ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow, ZCurvePoint,
+};
 
 /// Every game of one agent, kept for the figures (`records/eval_tennis.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -46,8 +50,53 @@ pub struct ZSweepPoint {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TennisEvalRecord {
     pub agents: BTreeMap<String, AgentGames>,
+    /// Per `KIND/NAME`: the student replaying the `tremor` player's codes given to its teacher.
+    pub tip_distance: BTreeMap<String, TipDistance>,
     pub expert_bounces: Vec<usize>,
     pub players: Vec<String>,
+}
+
+/// The median bat-tip distance / L between teacher and student after 10 and 25 steps of the
+/// same codes from the same serves, over the games still in play for both (`None`: none was).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TipDistance {
+    pub after_10: Option<f64>,
+    pub after_25: Option<f64>,
+    /// Games still in play for both at step 10 and at step 25.
+    pub games: [usize; 2],
+}
+
+/// The student replays the codes the `tremor` player gave its teacher, from the same serves.
+fn shadow(
+    ctx: &Context<TennisRun>,
+    teacher: &DecoderAgent,
+    teacher_games: &AgentGames,
+    student: &DecoderAgent,
+    name: &str,
+) -> Result<TipDistance> {
+    let cfg = &ctx.config.config;
+    let e = &cfg.eval;
+    let mut lead_env = cfg.teacher_env(e.games, cfg.tennis.max_steps)?;
+    let (mut follow_env, _) = cfg.student_env(name, e.games, cfg.tennis.max_steps)?;
+    let curve = ZCurve {
+        points: teacher_games
+            .z_sweep
+            .iter()
+            .map(|p| ZPoint { z: p.z, impacts: p.impacts.clone(), bounces: p.bounces.clone() })
+            .collect(),
+    };
+    let tremor = PlayerConfig::Tremor(e.tremor);
+    let mut player = Player::new(tremor, curve, &lead_env, ctx.seed_for("shadow tremor"));
+    let seed = ctx.seed_for("assist games");
+    let path = replay_codes(&mut lead_env, teacher, &mut player, &mut follow_env, student, seed, 25);
+    let length: f64 = cfg.teacher.links.iter().sum();
+    let at = |step: usize| {
+        let mut d: Vec<f64> = path[step - 1].iter().flatten().map(|d| d / length).collect();
+        d.sort_by(f64::total_cmp);
+        (finite(median(&d)), d.len())
+    };
+    let ((after_10, n10), (after_25, n25)) = (at(10), at(25));
+    Ok(TipDistance { after_10, after_25, games: [n10, n25] })
 }
 
 /// The name an agent has in the records and figures.
@@ -56,7 +105,19 @@ pub fn agent_name(kind: &str) -> String {
 }
 pub const RANDOM_INIT: &str = "random init";
 
-fn load_teacher_agent(ctx: &Context<TennisRun>, kind: &str, device: &Device) -> Result<(Decoder, DecoderAgent)> {
+pub fn student_name(kind: &str, name: &str) -> String {
+    format!("student {kind}/{name}")
+}
+
+pub fn random_student_name(name: &str) -> String {
+    format!("random init {name}")
+}
+
+pub(crate) fn load_teacher_agent(
+    ctx: &Context<TennisRun>,
+    kind: &str,
+    device: &Device,
+) -> Result<(Decoder, DecoderAgent)> {
     let cfg = &ctx.config.config;
     let path = ctx.dir.tennis_teacher(kind);
     require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
@@ -67,23 +128,31 @@ fn load_teacher_agent(ctx: &Context<TennisRun>, kind: &str, device: &Device) -> 
     Ok((decoder, agent))
 }
 
-/// Plays every game of one agent: the z sweep, each player, the noise levels.
-fn play_agent(ctx: &Context<TennisRun>, name: &str, agent: &DecoderAgent) -> Result<AgentGames> {
+/// Makes `n` games of the agent's own arm.
+type EnvMaker<'a> = &'a dyn Fn(usize) -> Result<TennisEnv>;
+
+/// Plays every game of one agent: the z sweep, each player, and the noise levels if `noise`.
+fn play_agent(
+    ctx: &Context<TennisRun>,
+    name: &str,
+    agent: &DecoderAgent,
+    envs: EnvMaker,
+    noise: bool,
+) -> Result<AgentGames> {
     let cfg = &ctx.config.config;
     let e = &cfg.eval;
-    let max_steps = cfg.tennis.max_steps;
-    let mut sweep_env = cfg.teacher_env(e.games_per_z, max_steps)?;
+    let mut sweep_env = envs(e.games_per_z)?;
     let curve = sweep_z(&mut sweep_env, agent, &e.z_grid(), ctx.seed_for("assist z sweep"));
     let games_seed = ctx.seed_for("assist games");
     let mut bounces = BTreeMap::new();
     for player in e.players() {
-        let mut env = cfg.teacher_env(e.games, max_steps)?;
+        let mut env = envs(e.games)?;
         let seed = ctx.seed_for(&format!("player {} {name}", player.name()));
         let mut p = Player::new(player.clone(), curve.clone(), &env, seed);
         let played = play_assisted(&mut env, agent, &mut p, games_seed, &[]);
         bounces.insert(player.name().to_string(), played.scores.iter().map(|s| s.bounces).collect());
     }
-    let noise = noise_tolerance(ctx, name, agent, &curve)?;
+    let noise = if noise { noise_tolerance(ctx, name, agent, &curve)? } else { Vec::new() };
     let z_sweep =
         curve.points.into_iter().map(|p| ZSweepPoint { z: p.z, impacts: p.impacts, bounces: p.bounces }).collect();
     Ok(AgentGames { bounces, z_sweep, noise })
@@ -142,21 +211,46 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let device = ctx.device()?;
     let start = Instant::now();
     let kinds: Vec<String> = cfg.teachers.keys().cloned().collect();
-    let bar = ctx.bars.task("assistive games", kinds.len() as u64 + 2);
+    let students: Vec<String> = cfg.students.keys().cloned().collect();
+    let bar = ctx.bars.task("assistive games", ((kinds.len() + 1) * (students.len() + 1) + 1) as u64);
     let mut agents = BTreeMap::new();
     let mut shape = None;
+    let max_steps = cfg.tennis.max_steps;
+    let teacher_envs = |n: usize| cfg.teacher_env(n, max_steps);
+    let mut teacher_agents = BTreeMap::new();
     for kind in &kinds {
         let (decoder, agent) = load_teacher_agent(ctx, kind, &device)?;
         shape = Some(decoder.shape());
-        agents.insert(agent_name(kind), play_agent(ctx, kind, &agent)?);
+        agents.insert(agent_name(kind), play_agent(ctx, kind, &agent, &teacher_envs, true)?);
+        teacher_agents.insert(kind.clone(), agent);
         bar.inc(1);
     }
     device.seed(ctx.seed_for("random init tennis"));
     let random = Decoder::new(&shape.context("[teachers]: no teacher to evaluate")?, &device);
     let random_agent =
         DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), cfg.teacher.links.len()).map_err(anyhow::Error::msg)?;
-    agents.insert(RANDOM_INIT.to_string(), play_agent(ctx, RANDOM_INIT, &random_agent)?);
+    agents.insert(RANDOM_INIT.to_string(), play_agent(ctx, RANDOM_INIT, &random_agent, &teacher_envs, true)?);
     bar.inc(1);
+    let mut tip_distance = BTreeMap::new();
+    for name in &students {
+        let student_envs = |n: usize| Ok(cfg.student_env(name, n, max_steps)?.0);
+        let ns = cfg.student_robot(name)?.arm.dof();
+        device.seed(ctx.seed_for(&format!("random init tennis {name}")));
+        let random = Decoder::new(&MlpShape::new(1 + DecoderAgent::state_dim(ns), &cfg.transfer.hidden, ns), &device);
+        let random_agent = DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), ns).map_err(anyhow::Error::msg)?;
+        let random_name = random_student_name(name);
+        agents.insert(random_name.clone(), play_agent(ctx, &random_name, &random_agent, &student_envs, false)?);
+        bar.inc(1);
+        for kind in &kinds {
+            let agent = load_student_agent(ctx, kind, name)?;
+            let label = student_name(kind, name);
+            agents.insert(label.clone(), play_agent(ctx, &label, &agent, &student_envs, false)?);
+            let teacher_games = &agents[&agent_name(kind)];
+            let distance = shadow(ctx, &teacher_agents[kind], teacher_games, &agent, name)?;
+            tip_distance.insert(format!("{kind}/{name}"), distance);
+            bar.inc(1);
+        }
+    }
     let (expert, expert_meta) = load_expert(ctx)?;
     let mut env = cfg.teacher_env(cfg.eval.games, cfg.tennis.max_steps)?;
     let expert_bounces: Vec<usize> = play_games(&mut env, ctx.seed_for("assist games"), &[], |obs| expert.act(obs))
@@ -168,7 +262,7 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let eval_seconds = seconds(start);
 
     let players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
-    let record = TennisEvalRecord { agents, expert_bounces, players };
+    let record = TennisEvalRecord { agents, expert_bounces, players, tip_distance };
     ctx.save_record("eval_tennis", &record)?;
     let summary = summarise(ctx, &record, expert_meta.train_seconds, eval_seconds)?;
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
@@ -199,9 +293,6 @@ fn summarise(
     let path = ctx.config.path.display();
     let datasets: TennisDatasetsRecord = ctx.load_record("expert", &format!("gen-expert --config {path}"))?;
     let teachers = teacher_records(ctx)?;
-    let per_player = |games: &AgentGames| -> BTreeMap<String, f64> {
-        games.bounces.iter().map(|(p, b)| (p.clone(), mean_bounces(b))).collect()
-    };
     let random = &record.agents[RANDOM_INIT];
     let mut rows = BTreeMap::new();
     for (kind, t) in &teachers {
@@ -218,6 +309,7 @@ fn summarise(
                 z_impact_range_m,
                 noise_tolerance: games.noise.clone(),
                 z_curve,
+                students: student_rows(ctx, kind, record)?,
             },
         );
     }
@@ -229,12 +321,78 @@ fn summarise(
             expert_training,
             dataset: datasets.seconds,
             teacher: teachers.iter().map(|(k, t)| (k.clone(), t.seconds)).collect(),
+            transfer: transfer_records(ctx)?.into_iter().map(|(k, r)| (k, r.seconds)).collect(),
             eval: eval_seconds,
         },
         expert: ExpertRow { mean_bounces: mean_bounces(&record.expert_bounces) },
         teachers: rows,
         games: cfg.eval.games,
     })
+}
+
+/// Every transfer's record by `KIND/NAME`.
+fn transfer_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, TennisTransferRecord>> {
+    let cfg = &ctx.config.config;
+    let mut out = BTreeMap::new();
+    for kind in cfg.teachers.keys() {
+        for name in cfg.students.keys() {
+            let hint = format!("transfer --config {} --student {name}", ctx.config.path.display());
+            out.insert(format!("{kind}/{name}"), ctx.load_record(&format!("transfer_{kind}_{name}"), &hint)?);
+        }
+    }
+    Ok(out)
+}
+
+fn per_player(games: &AgentGames) -> BTreeMap<String, f64> {
+    games.bounces.iter().map(|(p, b)| (p.clone(), mean_bounces(b))).collect()
+}
+
+/// The rows of teacher `kind`'s students.
+fn student_rows(
+    ctx: &Context<TennisRun>,
+    kind: &str,
+    record: &TennisEvalRecord,
+) -> Result<BTreeMap<String, StudentRow>> {
+    let cfg = &ctx.config.config;
+    let length: f64 = cfg.teacher.links.iter().sum();
+    let transfers = transfer_records(ctx)?;
+    let teacher = &record.agents[&agent_name(kind)];
+    let teacher_means = per_player(teacher);
+    let (_, _, teacher_curve) = z_statistics(&teacher.z_sweep);
+    let mut rows = BTreeMap::new();
+    for name in cfg.students.keys() {
+        let key = format!("{kind}/{name}");
+        let games = &record.agents[&student_name(kind, name)];
+        let mean_bounces = per_player(games);
+        let retention = mean_bounces
+            .iter()
+            .map(|(p, m)| (p.clone(), teacher_means.get(p).filter(|t| **t > 0.0).map(|t| m / t)))
+            .collect();
+        let (z_impact_spearman, _, z_curve) = z_statistics(&games.z_sweep);
+        let gaps: Vec<f64> = z_curve
+            .iter()
+            .zip(&teacher_curve)
+            .filter_map(|(s, t)| Some((s.mean_impact? - t.mean_impact?).abs() / length))
+            .collect();
+        let tip = &record.tip_distance[&key];
+        let transfer = &transfers[&key];
+        rows.insert(
+            name.clone(),
+            StudentRow {
+                mean_bounces,
+                random_init_mean_bounces: per_player(&record.agents[&random_student_name(name)]),
+                retention,
+                z_impact_spearman,
+                z_impact_gap: finite(mean(&gaps)),
+                z_points_compared: gaps.len(),
+                tip_distance: TipDistanceRow { after_10: tip.after_10, after_25: tip.after_25 },
+                unreachable_pairs: transfer.unreachable_pairs,
+                max_joint_speed: transfer.max_joint_speed,
+                z_curve,
+            },
+        );
+    }
+    Ok(rows)
 }
 
 /// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
@@ -244,5 +402,8 @@ pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     super::eval_expert(ctx)?;
     super::gen_tennis_datasets(ctx)?;
     super::train_tennis_teachers(ctx)?;
+    for name in ctx.config.config.students.keys() {
+        super::transfer_tennis(ctx, name)?;
+    }
     eval_tennis(ctx)
 }
