@@ -37,7 +37,8 @@ pub use task::{StartPool, TransferTask};
 pub use tennis::{TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
 pub use tennis_pairs::TeacherVisits;
 pub use tsl_loss::{
-    TennisLoss, TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, tsl_loss, wrapped_angle_distance,
+    ClampGradient, TennisLoss, TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, tsl_loss,
+    wrapped_angle_distance,
 };
 
 #[derive(Debug, thiserror::Error)]

@@ -158,6 +158,9 @@ impl TransferTask for TennisTransfer {
 
     fn step(&self, _: &TensorChain, state: Tensor<2>, action: Tensor<2>, next: &Tensor<2>) -> Tensor<2> {
         let (batch, n) = (state.dims()[0], self.student.dof());
+        // The step clamps again; a straight-through action is already inside the limit, so that
+        // clamp passes its gradient.
+        let action = self.weights.clamp_gradient.clamp(action);
         let q = self.student_motion.apply_tensor(state.slice([0..batch, 0..n]), action);
         Tensor::cat(vec![q, next.clone().slice([0..batch, PATH_BALL])], 1)
     }

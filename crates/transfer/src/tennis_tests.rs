@@ -166,8 +166,11 @@ fn one_step_loss(task: &TennisTransfer, device: &Device, actions: Tensor<2>, alp
 #[test]
 fn tennis_loss_gradient_matches_finite_differences() {
     let device = cpu().autodiff();
-    let task =
-        task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, TennisWeights { position: 1.0, orientation: 0.7, action: 1.3 });
+    let task = task(
+        arm("3r", vec![0.4, 0.35, 0.25]),
+        0.0,
+        TennisWeights { position: 1.0, orientation: 0.7, action: 1.3, ..TennisWeights::default() },
+    );
     // One saturated component (1.6): no gradient through the clamp, and none by differences.
     let actions = vec![0.4f32, -0.3, 0.6, -0.5, 1.6, 0.2];
     let alpha = 2.0;

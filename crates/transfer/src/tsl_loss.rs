@@ -71,11 +71,38 @@ pub struct TennisWeights {
     pub position: f64,
     pub orientation: f64,
     pub action: f64,
+    /// The gradient the student's step takes through the environment's clamp of its action to
+    /// [-1, 1] (the forward pass clamps exactly either way).
+    #[serde(default)]
+    pub clamp_gradient: ClampGradient,
+}
+
+/// How a clamped action passes the gradient back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClampGradient {
+    /// The clamp's own: zero for an action beyond the limit. An output that starts saturated
+    /// never learns (measured: the 5R student's one-step bat-tip error stalled at 3.5 cm).
+    #[default]
+    Zero,
+    /// Straight through: the gradient of an unclamped step, so a saturated output is pulled
+    /// back (the same 5R student reached 0.42 cm).
+    StraightThrough,
+}
+
+impl ClampGradient {
+    /// `action` clamped to [-1, 1] in the forward pass, with this gradient.
+    pub fn clamp(self, action: Tensor<2>) -> Tensor<2> {
+        match self {
+            Self::Zero => action.clamp(-1.0, 1.0),
+            Self::StraightThrough => action.clone() + (action.clone().clamp(-1.0, 1.0) - action).detach(),
+        }
+    }
 }
 
 impl Default for TennisWeights {
     fn default() -> Self {
-        Self { position: 1.0, orientation: 1.0, action: 1.0 }
+        Self { position: 1.0, orientation: 1.0, action: 1.0, clamp_gradient: ClampGradient::Zero }
     }
 }
 
@@ -110,6 +137,20 @@ pub fn tennis_loss(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn straight_through_clamps_forward_and_passes_the_gradient() {
+        let dev = tsl_models::DeviceKind::Ndarray.device().unwrap().autodiff();
+        let a = tsl_models::matrix(vec![0.3, -1.7, 1.2, -0.9], 1, 4, &dev).require_grad();
+        for (mode, expected_grad) in
+            [(ClampGradient::Zero, [1.0f32, 0.0, 0.0, 1.0]), (ClampGradient::StraightThrough, [1.0; 4])]
+        {
+            let out = mode.clamp(a.clone());
+            assert_eq!(tsl_models::to_vec(out.clone()), [0.3, -1.0, 1.0, -0.9], "{mode:?}");
+            let grads = out.sum().backward();
+            assert_eq!(tsl_models::to_vec(a.grad(&grads).unwrap()), expected_grad, "{mode:?}");
+        }
+    }
     use burn::tensor::Device;
     use tsl_models::{DeviceKind, matrix, to_vec};
 
@@ -200,7 +241,7 @@ mod tests {
         let d = |v: Vec<f32>| matrix(v, 2, 1, &dev);
         let (p, o, g) =
             ([d(vec![0.0, 0.5]), d(vec![0.1, 0.2])], [d(vec![0.0, 0.0]), d(vec![0.3, 0.1])], [d(vec![0.4, 0.2])]);
-        let weights = TennisWeights { position: 2.0, orientation: 0.5, action: 3.0 };
+        let weights = TennisWeights { position: 2.0, orientation: 0.5, action: 3.0, ..TennisWeights::default() };
         let loss = tennis_loss(&p, &o, &g, &weights, 2.0);
         let position = (0.1 + (-1.0f64).exp() * 0.3) / 2.0;
         let orientation = (0.3 + 0.1) / 2.0;
