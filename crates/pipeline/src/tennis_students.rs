@@ -31,6 +31,9 @@ pub struct TennisPool {
     /// the IK residual (/ L) above which a pair counts as unreachable.
     pub posture_noise: f64,
     pub reach_tolerance: f64,
+    /// Standard deviation (m) of the student's start-pose offset from the teacher's (0: none).
+    #[serde(default)]
+    pub pose_offset: f64,
 }
 
 /// The rest radius of a Tennis arm's IK posture, as a fraction of its length: the ready pose's
@@ -82,7 +85,11 @@ impl TennisRun {
             self.student_robot(name)?,
             self.tennis.dt,
             self.loss.clone(),
-            TennisPairConfig { posture_noise: self.pool.posture_noise, reach_tolerance: self.pool.reach_tolerance },
+            TennisPairConfig {
+                posture_noise: self.pool.posture_noise,
+                reach_tolerance: self.pool.reach_tolerance,
+                pose_offset: self.pool.pose_offset,
+            },
         )?)
     }
 

@@ -63,6 +63,10 @@ pub struct TennisPairConfig {
     /// (the orientation error counting as L per radian), stays above this.
     #[serde(default = "default_reach_tolerance")]
     pub reach_tolerance: f64,
+    /// Standard deviation (m) of a random offset of the student's start pose from the teacher's
+    /// (0: pairs start together).
+    #[serde(default)]
+    pub pose_offset: f64,
 }
 
 fn default_reach_tolerance() -> f64 {
@@ -110,8 +114,8 @@ impl TennisTransfer {
         if ![weights.position, weights.orientation, weights.action].iter().all(|w| *w >= 0.0 && w.is_finite()) {
             return bad("the term weights must be finite and >= 0");
         }
-        if !(pairs.posture_noise >= 0.0 && pairs.reach_tolerance > 0.0) {
-            return bad("posture_noise must be >= 0 and reach_tolerance > 0");
+        if !(pairs.posture_noise >= 0.0 && pairs.reach_tolerance > 0.0 && pairs.pose_offset >= 0.0) {
+            return bad("posture_noise and pose_offset must be >= 0 and reach_tolerance > 0");
         }
         let motion = |r: &TennisRobot| JointMotion::Limited { dt, max_joint_speed: r.max_joint_speed };
         Ok(Self {

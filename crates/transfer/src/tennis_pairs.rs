@@ -13,6 +13,9 @@
 //!    survives only in the null space, as in the Circle pairs;
 //! 3. the student gets the same ball.
 //!
+//! With `pose_offset` > 0 the student's target pose is the teacher's moved by Gaussian noise
+//! (`pose_offset` m on the tip, `pose_offset / L` rad on the bat), so pairs also start apart.
+//!
 //! A pose the student cannot reach (IK residual above `reach_tolerance` L) keeps the closest
 //! configuration IK found and is counted in [`StartPool::unreachable`].
 
@@ -106,6 +109,16 @@ pub(crate) fn build_pairs(
         poses.push((teacher.chain.effector(q(0)), teacher.chain.orientation(q(0))));
     }
     let noise: Vec<f64> = (0..size * ns).map(|_| rng.normal() * task.pairs.posture_noise).collect();
+    let offset = task.pairs.pose_offset;
+    if offset > 0.0 {
+        // The student starts a little off the teacher's bat pose, so it learns to move as the
+        // teacher does from where its own errors put it (d_0 > 0), not only from a perfect match.
+        let angle = offset / student.total_length();
+        for (tip, orientation) in &mut poses {
+            *tip = [tip[0] + offset * rng.normal(), tip[1] + offset * rng.normal()];
+            *orientation += angle * rng.normal();
+        }
+    }
     let tolerance = task.pairs.reach_tolerance * student.total_length();
     let reached = parallel_map(&poses, |v, &(tip, orientation)| -> Result<IkSolution, KinematicsError> {
         let target = pose_target(student, tip, orientation);

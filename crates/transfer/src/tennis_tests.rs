@@ -28,8 +28,14 @@ fn teacher_arm() -> Arm {
 fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTransfer {
     let teacher = TennisRobot { arm: teacher_arm(), max_joint_speed: 5.0 };
     let student = TennisRobot { arm: student, max_joint_speed: 4.0 };
-    TennisTransfer::new(teacher, student, DT, weights, TennisPairConfig { posture_noise, reach_tolerance: 1e-4 })
-        .unwrap()
+    TennisTransfer::new(
+        teacher,
+        student,
+        DT,
+        weights,
+        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0 },
+    )
+    .unwrap()
 }
 
 fn random_teacher(seed: u64) -> DenseMlp {
@@ -226,7 +232,7 @@ fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
     let run = |weights: TennisWeights| {
         // The student as fast as the teacher, so it can follow a saturated teacher.
         let robot = |arm: Arm| TennisRobot { arm, max_joint_speed: 5.0 };
-        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4 };
+        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4, pose_offset: 0.0 };
         let task =
             TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
@@ -275,9 +281,37 @@ fn mismatched_visits_and_settings_are_refused() {
     let err = task.start_pairs(&broken, 1, &mut Rng::seed_from(16)).unwrap_err().to_string();
     assert!(err.contains("ball values"), "{err}");
     let robot = |max_joint_speed| TennisRobot { arm: teacher_arm(), max_joint_speed };
-    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4 };
+    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0 };
     let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
     assert!(err.to_string().contains("max_joint_speed"), "{err}");
     let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
     assert!(TennisTransfer::new(robot(5.0), robot(5.0), DT, negative, pairs).is_err());
+}
+
+#[test]
+fn a_pose_offset_starts_the_pairs_apart_by_about_that_much() {
+    let teacher = random_teacher(1);
+    let data = visits(&teacher, 200, 1, 2);
+    let offset = 0.01;
+    let mut shifted = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights::default());
+    shifted.pairs.pose_offset = offset;
+    let pool = shifted.start_pairs(&data, 1, &mut Rng::seed_from(3)).unwrap();
+    let together = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights::default())
+        .start_pairs(&data, 1, &mut Rng::seed_from(3))
+        .unwrap();
+    let start_gap = |pool: &StartPool, b: usize| {
+        let qs: Vec<f64> = pool.student[b * 9..b * 9 + 5].iter().map(|&v| f64::from(v)).collect();
+        let tip = shifted.student.chain.effector(&qs);
+        let path = &pool.teacher_path[b * 2 * PATH_WIDTH..];
+        (tip[0] - f64::from(path[0])).hypot(tip[1] - f64::from(path[1]))
+    };
+    let mean = |pool: &StartPool| (0..pool.len()).map(|b| start_gap(pool, b)).sum::<f64>() / pool.len() as f64;
+    // A 2-D Gaussian offset of std s has a mean length of s * sqrt(pi / 2).
+    let expected = offset * (PI / 2.0).sqrt();
+    assert!((mean(&pool) - expected).abs() < 0.2 * expected, "{} vs {expected}", mean(&pool));
+    // Without the offset they start within the reach tolerance (1e-4 L).
+    assert!(mean(&together) < 1e-4, "{}", mean(&together));
+    // An offset can move a pose beyond the student's reach; such pairs are counted, not dropped.
+    assert_eq!(pool.len(), together.len());
+    assert!(pool.unreachable < pool.len() / 10, "{} of {}", pool.unreachable, pool.len());
 }
