@@ -64,6 +64,8 @@ pub struct TipDistance {
     pub after_25: Option<f64>,
     /// Games still in play for both at step 10 and at step 25.
     pub games: [usize; 2],
+    /// The median distance / L after each of the 25 steps: how the gap grows.
+    pub per_step: Vec<Option<f64>>,
 }
 
 /// The student replays the codes the `tremor` player gave its teacher, from the same serves.
@@ -96,7 +98,8 @@ fn shadow(
         (finite(median(&d)), d.len())
     };
     let ((after_10, n10), (after_25, n25)) = (at(10), at(25));
-    Ok(TipDistance { after_10, after_25, games: [n10, n25] })
+    let per_step = (1..=path.len()).map(|step| at(step).0).collect();
+    Ok(TipDistance { after_10, after_25, games: [n10, n25], per_step })
 }
 
 /// The name an agent has in the records and figures.
