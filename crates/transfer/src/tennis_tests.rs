@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use burn::tensor::{Device, Tensor};
 use tsl_envs::Arm;
-use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, OptimConfig, Silent, matrix, to_vec};
+use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, Silent, matrix, to_vec};
 use tsl_rng::Rng;
 
 use super::*;
@@ -220,14 +220,7 @@ fn orientation_part_is_wrapped() {
 fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
     let teacher = random_teacher(10);
     let visits = visits(&teacher, 512, 2, 11);
-    let config = TransferConfig {
-        steps: 150,
-        batch: 256,
-        horizon: 2,
-        alpha_task: 10.0,
-        hidden: vec![32, 32],
-        optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None },
-    };
+    let config = crate::tests::small_transfer();
     let device = cpu().autodiff();
     let run = |weights: TennisWeights| {
         // The student as fast as the teacher, so it can follow a saturated teacher.

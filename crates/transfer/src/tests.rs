@@ -79,19 +79,24 @@ fn a_student_identical_to_the_teacher_does_not_drift() {
     assert_eq!(report.examples[0].teacher.len(), 11);
 }
 
-#[test]
-fn tsl_training_reduces_the_drift() {
-    let task = circle(PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05 });
-    let teacher = DenseMlp::from_mlp(random_teacher(6).mlp());
-    let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
-    let transfer = TransferConfig {
+/// A quick TSL run for the tests of every task: 150 steps of 256, horizon 2.
+pub(crate) fn small_transfer() -> TransferConfig {
+    TransferConfig {
         steps: 150,
         batch: 256,
         horizon: 2,
         alpha_task: 10.0,
         hidden: vec![32, 32],
         optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None },
-    };
+    }
+}
+
+#[test]
+fn tsl_training_reduces_the_drift() {
+    let task = circle(PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05 });
+    let teacher = DenseMlp::from_mlp(random_teacher(6).mlp());
+    let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
+    let transfer = small_transfer();
     let device = cpu().autodiff();
     let (student, history) = train_student(&task, &pool, &transfer, &device, 8, &mut Silent).unwrap();
     let early: f64 = history[..10].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
