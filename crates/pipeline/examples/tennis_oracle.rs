@@ -1,0 +1,117 @@
+//! The ceiling of bat-pose copying in Tennis: an "oracle" student that needs no training.
+//!
+//! At every step it puts a copy of the 4R teacher at its own bat pose (IK on tip and bat angle,
+//! warm-started from where the teacher's last action took the copy, so that the copy keeps the
+//! teacher's own null-space motion),
+//! asks the frozen teacher decoder for its action with the player's z, moves the copy, and drives
+//! its own joints by IK to the copy's next bat pose (the environment clamps the speed). A student
+//! that matched the teacher's bat perfectly could do no better than this; if the oracle drops the
+//! ball, so will any TSL student that matches the bat pose.
+//!
+//! `cargo run --release -p tsl-pipeline --example tennis_oracle -- CONFIG RUN_DIR KIND STUDENT`
+//! (STUDENT a name of the config's `[students]`, or `teacher` for the 4R itself), after
+//! `tsl train-teacher`: plays `eval.games` whole games with the `const` player and prints the
+//! mean wall contacts per game.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use tsl_assist::{DecoderAgent, Player, PlayerConfig, sweep_z};
+use tsl_envs::tennis::{TennisEnv, default_posture};
+use tsl_envs::{StepOutput, VecEnv};
+use tsl_kinematics::{IkOptions, IkTarget, PlanarChain};
+use tsl_models::{DenseMlp, Expectation, load_decoder};
+use tsl_pipeline::{Loaded, TennisRun};
+
+fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
+    IkTarget::Pose {
+        position: chain.effector(q),
+        orientation: chain.orientation(q),
+        orientation_weight: chain.total_length(),
+    }
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let [_, config, run, kind, student] = &args[..] else {
+        anyhow::bail!("usage: tennis_oracle CONFIG RUN_DIR KIND STUDENT");
+    };
+    let loaded: Loaded<TennisRun> = Loaded::load(Path::new(config))?;
+    let cfg = &loaded.config;
+    let device = tsl_models::DeviceKind::Ndarray.device()?;
+    let path = Path::new(run).join("teachers").join(kind).join("teacher.json");
+    let (decoder, _) = load_decoder(&path, &Expectation::default(), &device).context("run tsl train-teacher first")?;
+    let teacher =
+        DecoderAgent::new(DenseMlp::from_mlp(decoder.mlp()), cfg.teacher.links.len()).map_err(anyhow::Error::msg)?;
+    let games = cfg.eval.games;
+    let max_steps = cfg.tennis.max_steps;
+    let (mut env, student_speed): (TennisEnv, f64) = if student == "teacher" {
+        (cfg.teacher_env(games, max_steps)?, cfg.tennis.max_joint_speed)
+    } else {
+        (cfg.student_env(student, games, max_steps)?.0, cfg.student_robot(student)?.max_joint_speed)
+    };
+    let mut sweep_env = cfg.teacher_env(cfg.eval.games_per_z, max_steps)?;
+    let curve = sweep_z(&mut sweep_env, &teacher, &cfg.eval.z_grid(), 1);
+    let mut player = Player::new(PlayerConfig::Const, curve, &cfg.teacher_env(games, max_steps)?, 2);
+    let (tc, sc) = (cfg.teacher_chain()?, PlanarChain::new(env.links().to_vec())?);
+    let (nt, ns, dt) = (tc.dof(), sc.dof(), cfg.tennis.dt);
+    let options = IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() };
+    let teacher_start = cfg.teacher.start_posture.clone().unwrap_or_else(|| default_posture(nt));
+    let mut copies: Vec<Vec<f64>> = vec![teacher_start.clone(); games];
+    let (od, tod) = (env.obs_dim(), nt + 5);
+    let mut obs = vec![0.0; games * od];
+    env.reset(3, &mut obs);
+    let mut out = StepOutput::new(games, od);
+    let (mut bounces, mut done) = (vec![0usize; games], vec![false; games]);
+    while done.iter().any(|d| !d) {
+        let mut copy_obs = vec![0.0f32; games * tod];
+        for g in 0..games {
+            let row = &obs[g * od..(g + 1) * od];
+            let q: Vec<f64> = row[..ns].iter().map(|&v| f64::from(v)).collect();
+            copies[g] = tc.solve_ik_closest(pose_target(&sc, &q), &copies[g], None, &options)?.q;
+            let c = &mut copy_obs[g * tod..(g + 1) * tod];
+            c[..nt].iter_mut().zip(&copies[g]).for_each(|(o, v)| *o = *v as f32);
+            c[nt..].copy_from_slice(&row[ns..]);
+        }
+        let z = player.codes(&copy_obs, &teacher);
+        let teacher_actions = teacher.act(&z, &copy_obs);
+        let mut actions = vec![0.0f32; games * ns];
+        for g in 0..games {
+            let speed = cfg.tennis.max_joint_speed;
+            let next: Vec<f64> = copies[g]
+                .iter()
+                .zip(&teacher_actions[g * nt..(g + 1) * nt])
+                .map(|(q, a)| q + dt * speed * f64::from(a.clamp(-1.0, 1.0)))
+                .collect();
+            let q: Vec<f64> = obs[g * od..g * od + ns].iter().map(|&v| f64::from(v)).collect();
+            let target = sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q;
+            // The copy moves as the teacher moves, null space included; the next step's IK only
+            // corrects it by what the student's bat missed.
+            copies[g] = next;
+            for j in 0..ns {
+                actions[g * ns + j] = ((target[j] - q[j]) / (dt * student_speed)) as f32;
+            }
+        }
+        env.step(&actions, &mut out);
+        for g in 0..games {
+            if done[g] {
+                continue;
+            }
+            if env.info()[g].wall_contact.is_some() {
+                bounces[g] += 1;
+            }
+            if out.terminated[g] || out.truncated[g] {
+                done[g] = true;
+            }
+        }
+        for g in 0..games {
+            if out.terminated[g] || out.truncated[g] {
+                copies[g] = teacher_start.clone();
+            }
+        }
+        obs.copy_from_slice(&out.obs);
+    }
+    let mean = bounces.iter().sum::<usize>() as f64 / games as f64;
+    println!("oracle {kind} -> {student}: {mean:.2} wall contacts per game over {games} games");
+    Ok(())
+}
