@@ -9,7 +9,7 @@
 //! ball, so will any TSL student that matches the bat pose.
 //!
 //! `cargo run --release -p tsl-pipeline --example tennis_oracle -- CONFIG RUN_DIR KIND STUDENT`
-//! (STUDENT a name of the config's `[students]`, or `teacher` for the 4R itself), after
+//! `[--reattach]` (STUDENT a name of the config's `[students]`, or `teacher` for the 4R itself), after
 //! `tsl train-teacher`: plays `eval.games` whole games with the `const` player and prints the
 //! mean wall contacts per game.
 
@@ -33,8 +33,10 @@ fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().collect();
-    let [_, config, run, kind, student] = &args[..] else {
-        anyhow::bail!("usage: tennis_oracle CONFIG RUN_DIR KIND STUDENT");
+    let (config, run, kind, student, reattach) = match &args[1..] {
+        [c, r, k, s] => (c, r, k, s, false),
+        [c, r, k, s, flag] if flag == "--reattach" => (c, r, k, s, true),
+        _ => anyhow::bail!("usage: tennis_oracle CONFIG RUN_DIR KIND STUDENT [--reattach]"),
     };
     let loaded: Loaded<TennisRun> = Loaded::load(Path::new(config))?;
     let cfg = &loaded.config;
@@ -86,8 +88,11 @@ fn main() -> Result<()> {
             let q: Vec<f64> = obs[g * od..g * od + ns].iter().map(|&v| f64::from(v)).collect();
             let target = sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q;
             // The copy moves as the teacher moves, null space included; the next step's IK only
-            // corrects it by what the student's bat missed.
-            copies[g] = next;
+            // corrects it by what the student's bat missed. With --reattach the copy is put back at
+            // the student's bat pose from where it was, losing the teacher's null-space motion.
+            if !reattach {
+                copies[g] = next;
+            }
             for j in 0..ns {
                 actions[g * ns + j] = ((target[j] - q[j]) / (dt * student_speed)) as f32;
             }
@@ -104,9 +109,9 @@ fn main() -> Result<()> {
                 done[g] = true;
             }
         }
-        for g in 0..games {
+        for (g, copy) in copies.iter_mut().enumerate() {
             if out.terminated[g] || out.truncated[g] {
-                copies[g] = teacher_start.clone();
+                *copy = teacher_start.clone();
             }
         }
         obs.copy_from_slice(&out.obs);
