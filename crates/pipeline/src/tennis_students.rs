@@ -34,6 +34,10 @@ pub struct TennisPool {
     /// Standard deviation (m) of the student's start-pose offset from the teacher's (0: none).
     #[serde(default)]
     pub pose_offset: f64,
+    /// The student's posture follows on from one visit to the next of a game (with `every` = 1)
+    /// instead of being solved afresh; see `tsl_transfer::TennisPairConfig::track`.
+    #[serde(default)]
+    pub track: bool,
 }
 
 /// The rest radius of a Tennis arm's IK posture, as a fraction of its length: the ready pose's
@@ -89,6 +93,7 @@ impl TennisRun {
                 posture_noise: self.pool.posture_noise,
                 reach_tolerance: self.pool.reach_tolerance,
                 pose_offset: self.pool.pose_offset,
+                track: self.pool.track,
             },
         )?)
     }

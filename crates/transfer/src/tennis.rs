@@ -67,6 +67,10 @@ pub struct TennisPairConfig {
     /// (0: pairs start together).
     #[serde(default)]
     pub pose_offset: f64,
+    /// Along runs of consecutive visits, the student's posture follows on from the previous
+    /// pair's (no posture noise then): the postures it reaches while following the teacher.
+    #[serde(default)]
+    pub track: bool,
 }
 
 fn default_reach_tolerance() -> f64 {

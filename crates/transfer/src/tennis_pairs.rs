@@ -43,6 +43,10 @@ pub struct TeacherVisits {
     pub balls: Vec<f64>,
     /// `[visits, latent_dim]`: the code the teacher played under.
     pub codes: Vec<f32>,
+    /// Per visit: it is the step after the previous visit, in the same game (empty: none is).
+    /// With `TennisPairConfig::track` the student's posture then follows on from the previous
+    /// pair's instead of being solved afresh.
+    pub follows: Vec<bool>,
 }
 
 impl TeacherVisits {
@@ -59,6 +63,9 @@ impl TeacherVisits {
         let steps = self.horizon + 1;
         if self.latent_dim == 0 || self.codes.len() != n * self.latent_dim {
             return Err(format!("{} code values do not make rows of {}", self.codes.len(), self.latent_dim));
+        }
+        if !self.follows.is_empty() && self.follows.len() != n {
+            return Err(format!("{} `follows` flags for {n} visits", self.follows.len()));
         }
         if self.joints.len() != n * steps * self.dof || self.balls.len() != n * steps * BALL {
             return Err(format!(
@@ -120,17 +127,21 @@ pub(crate) fn build_pairs(
         }
     }
     let tolerance = task.pairs.reach_tolerance * student.total_length();
-    let reached = parallel_map(&poses, |v, &(tip, orientation)| -> Result<IkSolution, KinematicsError> {
-        let target = pose_target(student, tip, orientation);
-        let solution = reach_pose(student, target, tip, tolerance)?;
-        if ns <= 3 || task.pairs.posture_noise == 0.0 || solution.residual > tolerance {
-            return Ok(solution);
-        }
-        let noisy: Vec<f64> = solution.q.iter().zip(&noise[v * ns..(v + 1) * ns]).map(|(a, n)| a + n).collect();
-        let moved = student.chain.solve_ik_closest(target, &noisy, None, &ik_options(student))?;
-        // Noise that pushed the arm out of reach of the pose is dropped rather than the pair.
-        Ok(if moved.residual <= tolerance { moved } else { solution })
-    })
+    let reached = if task.pairs.track && !visits.follows.is_empty() {
+        track_poses(student, &poses, &visits.follows, tolerance)
+    } else {
+        parallel_map(&poses, |v, &(tip, orientation)| -> Result<IkSolution, KinematicsError> {
+            let target = pose_target(student, tip, orientation);
+            let solution = reach_pose(student, target, tip, tolerance)?;
+            if ns <= 3 || task.pairs.posture_noise == 0.0 || solution.residual > tolerance {
+                return Ok(solution);
+            }
+            let noisy: Vec<f64> = solution.q.iter().zip(&noise[v * ns..(v + 1) * ns]).map(|(a, n)| a + n).collect();
+            let moved = student.chain.solve_ik_closest(target, &noisy, None, &ik_options(student))?;
+            // Noise that pushed the arm out of reach of the pose is dropped rather than the pair.
+            Ok(if moved.residual <= tolerance { moved } else { solution })
+        })
+    }
     .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
     let mut student_states = Vec::with_capacity(size * (ns + BALL));
     let mut unreachable = 0;
@@ -151,6 +162,38 @@ pub(crate) fn build_pairs(
         path_width: PATH_WIDTH,
         unreachable,
     })
+}
+
+/// The student's postures along runs of consecutive visits: the first of a run by
+/// [`reach_pose`] (with the posture term, as the ready pose), each next one by IK from the
+/// previous solution without it, so that the student's null-space posture moves on continuously
+/// as it would while following the teacher's bat, rather than jumping back to its IK posture.
+fn track_poses(
+    student: &Arm,
+    poses: &[([f64; 2], f64)],
+    follows: &[bool],
+    tolerance: f64,
+) -> Result<Vec<IkSolution>, KinematicsError> {
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for (v, &f) in follows.iter().enumerate() {
+        match runs.last_mut() {
+            Some(run) if f => run.end = v + 1,
+            _ => runs.push(v..v + 1),
+        }
+    }
+    let solved = parallel_map(&runs, |_, run| -> Result<Vec<IkSolution>, KinematicsError> {
+        let mut out: Vec<IkSolution> = Vec::with_capacity(run.len());
+        for &(tip, orientation) in &poses[run.clone()] {
+            let target = pose_target(student, tip, orientation);
+            let solution = match out.last() {
+                None => reach_pose(student, target, tip, tolerance)?,
+                Some(previous) => student.chain.solve_ik_closest(target, &previous.q, None, &ik_options(student))?,
+            };
+            out.push(solution);
+        }
+        Ok(out)
+    })?;
+    Ok(solved.into_iter().flatten().collect())
 }
 
 /// The bat pose as an IK target; the orientation weighs L per radian, so the residual is in L.

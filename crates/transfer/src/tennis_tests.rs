@@ -33,7 +33,7 @@ fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTrans
         student,
         DT,
         weights,
-        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0 },
+        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0, track: false },
     )
     .unwrap()
 }
@@ -49,8 +49,15 @@ fn random_teacher(seed: u64) -> DenseMlp {
 fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64) -> TeacherVisits {
     let motion = JointMotion::Limited { dt: DT, max_joint_speed: 5.0 };
     let mut rng = Rng::seed_from(seed);
-    let mut out =
-        TeacherVisits { dof: 4, latent_dim: 2, horizon, joints: Vec::new(), balls: Vec::new(), codes: Vec::new() };
+    let mut out = TeacherVisits {
+        dof: 4,
+        latent_dim: 2,
+        horizon,
+        joints: Vec::new(),
+        balls: Vec::new(),
+        codes: Vec::new(),
+        follows: Vec::new(),
+    };
     for _ in 0..count {
         let mut q: Vec<f64> = tsl_envs::tennis::default_posture(4).iter().map(|v| v + 0.3 * rng.normal()).collect();
         let mut ball = [rng.uniform(0.4, 1.2), rng.uniform(0.3, 1.0), rng.uniform(-3.0, 3.0), rng.uniform(-2.0, 3.0)];
@@ -225,7 +232,7 @@ fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
     let run = |weights: TennisWeights| {
         // The student as fast as the teacher, so it can follow a saturated teacher.
         let robot = |arm: Arm| TennisRobot { arm, max_joint_speed: 5.0 };
-        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4, pose_offset: 0.0 };
+        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4, pose_offset: 0.0, track: false };
         let task =
             TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
@@ -274,7 +281,7 @@ fn mismatched_visits_and_settings_are_refused() {
     let err = task.start_pairs(&broken, 1, &mut Rng::seed_from(16)).unwrap_err().to_string();
     assert!(err.contains("ball values"), "{err}");
     let robot = |max_joint_speed| TennisRobot { arm: teacher_arm(), max_joint_speed };
-    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0 };
+    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0, track: false };
     let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
     assert!(err.to_string().contains("max_joint_speed"), "{err}");
     let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
@@ -307,4 +314,73 @@ fn a_pose_offset_starts_the_pairs_apart_by_about_that_much() {
     // An offset can move a pose beyond the student's reach; such pairs are counted, not dropped.
     assert_eq!(pool.len(), together.len());
     assert!(pool.unreachable < pool.len() / 10, "{} of {}", pool.unreachable, pool.len());
+}
+
+/// Visits at every step of one teacher rollout (horizon 1), each following the one before.
+fn consecutive_visits(teacher: &DenseMlp, steps: usize, seed: u64) -> TeacherVisits {
+    let motion = JointMotion::Limited { dt: DT, max_joint_speed: 5.0 };
+    let mut rng = Rng::seed_from(seed);
+    let mut q = tsl_envs::tennis::default_posture(4);
+    let mut ball = [1.0, 1.2, -1.5, 0.5];
+    let z = rng.normals_f32(2);
+    let mut states = Vec::new();
+    for _ in 0..=steps {
+        states.push((q.clone(), ball));
+        let input: Vec<f32> = z.iter().copied().chain(q.iter().chain(&ball).map(|&v| v as f32)).collect();
+        motion.apply(&mut q, &teacher.forward(&input));
+        ball = [ball[0] + DT * ball[2], ball[1] + DT * ball[3], ball[2], ball[3] - 9.81 * DT];
+    }
+    let mut out = TeacherVisits {
+        dof: 4,
+        latent_dim: 2,
+        horizon: 1,
+        joints: Vec::new(),
+        balls: Vec::new(),
+        codes: Vec::new(),
+        follows: Vec::new(),
+    };
+    for t in 0..steps {
+        for (q, b) in &states[t..=t + 1] {
+            out.joints.extend(q);
+            out.balls.extend(b);
+        }
+        out.codes.extend(&z);
+        out.follows.push(t > 0);
+    }
+    out
+}
+
+#[test]
+fn tracked_pairs_keep_the_students_posture_continuous() {
+    let teacher = random_teacher(12);
+    let data = consecutive_visits(&teacher, 60, 13);
+    let mut tracked = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights::default());
+    tracked.pairs.track = true;
+    let fresh = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights::default());
+    let a = tracked.start_pairs(&data, 1, &mut Rng::seed_from(1)).unwrap();
+    let b = fresh.start_pairs(&data, 1, &mut Rng::seed_from(1)).unwrap();
+    let joints =
+        |p: &StartPool, v: usize| -> Vec<f64> { p.student[v * 9..v * 9 + 5].iter().map(|&x| f64::from(x)).collect() };
+    let jump = |p: &StartPool| {
+        (1..p.len())
+            .map(|v| joints(p, v).iter().zip(joints(p, v - 1)).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
+            .sum::<f64>()
+    };
+    for v in 0..a.len() {
+        // Every tracked pair still holds the teacher's bat pose.
+        let tip = tracked.student.chain.effector(&joints(&a, v));
+        let path = &a.teacher_path[v * 2 * PATH_WIDTH..];
+        assert!((tip[0] - f64::from(path[0])).hypot(tip[1] - f64::from(path[1])) < 1e-4, "pair {v}");
+    }
+    assert_eq!(a.unreachable, 0);
+    // The first pair is the same ready-pose solution; after it the tracked posture moves on by
+    // the teacher's small steps, where a fresh solution per pair keeps pulling it to the rest
+    // posture's null space (so it moves at least as much).
+    assert_eq!(joints(&a, 0), joints(&b, 0));
+    assert!(jump(&a) <= jump(&b) + 1e-9, "tracked {} vs fresh {}", jump(&a), jump(&b));
+    // A tracked student's posture drifts away from the rest-posture solution along the run.
+    let drift = (0..a.len())
+        .map(|v| joints(&a, v).iter().zip(joints(&b, v)).map(|(x, y)| (x - y).abs()).sum::<f64>())
+        .sum::<f64>();
+    assert!(drift > 1e-3, "tracking changed nothing: {drift}");
 }

@@ -54,7 +54,8 @@ fn teacher_visits(ctx: &Context<TennisRun>, agent: &DecoderAgent, horizon: usize
         let games = obs.len() / (dof + 5);
         agent.act(&codes[..games], obs)
     });
-    let mut visits = TeacherVisits { dof, latent_dim: 1, horizon, joints: vec![], balls: vec![], codes: vec![] };
+    let mut visits =
+        TeacherVisits { dof, latent_dim: 1, horizon, joints: vec![], balls: vec![], codes: vec![], follows: vec![] };
     for (game, steps) in played.records.iter().enumerate() {
         // The observation before step t + i is the state after step t + i - 1: a game of n
         // recorded steps shows n states, the last one before the game ended.
@@ -64,6 +65,7 @@ fn teacher_visits(ctx: &Context<TennisRun>, agent: &DecoderAgent, horizon: usize
                 visits.balls.extend(s.obs[dof..dof + 4].iter().map(|&v| f64::from(v)));
             }
             visits.codes.push(codes[game]);
+            visits.follows.push(t > 0 && p.every == 1);
         }
     }
     Ok(visits)
