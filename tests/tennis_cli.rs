@@ -118,6 +118,7 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         let student = read_json(&out.join(format!("teachers/{kind}/students/3r/student.json")));
         assert_eq!((student["robot"].as_str(), student["links"].as_array().unwrap().len()), (Some("3r"), 3));
     }
+    assert!(html.contains("The TSL students") && html.contains("student aim/3r"), "report.html lists the students");
     let teacher = read_json(&out.join("teachers/aim/teacher.json"));
     assert_eq!((teacher["task"].as_str(), teacher["latent_dim"].as_u64()), (Some("tennis"), Some(1)));
 

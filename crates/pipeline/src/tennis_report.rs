@@ -198,6 +198,25 @@ pub fn write(
             ]
         })
         .collect();
+    let mut student_rows = Vec::new();
+    for (kind, row) in &summary.teachers {
+        for (name, st) in &row.students {
+            let mut r = vec![format!("student {kind}/{name}")];
+            r.extend(players.iter().map(|p| format!("{:.2}", st.mean_bounces.get(*p).copied().unwrap_or(f64::NAN))));
+            r.extend(players.iter().map(|p| opt(st.retention.get(*p).copied().flatten(), 3)));
+            r.push(opt(st.tip_distance.after_10, 3));
+            r.push(format!("{}", st.unreachable_pairs));
+            student_rows.push(r);
+        }
+    }
+    if !student_rows.is_empty() {
+        let mut header: Vec<String> = vec!["student".into()];
+        header.extend(players.iter().map(|p| format!("contacts ({p})")));
+        header.extend(players.iter().map(|p| format!("retention ({p})")));
+        header.extend(["bat tip after 10 steps / L".into(), "unreachable pairs".into()]);
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
+    }
     page.heading("What z does")
         .table(&["teacher", "Spearman(z, impact)", "impact range (m)", "reconstruction", "KL"], &z_rows);
     page.heading("Figures");
