@@ -38,6 +38,9 @@ pub struct TennisPool {
     /// instead of being solved afresh; see `tsl_transfer::TennisPairConfig::track`.
     #[serde(default)]
     pub track: bool,
+    /// The student's posture lies along the teacher's arm; see `tsl_transfer::TennisPairConfig::shape`.
+    #[serde(default)]
+    pub shape: bool,
 }
 
 /// The rest radius of a Tennis arm's IK posture, as a fraction of its length: the ready pose's
@@ -94,6 +97,7 @@ impl TennisRun {
                 reach_tolerance: self.pool.reach_tolerance,
                 pose_offset: self.pool.pose_offset,
                 track: self.pool.track,
+                shape: self.pool.shape,
             },
         )?)
     }

@@ -71,6 +71,10 @@ pub struct TennisPairConfig {
     /// pair's (no posture noise then): the postures it reaches while following the teacher.
     #[serde(default)]
     pub track: bool,
+    /// The student's posture lies along the teacher's arm (see `shape_posture`), at the pairs
+    /// and at the ready pose, instead of its own IK posture.
+    #[serde(default)]
+    pub shape: bool,
 }
 
 fn default_reach_tolerance() -> f64 {

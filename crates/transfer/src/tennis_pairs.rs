@@ -20,7 +20,7 @@
 //! configuration IK found and is counted in [`StartPool::unreachable`].
 
 use tsl_envs::{Arm, ArmError};
-use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError};
+use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError, Posture};
 use tsl_rng::Rng;
 
 use crate::TransferError;
@@ -102,6 +102,7 @@ pub(crate) fn build_pairs(
     let mut teacher_states = Vec::with_capacity(size * (nt + BALL));
     let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * PATH_WIDTH);
     let mut poses = Vec::with_capacity(size);
+    let mut shapes = Vec::new();
     for v in 0..size {
         let q = |i: usize| &visits.joints[(v * recorded + i) * nt..(v * recorded + i + 1) * nt];
         let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
@@ -114,6 +115,9 @@ pub(crate) fn build_pairs(
                 .extend([tip[0], tip[1], orientation].iter().chain(ball(i)).chain([&action]).map(|&x| x as f32));
         }
         poses.push((teacher.chain.effector(q(0)), teacher.chain.orientation(q(0))));
+        if task.pairs.shape {
+            shapes.push(shape_posture(teacher, student, q(0)));
+        }
     }
     let noise: Vec<f64> = (0..size * ns).map(|_| rng.normal() * task.pairs.posture_noise).collect();
     let offset = task.pairs.pose_offset;
@@ -127,7 +131,9 @@ pub(crate) fn build_pairs(
         }
     }
     let tolerance = task.pairs.reach_tolerance * student.total_length();
-    let reached = if task.pairs.track && !visits.follows.is_empty() {
+    let reached = if task.pairs.shape {
+        parallel_map(&poses, |v, &(tip, orientation)| shaped_pose(student, &shapes[v], tip, orientation, tolerance))
+    } else if task.pairs.track && !visits.follows.is_empty() {
         track_poses(student, &poses, &visits.follows, tolerance)
     } else {
         parallel_map(&poses, |v, &(tip, orientation)| -> Result<IkSolution, KinematicsError> {
@@ -162,6 +168,65 @@ pub(crate) fn build_pairs(
         path_width: PATH_WIDTH,
         unreachable,
     })
+}
+
+/// The student posture whose links lie along the teacher's arm: each student link takes the mean
+/// absolute angle of the teacher's arm over the same stretch of arc length (both arms have the
+/// same length L), the bat the teacher's bat angle. Its null-space posture then follows the
+/// teacher's, so what the teacher's decision depends on shows in the student's own joints.
+pub(crate) fn shape_posture(teacher: &Arm, student: &Arm, teacher_q: &[f64]) -> Vec<f64> {
+    let (tl, sl) = (teacher.chain.links(), student.chain.links());
+    let absolute: Vec<f64> = teacher_q
+        .iter()
+        .scan(0.0, |a, q| {
+            *a += q;
+            Some(*a)
+        })
+        .collect();
+    let scale = teacher.total_length() / student.total_length();
+    let mean_angle = |lo: f64, hi: f64| {
+        let (mut start, mut sum) = (0.0, 0.0);
+        for (l, a) in tl.iter().zip(&absolute) {
+            let overlap = (hi.min(start + l) - lo.max(start)).max(0.0);
+            sum += overlap * a;
+            start += l;
+        }
+        sum / (hi - lo)
+    };
+    let mut start = 0.0;
+    let mut angles: Vec<f64> = sl
+        .iter()
+        .map(|l| {
+            let a = mean_angle(start * scale, (start + l) * scale);
+            start += l;
+            a
+        })
+        .collect();
+    *angles.last_mut().expect("an arm has links") = *absolute.last().expect("an arm has joints");
+    let mut previous = 0.0;
+    angles
+        .iter()
+        .map(|a| {
+            let q = a - previous;
+            previous = *a;
+            q
+        })
+        .collect()
+}
+
+/// IK to the bat pose from the shape posture `shape`, pulled towards it in the null space; the
+/// ordinary [`reach_pose`] when that does not reach.
+fn shaped_pose(
+    student: &Arm,
+    shape: &[f64],
+    tip: [f64; 2],
+    orientation: f64,
+    tolerance: f64,
+) -> Result<IkSolution, KinematicsError> {
+    let target = pose_target(student, tip, orientation);
+    let posture = Posture { rest: shape.to_vec(), weights: vec![1.0; shape.len()], gain: student.posture.gain };
+    let solution = student.chain.solve_ik_closest(target, shape, Some(&posture), &ik_options(student))?;
+    if solution.residual <= tolerance { Ok(solution) } else { reach_pose(student, target, tip, tolerance) }
 }
 
 /// The student's postures along runs of consecutive visits: the first of a run by
@@ -234,8 +299,12 @@ impl TennisTransfer {
         let (teacher, student) = (&self.teacher, &self.student);
         let (tip, orientation) = (teacher.chain.effector(teacher_q), teacher.chain.orientation(teacher_q));
         let tolerance = self.pairs.reach_tolerance * student.total_length();
-        let solution = reach_pose(student, pose_target(student, tip, orientation), tip, tolerance)
-            .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
+        let solution = if self.pairs.shape {
+            shaped_pose(student, &shape_posture(teacher, student, teacher_q), tip, orientation, tolerance)
+        } else {
+            reach_pose(student, pose_target(student, tip, orientation), tip, tolerance)
+        }
+        .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
         Ok((solution.q, solution.residual / student.total_length()))
     }
 }

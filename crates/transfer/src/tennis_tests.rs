@@ -33,7 +33,7 @@ fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTrans
         student,
         DT,
         weights,
-        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0, track: false },
+        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0, track: false, shape: false },
     )
     .unwrap()
 }
@@ -232,7 +232,13 @@ fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
     let run = |weights: TennisWeights| {
         // The student as fast as the teacher, so it can follow a saturated teacher.
         let robot = |arm: Arm| TennisRobot { arm, max_joint_speed: 5.0 };
-        let pairs = TennisPairConfig { posture_noise: 0.05, reach_tolerance: 1e-4, pose_offset: 0.0, track: false };
+        let pairs = TennisPairConfig {
+            posture_noise: 0.05,
+            reach_tolerance: 1e-4,
+            pose_offset: 0.0,
+            track: false,
+            shape: false,
+        };
         let task =
             TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
@@ -281,7 +287,8 @@ fn mismatched_visits_and_settings_are_refused() {
     let err = task.start_pairs(&broken, 1, &mut Rng::seed_from(16)).unwrap_err().to_string();
     assert!(err.contains("ball values"), "{err}");
     let robot = |max_joint_speed| TennisRobot { arm: teacher_arm(), max_joint_speed };
-    let pairs = TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0, track: false };
+    let pairs =
+        TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0, track: false, shape: false };
     let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
     assert!(err.to_string().contains("max_joint_speed"), "{err}");
     let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
@@ -383,4 +390,40 @@ fn tracked_pairs_keep_the_students_posture_continuous() {
         .map(|v| joints(&a, v).iter().zip(joints(&b, v)).map(|(x, y)| (x - y).abs()).sum::<f64>())
         .sum::<f64>();
     assert!(drift > 1e-3, "tracking changed nothing: {drift}");
+}
+
+#[test]
+fn shape_posture_lays_the_student_along_the_teachers_arm() {
+    let teacher = teacher_arm();
+    let q = [0.9, -0.4, -0.3, -0.5];
+    // An arm like the teacher's takes the teacher's posture itself.
+    let same = crate::tennis_pairs::shape_posture(&teacher, &teacher_arm(), &q);
+    assert!(same.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-12), "{same:?}");
+    // A 5R of the same length: its joints lie near the teacher's arm, its bat at the same angle.
+    let five = arm("5r", vec![0.2; 5]);
+    let shaped = crate::tennis_pairs::shape_posture(&teacher, &five, &q);
+    assert!((five.chain.orientation(&shaped) - teacher.chain.orientation(&q)).abs() < 1e-12);
+    let (ours, theirs) = (five.chain.joint_positions(&shaped), teacher.chain.joint_positions(&q));
+    let near = |p: &[f64; 2]| theirs.windows(2).map(|w| segment_distance(*p, w[0], w[1])).fold(f64::INFINITY, f64::min);
+    for p in &ours[..ours.len() - 1] {
+        assert!(near(p) < 0.02, "joint {p:?} is {} from the teacher's arm", near(p));
+    }
+    // Shaped pairs still start at the teacher's bat pose, and the ready pose is shaped too.
+    let mut task = task(five, 0.0, TennisWeights::default());
+    task.pairs.shape = true;
+    let data = visits(&random_teacher(2), 32, 1, 3);
+    let pool = task.start_pairs(&data, 1, &mut Rng::seed_from(1)).unwrap();
+    assert_eq!(pool.unreachable, 0);
+    let (ready, residual) = task.student_posture(&q).unwrap();
+    assert!(residual < 1e-4);
+    task.pairs.shape = false;
+    let (plain, _) = task.student_posture(&q).unwrap();
+    let gap = |a: &[f64]| a.iter().zip(&shaped).map(|(x, y)| (x - y).abs()).sum::<f64>();
+    assert!(gap(&ready) < gap(&plain), "shaped ready pose {} vs plain {} from the shape", gap(&ready), gap(&plain));
+}
+
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
