@@ -40,6 +40,7 @@ fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTrans
 
 fn random_teacher(seed: u64) -> DenseMlp {
     let device = cpu();
+    let _rng = crate::tests::device_rng();
     device.seed(seed);
     DenseMlp::from_mlp(Decoder::new(&MlpShape::new(2 + 4 + 4, &[16, 16], 4), &device).mlp())
 }
@@ -242,7 +243,10 @@ fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
         let task =
             TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
-        let (student, history) = train_student(&task, &pool, &config, &device, 13, &mut Silent).unwrap();
+        let (student, history) = {
+            let _rng = crate::tests::device_rng();
+            train_student(&task, &pool, &config, &device, 13, &mut Silent).unwrap()
+        };
         assert_eq!(student.shape(), MlpShape::new(2 + 5 + 4, &[32, 32], 5));
         // The untrained student's step against the mean of the last 10.
         let late = |part: Option<&str>| {

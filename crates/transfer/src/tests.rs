@@ -21,8 +21,17 @@ fn circle(pool: PoolConfig) -> CircleTransfer {
     CircleTransfer::new(region, teacher, student, pool)
 }
 
+/// Burn's device seed is one per process and the tests run in parallel: every test of this crate
+/// that seeds the device and draws weights (a decoder made, or `train_student`) holds this lock
+/// meanwhile, so that another test cannot draw from the stream in between.
+pub(crate) fn device_rng() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
 fn random_teacher(seed: u64) -> Decoder {
     let device = cpu();
+    let _rng = device_rng();
     device.seed(seed);
     Decoder::new(&MlpShape::new(7, &[16, 16], 5), &device)
 }
@@ -98,13 +107,19 @@ fn tsl_training_reduces_the_drift() {
     let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
     let transfer = small_transfer();
     let device = cpu().autodiff();
-    let (student, history) = train_student(&task, &pool, &transfer, &device, 8, &mut Silent).unwrap();
+    let (student, history) = {
+        let _rng = device_rng();
+        train_student(&task, &pool, &transfer, &device, 8, &mut Silent).unwrap()
+    };
     let early: f64 = history[..10].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     let late: f64 = history[140..].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     assert!(late < 0.3 * early, "training distance {early} -> {late}");
     let trained = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(student.mlp()), 100, 5, 9, 0).unwrap();
-    device.seed(10);
-    let untrained = Decoder::new(&student.shape(), &device);
+    let untrained = {
+        let _rng = device_rng();
+        device.seed(10);
+        Decoder::new(&student.shape(), &device)
+    };
     let baseline = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(untrained.mlp()), 100, 5, 9, 0).unwrap();
     let median = |v: &[f64]| {
         let mut s = v.to_vec();
