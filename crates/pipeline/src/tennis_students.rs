@@ -27,20 +27,8 @@ pub struct TennisStudent {
 pub struct TennisPool {
     pub games: usize,
     pub every: usize,
-    /// See `tsl_transfer::TennisPairConfig`: null-space noise (rad) of a redundant student, and
-    /// the IK residual (/ L) above which a pair counts as unreachable.
-    pub posture_noise: f64,
-    pub reach_tolerance: f64,
-    /// Standard deviation (m) of the student's start-pose offset from the teacher's (0: none).
-    #[serde(default)]
-    pub pose_offset: f64,
-    /// The student's posture follows on from one visit to the next of a game (with `every` = 1)
-    /// instead of being solved afresh; see `tsl_transfer::TennisPairConfig::track`.
-    #[serde(default)]
-    pub track: bool,
-    /// The student's posture lies along the teacher's arm; see `tsl_transfer::TennisPairConfig::shape`.
-    #[serde(default)]
-    pub shape: bool,
+    /// `[pool.pairs]`: how each visit becomes a pair (`tsl_transfer::TennisPairConfig`).
+    pub pairs: TennisPairConfig,
 }
 
 /// The rest radius of a Tennis arm's IK posture, as a fraction of its length: the ready pose's
@@ -59,6 +47,7 @@ impl TennisRun {
                 bail!("[students.{name}] `max_joint_speed`: expected a speed > 0 (rad/s), got {}", s.max_joint_speed);
             }
             self.student_robot(name)?;
+            self.transfer_task(name).map_err(|e| anyhow::anyhow!("[pool.pairs]: {e}"))?;
         }
         Ok(())
     }
@@ -92,13 +81,7 @@ impl TennisRun {
             self.student_robot(name)?,
             self.tennis.dt,
             self.loss.clone(),
-            TennisPairConfig {
-                posture_noise: self.pool.posture_noise,
-                reach_tolerance: self.pool.reach_tolerance,
-                pose_offset: self.pool.pose_offset,
-                track: self.pool.track,
-                shape: self.pool.shape,
-            },
+            self.pool.pairs.clone(),
         )?)
     }
 
