@@ -74,7 +74,7 @@ pub fn replay_codes(
 }
 
 /// The games played at one constant z.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ZPoint {
     pub z: f64,
     /// Every wall impact height of the games, in order.

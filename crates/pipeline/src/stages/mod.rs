@@ -25,7 +25,7 @@ pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
-pub use tennis_eval::{AgentGames, RANDOM_INIT, TennisEvalRecord, ZSweepPoint, agent_name, eval_tennis, run_tennis};
+pub use tennis_eval::{AgentGames, RANDOM_INIT, TennisEvalRecord, agent_name, eval_tennis, run_tennis};
 pub use tennis_teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
 pub use tennis_transfer::{TennisTransferRecord, transfer_tennis};
 pub use transfer::{TransferRecord, transfer};

@@ -35,15 +35,8 @@ pub struct AgentGames {
     /// Wall contacts of each game, per player.
     pub bounces: BTreeMap<String, Vec<usize>>,
     /// The z sweep: per z, the impact heights and the contacts of each game.
-    pub z_sweep: Vec<ZSweepPoint>,
+    pub z_sweep: Vec<ZPoint>,
     pub noise: Vec<NoisePoint>,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ZSweepPoint {
-    pub z: f64,
-    pub impacts: Vec<f64>,
-    pub bounces: Vec<usize>,
 }
 
 /// What the games measured: per agent (`teacher KIND`, `random init`) and the expert's row.
@@ -80,13 +73,7 @@ fn shadow(
     let e = &cfg.eval;
     let mut lead_env = cfg.teacher_env(e.games, cfg.tennis.max_steps)?;
     let (mut follow_env, _) = cfg.student_env(name, e.games, cfg.tennis.max_steps)?;
-    let curve = ZCurve {
-        points: teacher_games
-            .z_sweep
-            .iter()
-            .map(|p| ZPoint { z: p.z, impacts: p.impacts.clone(), bounces: p.bounces.clone() })
-            .collect(),
-    };
+    let curve = ZCurve { points: teacher_games.z_sweep.clone() };
     let tremor = PlayerConfig::Tremor(e.tremor);
     let mut player = Player::new(tremor, curve, &lead_env, ctx.seed_for("shadow tremor"));
     let seed = ctx.seed_for("assist games");
@@ -122,11 +109,23 @@ pub(crate) fn load_teacher_agent(
     device: &Device,
 ) -> Result<(Decoder, DecoderAgent)> {
     let cfg = &ctx.config.config;
-    let path = ctx.dir.tennis_teacher(kind);
-    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
-    let expect = Expectation { task: Some("tennis"), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
-    let (decoder, _) = load_decoder(&path, &expect, device)?;
-    let agent = DecoderAgent::new(DenseMlp::from_mlp(decoder.mlp()), cfg.teacher.links.len())
+    let command = format!("train-teacher --config {}", ctx.config.path.display());
+    load_agent(&ctx.dir.tennis_teacher(kind), &command, &cfg.teacher.robot, &cfg.teacher.links, device)
+}
+
+/// A Tennis decoder checkpoint of robot `robot` with `links` as an agent: a missing file names
+/// `command`, a checkpoint of another task or robot or of the wrong widths is refused.
+pub(crate) fn load_agent(
+    path: &std::path::Path,
+    command: &str,
+    robot: &str,
+    links: &[f64],
+    device: &Device,
+) -> Result<(Decoder, DecoderAgent)> {
+    require(path, command)?;
+    let expect = Expectation { task: Some("tennis"), robot: Some(robot), links: Some(links) };
+    let (decoder, _) = load_decoder(path, &expect, device)?;
+    let agent = DecoderAgent::new(DenseMlp::from_mlp(decoder.mlp()), links.len())
         .map_err(|e| anyhow::anyhow!("{}: field `architecture`: {e}", path.display()))?;
     Ok((decoder, agent))
 }
@@ -156,9 +155,7 @@ fn play_agent(
         bounces.insert(player.name().to_string(), played.scores.iter().map(|s| s.bounces).collect());
     }
     let noise = if noise { noise_tolerance(ctx, name, agent, &curve)? } else { Vec::new() };
-    let z_sweep =
-        curve.points.into_iter().map(|p| ZSweepPoint { z: p.z, impacts: p.impacts, bounces: p.bounces }).collect();
-    Ok(AgentGames { bounces, z_sweep, noise })
+    Ok(AgentGames { bounces, z_sweep: curve.points, noise })
 }
 
 /// The `const` player's games under each actuator noise level.
@@ -195,10 +192,10 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 /// Spearman(z, mean impact) and the range of the mean impacts over the z that reached the wall.
-fn z_statistics(sweep: &[ZSweepPoint]) -> (Option<f64>, Option<f64>, Vec<ZCurvePoint>) {
+fn z_statistics(sweep: &[ZPoint]) -> (Option<f64>, Option<f64>, Vec<ZCurvePoint>) {
     let curve: Vec<ZCurvePoint> = sweep
         .iter()
-        .map(|p| ZCurvePoint { z: p.z, mean_impact: finite(mean(&p.impacts)), mean_bounces: mean_bounces(&p.bounces) })
+        .map(|p| ZCurvePoint { z: p.z, mean_impact: finite(p.mean_impact()), mean_bounces: mean_bounces(&p.bounces) })
         .collect();
     let known: Vec<(f64, f64)> = curve.iter().filter_map(|p| Some((p.z, p.mean_impact?))).collect();
     let (zs, hs): (Vec<f64>, Vec<f64>) = known.iter().copied().unzip();
@@ -267,9 +264,9 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
     let record = TennisEvalRecord { agents, expert_bounces, players, tip_distance };
     ctx.save_record("eval_tennis", &record)?;
-    let summary = summarise(ctx, &record, expert_meta.train_seconds, eval_seconds)?;
-    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     let teachers = teacher_records(ctx)?;
+    let summary = summarise(ctx, &record, &teachers, &transfer_records(ctx)?, expert_meta.train_seconds, eval_seconds)?;
+    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
     Ok(summary)
 }
@@ -289,16 +286,17 @@ pub(crate) fn teacher_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<Strin
 fn summarise(
     ctx: &Context<TennisRun>,
     record: &TennisEvalRecord,
+    teachers: &BTreeMap<String, TennisTeacherRecord>,
+    transfers: &BTreeMap<String, TennisTransferRecord>,
     expert_training: f64,
     eval_seconds: f64,
 ) -> Result<TennisSummary> {
     let cfg = &ctx.config.config;
     let path = ctx.config.path.display();
     let datasets: TennisDatasetsRecord = ctx.load_record("expert", &format!("gen-expert --config {path}"))?;
-    let teachers = teacher_records(ctx)?;
     let random = &record.agents[RANDOM_INIT];
     let mut rows = BTreeMap::new();
-    for (kind, t) in &teachers {
+    for (kind, t) in teachers {
         let games = &record.agents[&agent_name(kind)];
         let (z_impact_spearman, z_impact_range_m, z_curve) = z_statistics(&games.z_sweep);
         rows.insert(
@@ -312,7 +310,7 @@ fn summarise(
                 z_impact_range_m,
                 noise_tolerance: games.noise.clone(),
                 z_curve,
-                students: student_rows(ctx, kind, record)?,
+                students: student_rows(ctx, kind, record, transfers),
             },
         );
     }
@@ -324,7 +322,7 @@ fn summarise(
             expert_training,
             dataset: datasets.seconds,
             teacher: teachers.iter().map(|(k, t)| (k.clone(), t.seconds)).collect(),
-            transfer: transfer_records(ctx)?.into_iter().map(|(k, r)| (k, r.seconds)).collect(),
+            transfer: transfers.iter().map(|(k, r)| (k.clone(), r.seconds)).collect(),
             eval: eval_seconds,
         },
         expert: ExpertRow { mean_bounces: mean_bounces(&record.expert_bounces) },
@@ -355,10 +353,10 @@ fn student_rows(
     ctx: &Context<TennisRun>,
     kind: &str,
     record: &TennisEvalRecord,
-) -> Result<BTreeMap<String, StudentRow>> {
+    transfers: &BTreeMap<String, TennisTransferRecord>,
+) -> BTreeMap<String, StudentRow> {
     let cfg = &ctx.config.config;
     let length: f64 = cfg.teacher.links.iter().sum();
-    let transfers = transfer_records(ctx)?;
     let teacher = &record.agents[&agent_name(kind)];
     let teacher_means = per_player(teacher);
     let (_, _, teacher_curve) = z_statistics(&teacher.z_sweep);
@@ -395,7 +393,7 @@ fn student_rows(
             },
         );
     }
-    Ok(rows)
+    rows
 }
 
 /// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the

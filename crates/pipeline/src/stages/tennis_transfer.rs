@@ -13,12 +13,11 @@ use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_assist::DecoderAgent;
 use tsl_envs::tennis::play_games;
-use tsl_models::{Architecture, CheckpointMeta, Expectation, load_decoder, save_checkpoint};
+use tsl_models::{Architecture, CheckpointMeta, save_checkpoint};
 use tsl_rng::Rng;
 use tsl_transfer::{TeacherVisits, TransferTask, tennis_parts, train_student};
 
-use super::tennis_eval::load_teacher_agent;
-use super::transfer::require;
+use super::tennis_eval::{load_agent, load_teacher_agent};
 use super::{Context, seconds};
 use crate::tennis_config::TennisRun;
 
@@ -125,13 +124,8 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
 
 /// Student `name` of teacher `kind` as a Tennis agent, refusing a checkpoint of another robot.
 pub(crate) fn load_student_agent(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<DecoderAgent> {
-    let cfg = &ctx.config.config;
-    let robot = cfg.student_robot(name)?;
+    let robot = ctx.config.config.student_robot(name)?;
+    let command = format!("transfer --config {} --student {name}", ctx.config.path.display());
     let path = ctx.dir.tennis_student(kind, name);
-    require(&path, &format!("transfer --config {} --student {name}", ctx.config.path.display()))?;
-    let links = robot.arm.chain.links().to_vec();
-    let expect = Expectation { task: Some("tennis"), robot: Some(name), links: Some(&links) };
-    let (decoder, _) = load_decoder(&path, &expect, &ctx.device()?)?;
-    DecoderAgent::new(tsl_models::DenseMlp::from_mlp(decoder.mlp()), robot.arm.dof())
-        .map_err(|e| anyhow::anyhow!("{}: field `architecture`: {e}", path.display()))
+    Ok(load_agent(&path, &command, name, robot.arm.chain.links(), &ctx.device()?)?.1)
 }
