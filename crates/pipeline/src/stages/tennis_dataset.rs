@@ -11,6 +11,8 @@ use tsl_envs::tennis::{balance_shots, play_games, split_shots};
 use tsl_envs::{Dataset, DatasetMeta};
 use tsl_rng::Rng;
 
+use tsl_ppo::Agent;
+
 use super::expert_training::load_expert;
 use super::{Context, seconds};
 use crate::tennis_config::{DatasetKind, TennisRun};
@@ -55,9 +57,10 @@ impl TennisDatasetsRecord {
 
 /// `tsl gen-expert` for Tennis: the clean dataset, and the DART one when configured.
 pub fn gen_tennis_datasets(ctx: &Context<TennisRun>) -> Result<TennisDatasetsRecord> {
-    let clean = gen_tennis_dataset(ctx, DatasetKind::Clean)?;
+    let (expert, _) = load_expert(ctx)?;
+    let clean = gen_tennis_dataset(ctx, &expert, DatasetKind::Clean)?;
     let noise = ctx.config.config.dataset.dart_noise;
-    let dart = (noise > 0.0).then(|| gen_tennis_dataset(ctx, DatasetKind::Dart)).transpose()?;
+    let dart = (noise > 0.0).then(|| gen_tennis_dataset(ctx, &expert, DatasetKind::Dart)).transpose()?;
     let seconds = clean.seconds + dart.as_ref().map_or(0.0, |d| d.seconds);
     let record = TennisDatasetsRecord { clean, dart, seconds };
     ctx.save_record("expert", &record)?;
@@ -66,10 +69,9 @@ pub fn gen_tennis_datasets(ctx: &Context<TennisRun>) -> Result<TennisDatasetsRec
 
 /// The expert plays `dataset.games` games (with the DART noise for that kind); their shots,
 /// balanced over impact heights, make one (state, action) dataset of the teacher VAEs.
-fn gen_tennis_dataset(ctx: &Context<TennisRun>, kind: DatasetKind) -> Result<TennisDatasetRecord> {
+fn gen_tennis_dataset(ctx: &Context<TennisRun>, agent: &Agent, kind: DatasetKind) -> Result<TennisDatasetRecord> {
     let cfg = &ctx.config.config;
     let d = &cfg.dataset;
-    let (agent, _) = load_expert(ctx)?;
     let start = Instant::now();
     let batches = d.games.div_ceil(d.num_envs);
     let (noise, tag) = match kind {
