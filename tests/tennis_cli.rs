@@ -117,6 +117,12 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!(tip > 0.0 && tip < 2.0, "{kind}: bat tips {tip} L apart");
         let student = read_json(&out.join(format!("teachers/{kind}/students/3r/student.json")));
         assert_eq!((student["robot"].as_str(), student["links"].as_array().unwrap().len()), (Some("3r"), 3));
+        // One round of pairs at the student's own replayed states: replayed before and after it.
+        assert_eq!(s["own_state_rounds"].as_u64(), Some(1));
+        let replays = read_json(&out.join(format!("records/transfer_{kind}_3r.json")))["replays"].clone();
+        assert_eq!(replays.as_array().unwrap().len(), 2, "{replays}");
+        let gap = s["replay_gap"].as_f64().unwrap();
+        assert!((0.0..=0.1).contains(&gap), "{kind}: the replayed student stays within max_gap, {gap} L");
     }
     assert!(html.contains("The TSL students") && html.contains("student aim/3r"), "report.html lists the students");
     let teacher = read_json(&out.join("teachers/aim/teacher.json"));
@@ -189,6 +195,9 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let slow = edited_config(&dir, &cfg, "max_joint_speed = 10.0", "max_joint_speed = -1.0");
     let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &slow, "--out", out_s]));
     assert!(err.contains("[students.3r] `max_joint_speed`"), "{err}");
+    let wild = edited_config(&dir, &cfg, "rho = 0.95 }", "rho = 1.5 }");
+    let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &wild, "--out", out_s]));
+    assert!(err.contains("[pool] `walk`") && err.contains("rho 1.5"), "{err}");
 
     // Each command says which task it needs.
     let circle = root().join("configs/circle-small.toml");

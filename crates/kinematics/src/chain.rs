@@ -73,6 +73,18 @@ impl PlanarChain {
         [x, y]
     }
 
+    /// Absolute angle of every link, theta_i = q_0 + ... + q_i (not wrapped). Panics on a wrong
+    /// `q` length.
+    pub fn link_angles(&self, q: &[f64]) -> Vec<f64> {
+        self.assert_dof(q);
+        q.iter()
+            .scan(0.0, |theta, qi| {
+                *theta += qi;
+                Some(*theta)
+            })
+            .collect()
+    }
+
     /// Absolute angle of the last link (not wrapped). Panics on a wrong `q` length.
     pub fn orientation(&self, q: &[f64]) -> f64 {
         self.assert_dof(q);

@@ -4,7 +4,8 @@
 //! the origin. It provides forward kinematics (joint positions, effector position
 //! and orientation), the position and pose Jacobians, damped-least-squares inverse
 //! kinematics with an optional null-space [`Posture`] term, and resolved-rate
-//! control ([`PlanarChain::joint_velocity`]).
+//! control ([`PlanarChain::joint_velocity`]), and the closed-form pose of a chain whose middle links'
+//! angles are given ([`PlanarChain::pose_with_middle_angles`]).
 //!
 //! Conventions: joint angles `q` (radians) are relative; the absolute angle of link
 //! `i` is `theta_i = q_0 + ... + q_i`, and link `i` runs from `p_i` to
@@ -20,9 +21,11 @@ mod chain;
 mod error;
 mod ik;
 mod jacobian;
+mod middle;
 mod tensor_fk;
 
 pub use chain::PlanarChain;
 pub use error::KinematicsError;
 pub use ik::{IkOptions, IkSolution, IkTarget, Posture};
+pub use middle::MiddlePose;
 pub use tensor_fk::TensorChain;

@@ -8,10 +8,16 @@
 //! that matched the teacher's bat perfectly could do no better than this; if the oracle drops the
 //! ball, so will any TSL student that matches the bat pose.
 //!
-//! `cargo run --release -p tsl-pipeline --example tennis_oracle -- CONFIG RUN_DIR KIND STUDENT`
-//! `[--reattach]` (STUDENT a name of the config's `[students]`, or `teacher` for the 4R itself), after
-//! `tsl train-teacher`: plays `eval.games` whole games with the `const` player and prints the
-//! mean wall contacts per game.
+//! `cargo run --release -p tsl-pipeline --example tennis_oracle -- CONFIG RUN_DIR KIND STUDENT
+//! [--reattach | --shape | --lead]` (STUDENT a name of the config's `[students]`, or `teacher` for
+//! the 4R itself), after `tsl train-teacher`: plays `eval.games` whole games with the `const`
+//! player and prints the mean wall contacts per game. The flags rebuild the copy every step from
+//! the student's joints alone, as a student without memory would have to:
+//! - `--reattach`: IK from the copy's last rebuilt posture (the teacher's null-space motion is lost);
+//! - `--shape`: the teacher laid along the student's arm (`tsl_transfer::lay_along`), the student
+//!   laid along the copy's next posture;
+//! - `--lead`: the two postures in one-to-one correspondence (`tsl_transfer::lead_posture`), the
+//!   student's ready pose too when the config sets `pool.pairs.lead`.
 
 use std::path::Path;
 
@@ -22,6 +28,7 @@ use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::{IkOptions, IkTarget, PlanarChain};
 use tsl_models::{DenseMlp, Expectation, load_decoder};
 use tsl_pipeline::{Loaded, TennisRun};
+use tsl_transfer::{lay_along, lead_posture};
 
 fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
     IkTarget::Pose {
@@ -33,11 +40,14 @@ fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().collect();
-    let (config, run, kind, student, reattach) = match &args[1..] {
-        [c, r, k, s] => (c, r, k, s, false),
-        [c, r, k, s, flag] if flag == "--reattach" => (c, r, k, s, true),
-        _ => anyhow::bail!("usage: tennis_oracle CONFIG RUN_DIR KIND STUDENT [--reattach]"),
+    let (config, run, kind, student, mode) = match &args[1..] {
+        [c, r, k, s] => (c, r, k, s, ""),
+        [c, r, k, s, flag] if ["--reattach", "--shape", "--lead"].contains(&flag.as_str()) => {
+            (c, r, k, s, flag.as_str())
+        }
+        _ => anyhow::bail!("usage: tennis_oracle CONFIG RUN_DIR KIND STUDENT [--reattach | --shape | --lead]"),
     };
+    let (reattach, shape, lead) = (mode == "--reattach", mode == "--shape", mode == "--lead");
     let loaded: Loaded<TennisRun> = Loaded::load(Path::new(config))?;
     let cfg = &loaded.config;
     let device = tsl_models::DeviceKind::Ndarray.device()?;
@@ -56,6 +66,9 @@ fn main() -> Result<()> {
     let curve = sweep_z(&mut sweep_env, &teacher, &cfg.eval.z_grid(), 1);
     let mut player = Player::new(PlayerConfig::Const, curve, &cfg.teacher_env(games, max_steps)?, 2);
     let (tc, sc) = (cfg.teacher_chain()?, PlanarChain::new(env.links().to_vec())?);
+    let teacher_arm = cfg.teacher_robot()?.arm;
+    let student_arm = if student == "teacher" { teacher_arm.clone() } else { cfg.student_robot(student)?.arm };
+    let tolerance = 1e-4;
     let (nt, ns, dt) = (tc.dof(), sc.dof(), cfg.tennis.dt);
     let options = IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() };
     let teacher_start = cfg.teacher.start_posture.clone().unwrap_or_else(|| default_posture(nt));
@@ -70,7 +83,14 @@ fn main() -> Result<()> {
         for g in 0..games {
             let row = &obs[g * od..(g + 1) * od];
             let q: Vec<f64> = row[..ns].iter().map(|&v| f64::from(v)).collect();
-            copies[g] = tc.solve_ik_closest(pose_target(&sc, &q), &copies[g], None, &options)?.q;
+            copies[g] = if lead {
+                lead_posture(&student_arm, &q, &teacher_arm).q
+            } else if shape {
+                // Only what the student's own posture shows: the teacher laid along its arm.
+                lay_along(&student_arm, &q, &teacher_arm, tolerance)?.q
+            } else {
+                tc.solve_ik_closest(pose_target(&sc, &q), &copies[g], None, &options)?.q
+            };
             let c = &mut copy_obs[g * tod..(g + 1) * tod];
             c[..nt].iter_mut().zip(&copies[g]).for_each(|(o, v)| *o = *v as f32);
             c[nt..].copy_from_slice(&row[ns..]);
@@ -86,7 +106,13 @@ fn main() -> Result<()> {
                 .map(|(q, a)| q + dt * speed * f64::from(a.clamp(-1.0, 1.0)))
                 .collect();
             let q: Vec<f64> = obs[g * od..g * od + ns].iter().map(|&v| f64::from(v)).collect();
-            let target = sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q;
+            let target = if lead {
+                lead_posture(&teacher_arm, &next, &student_arm).q
+            } else if shape {
+                lay_along(&teacher_arm, &next, &student_arm, tolerance)?.q
+            } else {
+                sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q
+            };
             // The copy moves as the teacher moves, null space included; the next step's IK only
             // corrects it by what the student's bat missed. With --reattach the copy is put back at
             // the student's bat pose from where it was, losing the teacher's null-space motion.

@@ -16,7 +16,7 @@ use tsl_ppo::PpoConfig;
 use tsl_transfer::{TennisWeights, TransferConfig};
 
 use crate::settings::{RunHeader, RunSettings};
-use crate::tennis_students::{TennisPool, TennisStudent};
+use crate::tennis_students::{OwnStates, TennisPool, TennisStudent};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,6 +44,9 @@ pub struct TennisRun {
     /// The weights of Eq. 13's terms (the paper's: 1, 1, 1).
     pub loss: TennisWeights,
     pub pool: TennisPool,
+    /// `[own_states]` (beyond the paper): rounds of pairs at the student's own replayed states.
+    #[serde(default)]
+    pub own_states: OwnStates,
     /// Students by name: `[students.3r] links = [...], max_joint_speed = ...`.
     pub students: BTreeMap<String, TennisStudent>,
 }

@@ -3,6 +3,7 @@
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
+use tsl_assist::TremorConfig;
 use tsl_envs::Arm;
 use tsl_envs::tennis::{TennisEnv, default_posture};
 use tsl_kinematics::PlanarChain;
@@ -20,15 +21,48 @@ pub struct TennisStudent {
 }
 
 /// `[pool]`: the teacher's visits the start pairs are made of. The frozen teacher plays `games`
-/// whole games, each with one code z ~ N(0, 1) held (the TSL's code distribution, Eq. 6); every
-/// `every`-th step of a game that has `horizon` more steps is a visit.
+/// whole games, each with one code z ~ N(0, 1) held (the TSL's code distribution, Eq. 6) unless
+/// `hold_steps` or `walk` change it; every `every`-th step of a game that has `horizon` more
+/// steps is a visit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TennisPool {
     pub games: usize,
     pub every: usize,
+    /// Steps after which each game's z is drawn afresh (0, the default: held for the game).
+    #[serde(default)]
+    pub hold_steps: usize,
+    /// An AR(1) offset added to z at every step, as a hand on the stick moves it (none by
+    /// default): `walk = { std = 0.4, rho = 0.95 }`.
+    #[serde(default)]
+    pub walk: Option<TremorConfig>,
     /// `[pool.pairs]`: how each visit becomes a pair (`tsl_transfer::TennisPairConfig`).
     pub pairs: TennisPairConfig,
+}
+
+/// `[own_states]`, beyond the paper (the paper's student never moves before it is trained): after
+/// the TSL on the teacher's pairs, `rounds` rounds each replay the pool's teacher games on the
+/// current student (`tsl_transfer::shadow_games`), add a pair at every `every`-th state it reaches
+/// (put back on the teacher's bat beyond `max_gap` L), and train it `steps` more steps on all pairs
+/// so far.
+/// `rounds = 0` (the default) is the pure TSL.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OwnStates {
+    pub rounds: usize,
+    pub steps: usize,
+    pub every: usize,
+    pub max_gap: f64,
+    /// Each round after the first replays new teacher games (new serves and codes, the same
+    /// `[pool]` settings) instead of the pool's.
+    #[serde(default)]
+    pub fresh_games: bool,
+}
+
+impl Default for OwnStates {
+    fn default() -> Self {
+        Self { rounds: 0, steps: 1000, every: 1, max_gap: 0.1, fresh_games: false }
+    }
 }
 
 /// The rest radius of a Tennis arm's IK posture, as a fraction of its length: the ready pose's
@@ -41,6 +75,17 @@ impl TennisRun {
         let p = &self.pool;
         if p.games == 0 || p.every == 0 {
             bail!("[pool]: games and every must be at least 1");
+        }
+        if let Some(w) = &p.walk {
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
+            if !(w.std >= 0.0 && w.rho.abs() < 1.0) {
+                bail!("[pool] `walk`: expected std >= 0 and -1 < rho < 1, got std {} and rho {}", w.std, w.rho);
+            }
+        }
+        let o = &self.own_states;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
+        if o.steps == 0 || o.every == 0 || !(o.max_gap > 0.0) {
+            bail!("[own_states]: steps and every must be at least 1 and max_gap > 0");
         }
         for (name, s) in &self.students {
             if !(s.max_joint_speed.is_finite() && s.max_joint_speed > 0.0) {
@@ -85,16 +130,17 @@ impl TennisRun {
         )?)
     }
 
+    /// The teacher's joints at each serve.
+    pub(crate) fn teacher_ready(&self) -> Vec<f64> {
+        self.teacher.start_posture.clone().unwrap_or_else(|| default_posture(self.teacher.links.len()))
+    }
+
     /// `num_envs` games of student `name`, cut at `max_steps`: the same task with the student's
     /// joint-speed limit, its ready pose holding the bat as the teacher's ready pose does.
     /// Returns the env and the IK residual of that pose (/ L).
     pub fn student_env(&self, name: &str, num_envs: usize, max_steps: usize) -> Result<(TennisEnv, f64)> {
         let robot = self.student_robot(name)?;
-        let teacher_start = match &self.teacher.start_posture {
-            Some(q) => q.clone(),
-            None => default_posture(self.teacher.links.len()),
-        };
-        let (start, residual) = self.transfer_task(name)?.student_posture(&teacher_start)?;
+        let (start, residual) = self.transfer_task(name)?.student_posture(&self.teacher_ready())?;
         let mut task = self.tennis.clone();
         task.max_steps = max_steps;
         task.max_joint_speed = robot.max_joint_speed;

@@ -76,6 +76,12 @@ pub struct StudentRow {
     pub unreachable_pairs: usize,
     /// The student's joint-speed limit (rad/s).
     pub max_joint_speed: f64,
+    /// Rounds of pairs at the student's own replayed states (`[own_states]`, beyond the paper);
+    /// 0: the pure TSL.
+    pub own_state_rounds: usize,
+    /// Median bat-tip distance / L to the teacher when the teacher's pool games are replayed on
+    /// the trained student (the ball the teacher's).
+    pub replay_gap: Option<f64>,
     pub z_curve: Vec<ZCurvePoint>,
 }
 

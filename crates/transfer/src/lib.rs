@@ -12,6 +12,9 @@
 //! - [`train_student`]: the distillation for any task, run in `tsl_models::fit`.
 //! - [`evaluate_drift`]: the Circle Fig. 10 measurement (effector distance after 10 shared
 //!   commands).
+//! - [`shadow_games`] and [`own_state_pairs`] (file `own_states.rs`, beyond the paper): Tennis
+//!   pairs at the states the student reaches when the teacher's games are replayed on it, for
+//!   DAgger-style rounds.
 //! - [`JointMotion`]: the joint step of both tasks, in plain Rust and on tensors.
 //!
 //! Depends on `kinematics` (FK, IK, differentiable FK), `models` (decoders, training loop),
@@ -21,6 +24,7 @@
 mod circle;
 mod evaluate;
 mod motion;
+mod own_states;
 mod rollout;
 mod student;
 mod task;
@@ -31,14 +35,15 @@ mod tsl_loss;
 pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
 pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
 pub use motion::JointMotion;
+pub use own_states::{Shadow, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
 pub use rollout::decode_rollout;
-pub use student::{TransferConfig, train_student};
+pub use student::{TransferConfig, refine_student, train_student};
 pub use task::{StartPool, TransferTask};
 pub use tennis::{TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
-pub use tennis_pairs::TeacherVisits;
+pub use tennis_pairs::{TeacherVisits, lay_along, lead_posture};
 pub use tsl_loss::{
-    ClampGradient, TennisLoss, TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, tsl_loss,
-    wrapped_angle_distance,
+    ClampGradient, GapTerm, TennisLoss, TennisWeights, action_magnitude_gap, closing_loss, effector_distance,
+    tennis_loss, tsl_loss, wrapped_angle_distance,
 };
 
 #[derive(Debug, thiserror::Error)]

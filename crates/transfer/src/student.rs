@@ -46,18 +46,28 @@ pub fn train_student<T: TransferTask>(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
-    let (latent, ns, horizon) = (pool.latent_dim, task.student_state_dim(), config.horizon);
-    let width = task.path_width();
-    if pool.student_state_dim != ns || pool.path_width != width || pool.horizon != horizon {
-        return Err(TransferError::Config(format!(
-            "the start pool was built for student states of {} values, paths of {} per step and horizon {}, \
-             not {ns}, {width} and {horizon}",
-            pool.student_state_dim, pool.path_width, pool.horizon
-        )));
-    }
-    let model = task.model(device);
+    let (latent, ns) = (pool.latent_dim, task.student_state_dim());
     device.seed(seed);
     let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, task.student_action_dim()), device);
+    refine_student(task, pool, config, student, device, seed, progress)
+}
+
+/// Trains `student` further for `config.steps` steps on `pool` (the rounds of pairs at the
+/// student's own states, see [`own_state_pairs`](crate::own_state_pairs)), with a fresh optimiser
+/// and learning-rate schedule.
+pub fn refine_student<T: TransferTask>(
+    task: &T,
+    pool: &StartPool,
+    config: &TransferConfig,
+    student: Decoder,
+    device: &Device,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
+    let (latent, ns, horizon) = (pool.latent_dim, task.student_state_dim(), config.horizon);
+    let width = task.path_width();
+    check_pool(task, pool, config)?;
+    let model = task.model(device);
     let mut rng = Rng::seed_from(seed);
     let batch = config.batch;
     let rows =
@@ -81,4 +91,16 @@ pub fn train_student<T: TransferTask>(
     let label = format!("transfer {}", task.student_name());
     let (student, history) = fit(student, config.steps, &config.optim, &label, loss_at, progress)?;
     Ok((student, history))
+}
+
+fn check_pool<T: TransferTask>(task: &T, pool: &StartPool, config: &TransferConfig) -> Result<(), TransferError> {
+    let (ns, width, horizon) = (task.student_state_dim(), task.path_width(), config.horizon);
+    if pool.student_state_dim != ns || pool.path_width != width || pool.horizon != horizon {
+        return Err(TransferError::Config(format!(
+            "the start pool was built for student states of {} values, paths of {} per step and horizon {}, \
+             not {ns}, {width} and {horizon}",
+            pool.student_state_dim, pool.path_width, pool.horizon
+        )));
+    }
+    Ok(())
 }

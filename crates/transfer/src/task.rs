@@ -91,4 +91,22 @@ impl StartPool {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Appends `other`'s pairs (built for the same widths and horizon).
+    pub fn append(&mut self, other: StartPool) -> Result<(), TransferError> {
+        let shape = |p: &StartPool| (p.teacher_state_dim, p.student_state_dim, p.latent_dim, p.horizon, p.path_width);
+        if shape(self) != shape(&other) {
+            return Err(TransferError::Config(format!(
+                "cannot join start pools of shapes {:?} and {:?}",
+                shape(self),
+                shape(&other)
+            )));
+        }
+        self.teacher.extend(other.teacher);
+        self.student.extend(other.student);
+        self.codes.extend(other.codes);
+        self.teacher_path.extend(other.teacher_path);
+        self.unreachable += other.unreachable;
+        Ok(())
+    }
 }

@@ -42,6 +42,7 @@ pub mod parts {
     pub const ACTION: &str = "action";
     pub const DISTANCE_RATIO: &str = "distance_ratio";
     pub const ORIENTATION_GAP: &str = "orientation_gap";
+    pub const POSTURE: &str = "posture";
 }
 
 /// An arm and its joint-speed limit (rad/s at a full action).
@@ -75,10 +76,29 @@ pub struct TennisPairConfig {
     /// and at the ready pose, instead of its own IK posture.
     #[serde(default)]
     pub shape: bool,
+    /// The student's posture is the teacher's in one-to-one correspondence (see
+    /// `lead_posture`), at the pairs, at the ready pose and where a replayed student is put back:
+    /// a 5R's own joints then tell the 4R teacher's whole posture.
+    #[serde(default)]
+    pub lead: bool,
 }
 
 fn default_reach_tolerance() -> f64 {
     1e-4
+}
+
+/// Pairs that start together at the student's IK posture, without noise.
+impl Default for TennisPairConfig {
+    fn default() -> Self {
+        Self {
+            posture_noise: 0.0,
+            reach_tolerance: default_reach_tolerance(),
+            pose_offset: 0.0,
+            track: false,
+            shape: false,
+            lead: false,
+        }
+    }
 }
 
 /// The Tennis transfer from `teacher` to `student`.
@@ -98,6 +118,8 @@ pub struct TennisTerms {
     pub orientation: Tensor<2>,
     /// `None` at the start, where no action has been taken.
     pub action: Option<Tensor<2>>,
+    /// The mean wrapped angle distance of the middle links (`None` without posture correspondence).
+    pub posture: Option<Tensor<2>>,
 }
 
 impl TennisTransfer {
@@ -137,6 +159,14 @@ impl TennisTransfer {
     }
 }
 
+impl TennisTransfer {
+    /// The student's links between its first two and its bat, whose absolute angles follow the
+    /// teacher's in posture correspondence (`pairs.lead`); 0 without it.
+    pub fn middle_links(&self) -> usize {
+        if self.pairs.lead { self.student.dof().saturating_sub(3) } else { 0 }
+    }
+}
+
 impl TransferTask for TennisTransfer {
     type Source = TeacherVisits;
     type Terms = TennisTerms;
@@ -155,8 +185,10 @@ impl TransferTask for TennisTransfer {
         self.student.dof()
     }
 
+    /// [`PATH_WIDTH`], then with posture correspondence the teacher's absolute angles of the
+    /// links the student's middle links follow.
     fn path_width(&self) -> usize {
-        PATH_WIDTH
+        PATH_WIDTH + self.middle_links()
     }
 
     /// One pair per visit; see [`TeacherVisits`].
@@ -179,13 +211,20 @@ impl TransferTask for TennisTransfer {
 
     fn terms(&self, fk: &TensorChain, state: Tensor<2>, action: Option<Tensor<2>>, teacher: Tensor<2>) -> TennisTerms {
         let (batch, n) = (state.dims()[0], self.student.dof());
-        let (tip, orientation) = fk.pose(state.slice([0..batch, 0..n]));
+        let q = state.slice([0..batch, 0..n]);
+        let (tip, orientation) = fk.pose(q.clone());
         let column = |range: std::ops::Range<usize>| teacher.clone().slice([0..batch, range]);
+        let middle = self.middle_links();
+        let posture = (middle > 0).then(|| {
+            let theta = fk.link_angles(q).slice([0..batch, 2..2 + middle]);
+            wrapped_angle_distance(theta, column(PATH_WIDTH..PATH_WIDTH + middle)).mean_dim(1)
+        });
         TennisTerms {
             position: effector_distance(tip, column(PATH_TIP)),
             orientation: wrapped_angle_distance(orientation, column(PATH_ORIENTATION)),
             // The executed action, as the teacher's magnitude is of its executed action.
             action: action.map(|a| action_magnitude_gap(a.clamp(-1.0, 1.0), column(PATH_ACTION))),
+            posture,
         }
     }
 
@@ -193,13 +232,15 @@ impl TransferTask for TennisTransfer {
         let last = terms.last().expect("horizon >= 1");
         let distance_ratio = last.position.clone().mean().div_scalar(self.student.total_length());
         let orientation_gap = last.orientation.clone().mean();
-        let (mut position, mut orientation, mut actions) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut position, mut orientation, mut actions, mut posture) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for t in terms {
             position.push(t.position);
             orientation.push(t.orientation);
             actions.extend(t.action);
+            posture.extend(t.posture);
         }
-        let loss = tennis_loss(&position, &orientation, &actions, &self.weights, alpha_task);
+        let loss = tennis_loss(&position, &orientation, &actions, &posture, &self.weights, alpha_task);
         StepLoss {
             total: loss.total,
             parts: vec![
@@ -208,6 +249,7 @@ impl TransferTask for TennisTransfer {
                 (parts::ACTION, loss.action),
                 (parts::DISTANCE_RATIO, distance_ratio),
                 (parts::ORIENTATION_GAP, orientation_gap),
+                (parts::POSTURE, loss.posture),
             ],
         }
     }

@@ -20,7 +20,7 @@
 //! configuration IK found and is counted in [`StartPool::unreachable`].
 
 use tsl_envs::{Arm, ArmError};
-use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError, Posture};
+use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError, MiddlePose, Posture};
 use tsl_rng::Rng;
 
 use crate::TransferError;
@@ -100,7 +100,7 @@ pub(crate) fn build_pairs(
     let size = visits.len();
     let recorded = visits.horizon + 1;
     let mut teacher_states = Vec::with_capacity(size * (nt + BALL));
-    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * PATH_WIDTH);
+    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * (PATH_WIDTH + task.middle_links()));
     let mut poses = Vec::with_capacity(size);
     let mut shapes = Vec::new();
     for v in 0..size {
@@ -108,11 +108,7 @@ pub(crate) fn build_pairs(
         let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
         teacher_states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
         for i in 0..=horizon {
-            let tip = teacher.chain.effector(q(i));
-            let orientation = teacher.chain.orientation(q(i));
-            let action = if i == 0 { 0.0 } else { norm(&task.teacher_motion.executed_action(q(i - 1), q(i))) };
-            teacher_path
-                .extend([tip[0], tip[1], orientation].iter().chain(ball(i)).chain([&action]).map(|&x| x as f32));
+            teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i)));
         }
         poses.push((teacher.chain.effector(q(0)), teacher.chain.orientation(q(0))));
         if task.pairs.shape {
@@ -131,7 +127,10 @@ pub(crate) fn build_pairs(
         }
     }
     let tolerance = task.pairs.reach_tolerance * student.total_length();
-    let reached = if task.pairs.shape {
+    let reached = if task.pairs.lead {
+        let teacher_q = |v: usize| &visits.joints[v * recorded * nt..(v * recorded + 1) * nt];
+        Ok((0..size).map(|v| lead_solution(teacher, teacher_q(v), student)).collect())
+    } else if task.pairs.shape {
         parallel_map(&poses, |v, &(tip, orientation)| shaped_pose(student, &shapes[v], tip, orientation, tolerance))
     } else if task.pairs.track && !visits.follows.is_empty() {
         track_poses(student, &poses, &visits.follows, tolerance)
@@ -165,9 +164,26 @@ pub(crate) fn build_pairs(
         student_state_dim: ns + BALL,
         latent_dim: latent,
         horizon,
-        path_width: PATH_WIDTH,
+        path_width: PATH_WIDTH + task.middle_links(),
         unreachable,
     })
+}
+
+/// One step of the teacher's path (`path_width` values, see [`PATH_WIDTH`]): its bat pose at
+/// joints `q`, the ball, the magnitude of the executed action from `previous` (0 at a pair's
+/// start), and with posture correspondence the absolute angles the student's middle links follow.
+pub(crate) fn path_row(task: &TennisTransfer, previous: Option<&[f64]>, q: &[f64], ball: &[f64]) -> Vec<f32> {
+    let chain = &task.teacher.chain;
+    let (tip, orientation) = (chain.effector(q), chain.orientation(q));
+    let action = previous.map_or(0.0, |p| norm(&task.teacher_motion.executed_action(p, q)));
+    let mut row: Vec<f64> =
+        [tip[0], tip[1], orientation].into_iter().chain(ball.iter().copied()).chain([action]).collect();
+    let middle = task.middle_links();
+    if middle > 0 {
+        let student = &task.student.chain;
+        row.extend(&student.link_angles(&lead_posture(&task.teacher, q, &task.student).q)[2..2 + middle]);
+    }
+    row.into_iter().map(|v| v as f32).collect()
 }
 
 /// The student posture whose links lie along the teacher's arm: each student link takes the mean
@@ -176,13 +192,7 @@ pub(crate) fn build_pairs(
 /// teacher's, so what the teacher's decision depends on shows in the student's own joints.
 pub(crate) fn shape_posture(teacher: &Arm, student: &Arm, teacher_q: &[f64]) -> Vec<f64> {
     let (tl, sl) = (teacher.chain.links(), student.chain.links());
-    let absolute: Vec<f64> = teacher_q
-        .iter()
-        .scan(0.0, |a, q| {
-            *a += q;
-            Some(*a)
-        })
-        .collect();
+    let absolute = teacher.chain.link_angles(teacher_q);
     let scale = teacher.total_length() / student.total_length();
     let mean_angle = |lo: f64, hi: f64| {
         let (mut start, mut sum) = (0.0, 0.0);
@@ -212,6 +222,42 @@ pub(crate) fn shape_posture(teacher: &Arm, student: &Arm, teacher_q: &[f64]) -> 
             q
         })
         .collect()
+}
+
+/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own, its links laid along
+/// `from`'s arm ([`shape_posture`]); a pose it cannot take within `tolerance` (m) gets the closest
+/// configuration IK finds.
+pub fn lay_along(from: &Arm, from_q: &[f64], to: &Arm, tolerance: f64) -> Result<IkSolution, KinematicsError> {
+    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
+    shaped_pose(to, &shape_posture(from, to, from_q), tip, orientation, tolerance)
+}
+
+/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own, with the postures in
+/// one-to-one correspondence: `to`'s links between its first two and its bat take the absolute
+/// angles of as many of `from`'s links before its bat, its first two links bend as `from`'s do
+/// (the sign of joint 1), and the bat takes the pose ([`PlanarChain::pose_with_middle_angles`]).
+/// Between a 4R and a 5R the map and its reverse undo each other (the 5R's links 2 and 3 take the
+/// 4R's links 1 and 2; the 4R's link 2 takes the 5R's link 3), so a 5R's own joints tell all of
+/// the 4R's posture. Needs n_to >= 3 and n_from >= n_to - 2.
+///
+/// [`PlanarChain::pose_with_middle_angles`]: tsl_kinematics::PlanarChain::pose_with_middle_angles
+pub fn lead_posture(from: &Arm, from_q: &[f64], to: &Arm) -> MiddlePose {
+    let (nf, nt) = (from.dof(), to.dof());
+    assert!(nt >= 3 && nf + 2 >= nt, "lead_posture: a {nf}R cannot lead a {nt}R");
+    let absolute = from.chain.link_angles(from_q);
+    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
+    let middle = &absolute[nf - 1 - (nt - 3)..nf - 1];
+    to.chain.pose_with_middle_angles(middle, tip, orientation, from_q[1])
+}
+
+/// [`lead_posture`] as an IK solution: the residual of the bat pose it missed, in m.
+fn lead_solution(from: &Arm, from_q: &[f64], to: &Arm) -> IkSolution {
+    let pose = lead_posture(from, from_q, to);
+    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
+    let reached = to.chain.effector(&pose.q);
+    let miss = (reached[0] - tip[0]).hypot(reached[1] - tip[1])
+        + to.total_length() * (to.chain.orientation(&pose.q) - orientation).abs();
+    IkSolution { q: pose.q, residual: miss, iterations: 0 }
 }
 
 /// IK to the bat pose from the shape posture `shape`, pulled towards it in the null space; the
@@ -299,8 +345,10 @@ impl TennisTransfer {
         let (teacher, student) = (&self.teacher, &self.student);
         let (tip, orientation) = (teacher.chain.effector(teacher_q), teacher.chain.orientation(teacher_q));
         let tolerance = self.pairs.reach_tolerance * student.total_length();
-        let solution = if self.pairs.shape {
-            shaped_pose(student, &shape_posture(teacher, student, teacher_q), tip, orientation, tolerance)
+        let solution = if self.pairs.lead {
+            Ok(lead_solution(teacher, teacher_q, student))
+        } else if self.pairs.shape {
+            lay_along(teacher, teacher_q, student, tolerance)
         } else {
             reach_pose(student, pose_target(student, tip, orientation), tip, tolerance)
         }

@@ -33,7 +33,7 @@ fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTrans
         student,
         DT,
         weights,
-        TennisPairConfig { posture_noise, reach_tolerance: 1e-4, pose_offset: 0.0, track: false, shape: false },
+        TennisPairConfig { posture_noise, ..TennisPairConfig::default() },
     )
     .unwrap()
 }
@@ -175,6 +175,20 @@ fn one_step_loss(task: &TennisTransfer, device: &Device, actions: Tensor<2>, alp
     task.loss(vec![start, after], alpha).total
 }
 
+/// The autodiff gradient `g` of `eval` at `actions` against central differences, and not mostly
+/// zero.
+fn assert_matches_differences(actions: &[f32], g: &[f32], eval: impl Fn(&[f32]) -> f64) {
+    let h = 1e-3f32;
+    for j in 0..actions.len() {
+        let (mut p, mut m) = (actions.to_vec(), actions.to_vec());
+        p[j] += h;
+        m[j] -= h;
+        let fd = (eval(&p) - eval(&m)) / (2.0 * f64::from(h));
+        assert!((fd - f64::from(g[j])).abs() < 2e-3, "component {j}: autodiff {} vs finite difference {fd}", g[j]);
+    }
+    assert!(g.iter().filter(|v| v.abs() > 1e-3).count() >= 4, "the gradient is mostly zero: {g:?}");
+}
+
 /// Autodiff against central differences of the whole one-step Tennis loss in the student's
 /// action: tip and orientation TSL terms (through the wrap) and the action-magnitude term.
 #[test]
@@ -193,16 +207,8 @@ fn tennis_loss_gradient_matches_finite_differences() {
     let a = matrix(actions.clone(), 2, 3, &device).require_grad();
     let grads = one_step_loss(&task, &device, a.clone(), alpha).backward();
     let g = to_vec(a.grad(&grads).unwrap());
-    let h = 1e-3f32;
-    for j in 0..6 {
-        let (mut p, mut m) = (actions.clone(), actions.clone());
-        p[j] += h;
-        m[j] -= h;
-        let fd = (eval(&p) - eval(&m)) / (2.0 * f64::from(h));
-        assert!((fd - f64::from(g[j])).abs() < 2e-3, "component {j}: autodiff {} vs finite difference {fd}", g[j]);
-    }
+    assert_matches_differences(&actions, &g, eval);
     assert_eq!(g[4], 0.0, "a saturated action has no gradient");
-    assert!(g.iter().filter(|v| v.abs() > 1e-3).count() >= 4, "the gradient is mostly zero: {g:?}");
 }
 
 /// The orientation part is the wrapped distance, not the raw one (which is over 2 pi).
@@ -233,13 +239,7 @@ fn tsl_training_on_a_synthetic_tennis_teacher_lowers_the_loss() {
     let run = |weights: TennisWeights| {
         // The student as fast as the teacher, so it can follow a saturated teacher.
         let robot = |arm: Arm| TennisRobot { arm, max_joint_speed: 5.0 };
-        let pairs = TennisPairConfig {
-            posture_noise: 0.05,
-            reach_tolerance: 1e-4,
-            pose_offset: 0.0,
-            track: false,
-            shape: false,
-        };
+        let pairs = TennisPairConfig { posture_noise: 0.05, ..TennisPairConfig::default() };
         let task =
             TennisTransfer::new(robot(teacher_arm()), robot(arm("5r", vec![0.2; 5])), DT, weights, pairs).unwrap();
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(12)).unwrap();
@@ -291,8 +291,7 @@ fn mismatched_visits_and_settings_are_refused() {
     let err = task.start_pairs(&broken, 1, &mut Rng::seed_from(16)).unwrap_err().to_string();
     assert!(err.contains("ball values"), "{err}");
     let robot = |max_joint_speed| TennisRobot { arm: teacher_arm(), max_joint_speed };
-    let pairs =
-        TennisPairConfig { posture_noise: 0.0, reach_tolerance: 1e-4, pose_offset: 0.0, track: false, shape: false };
+    let pairs = TennisPairConfig::default();
     let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
     assert!(err.to_string().contains("max_joint_speed"), "{err}");
     let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
@@ -430,4 +429,67 @@ fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
     (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+}
+
+fn lead_task() -> TennisTransfer {
+    let mut task = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights { posture: 1.0, ..TennisWeights::default() });
+    task.pairs.lead = true;
+    task
+}
+
+/// Lead pairs: the student's bat on the teacher's, its middle links at the angles the path holds
+/// (so the posture term starts at 0), and the teacher's posture recovered from the student's alone.
+#[test]
+fn lead_pairs_put_the_student_in_posture_correspondence() {
+    let task = lead_task();
+    let visits = visits(&random_teacher(5), 40, 1, 9);
+    let pool = task.start_pairs(&visits, 1, &mut Rng::seed_from(0)).unwrap();
+    let width = task.path_width();
+    assert_eq!((width, pool.path_width, task.middle_links()), (PATH_WIDTH + 2, PATH_WIDTH + 2, 2));
+    let mut checked = 0;
+    for v in 0..pool.len() {
+        let teacher_q = &visits.joints[v * 2 * 4..v * 2 * 4 + 4];
+        let student_q: Vec<f64> = pool.student[v * 9..v * 9 + 5].iter().map(|&x| f64::from(x)).collect();
+        let (tip, want) = (task.student.chain.effector(&student_q), task.teacher.chain.effector(teacher_q));
+        if (tip[0] - want[0]).hypot(tip[1] - want[1]) > 1e-4 {
+            continue; // out of the student's reach with these angles
+        }
+        checked += 1;
+        let theta = task.student.chain.link_angles(&student_q);
+        let path = &pool.teacher_path[v * 2 * width..];
+        for j in 0..2 {
+            assert!((theta[2 + j] - f64::from(path[PATH_WIDTH + j])).abs() < 1e-4, "pair {v}");
+        }
+        let back = lead_posture(&task.student, &student_q, &task.teacher);
+        let worst = back.q.iter().zip(teacher_q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-3, "pair {v}: the teacher's posture comes back {worst} rad off");
+    }
+    assert!(checked >= 20, "only {checked} of 40 pairs reachable");
+}
+
+/// Autodiff against central differences of the posture part of the loss in the student's action.
+#[test]
+fn posture_term_gradient_matches_finite_differences() {
+    let device = cpu().autodiff();
+    let task = lead_task();
+    let fk = task.model(&device);
+    let state = vec![0.3f32, 0.4, -0.2, 0.5, -0.1, 0.6, 1.0, -1.0, -0.8, 1.1, -0.9, 0.7, 0.5, 0.2, 0.5, 0.2, -0.3, 0.1];
+    let row = |middle: [f32; 2]| -> Vec<f32> {
+        [0.7, 0.4, 0.5, 0.5, 0.6, 1.0, -1.0, 0.0].into_iter().chain(middle).collect()
+    };
+    let path = |a: [f32; 2], b: [f32; 2]| matrix([row(a), row(b)].concat(), 2, PATH_WIDTH + 2, &device);
+    let loss = |a: Tensor<2>| {
+        let state = matrix(state.clone(), 2, 9, &device);
+        let start = task.terms(&fk, state.clone(), None, path([0.75, 0.3], [1.2, 2.2]));
+        let next_path = path([0.8, 0.2 + 2.0 * PI as f32], [1.0, 2.4]);
+        let next = task.step(&fk, state, a.clone(), &next_path);
+        let after = task.terms(&fk, next, Some(a), next_path);
+        let parts = task.loss(vec![start, after], 2.0).parts;
+        parts.into_iter().find(|(n, _)| *n == parts::POSTURE).unwrap().1
+    };
+    let actions = vec![0.4f32, -0.3, 0.6, -0.5, 0.2, 0.1, 0.3, -0.7, 0.5, -0.2];
+    let a = matrix(actions.clone(), 2, 5, &device).require_grad();
+    let g = to_vec(a.grad(&loss(a.clone()).backward()).unwrap());
+    let eval = |v: &[f32]| f64::from(to_vec(loss(matrix(v.to_vec(), 2, 5, &device)))[0]);
+    assert_matches_differences(&actions, &g, eval);
 }

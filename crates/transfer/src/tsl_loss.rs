@@ -46,6 +46,20 @@ pub fn tsl_loss(distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
     Tensor::cat(terms, 0).sum().div_scalar(steps as f64)
 }
 
+/// The gap-closing variant of Eq. 12 (beyond the paper): the mean over steps i and batch of
+/// exp(-alpha_task d_i) d_{i+1}. For pairs that start together (d_0 = 0) and one step it equals
+/// Eq. 8-10; for pairs that start apart it asks the student to reach the teacher's next point,
+/// where Eq. 8 only asks it to keep its distance.
+pub fn closing_loss(distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
+    assert!(distances.len() >= 2, "the closing loss needs d_0 and at least one later distance");
+    let steps = distances.len() - 1;
+    let terms: Vec<Tensor<1>> = distances
+        .windows(2)
+        .map(|d| (d[1].clone() * d[0].clone().detach().mul_scalar(-alpha_task).exp()).mean())
+        .collect();
+    Tensor::cat(terms, 0).sum().div_scalar(steps as f64)
+}
+
 /// The orientation distance of Eq. 13: |theta_S - theta_T| with the difference wrapped to
 /// (-pi, pi], `[batch, 1]` from two `[batch, 1]` angle batches. The wrap subtracts a whole number
 /// of turns taken from the detached difference, so the gradient is that of the plain difference.
@@ -71,10 +85,38 @@ pub struct TennisWeights {
     pub position: f64,
     pub orientation: f64,
     pub action: f64,
+    /// The student's middle links against the teacher's in posture correspondence (beyond the
+    /// paper; only with `pool.pairs.lead`, see `TennisPairConfig::lead`): Eq. 12 on the mean
+    /// wrapped angle distance of those links.
+    #[serde(default)]
+    pub posture: f64,
     /// The gradient the student's step takes through the environment's clamp of its action to
     /// [-1, 1] (the forward pass clamps exactly either way).
     #[serde(default)]
     pub clamp_gradient: ClampGradient,
+    /// What the position and orientation terms ask of a pair that starts apart.
+    #[serde(default)]
+    pub gap: GapTerm,
+}
+
+/// The per-step distance term of the position and orientation parts of Eq. 13.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GapTerm {
+    /// Eq. 12, |d_{i+1} - d_i| ([`tsl_loss`]): keep the distance the pair started with.
+    #[default]
+    Keep,
+    /// d_{i+1} ([`closing_loss`], beyond the paper): reach the teacher's next point.
+    Close,
+}
+
+impl GapTerm {
+    pub fn loss(self, distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
+        match self {
+            Self::Keep => tsl_loss(distances, alpha_task),
+            Self::Close => closing_loss(distances, alpha_task),
+        }
+    }
 }
 
 /// How a clamped action passes the gradient back.
@@ -102,7 +144,14 @@ impl ClampGradient {
 
 impl Default for TennisWeights {
     fn default() -> Self {
-        Self { position: 1.0, orientation: 1.0, action: 1.0, clamp_gradient: ClampGradient::Zero }
+        Self {
+            position: 1.0,
+            orientation: 1.0,
+            action: 1.0,
+            posture: 0.0,
+            clamp_gradient: ClampGradient::Zero,
+            gap: GapTerm::Keep,
+        }
     }
 }
 
@@ -112,6 +161,8 @@ pub struct TennisLoss {
     pub position: Tensor<1>,
     pub orientation: Tensor<1>,
     pub action: Tensor<1>,
+    /// Zero when no posture distances were given.
+    pub posture: Tensor<1>,
 }
 
 /// Eq. 13: Eq. 12 on the bat tip distances `position` and on the bat orientation distances
@@ -121,17 +172,20 @@ pub fn tennis_loss(
     position: &[Tensor<2>],
     orientation: &[Tensor<2>],
     action_gaps: &[Tensor<2>],
+    posture: &[Tensor<2>],
     weights: &TennisWeights,
     alpha_task: f64,
 ) -> TennisLoss {
     assert!(!action_gaps.is_empty(), "the action term needs at least one step");
-    let position = tsl_loss(position, alpha_task);
-    let orientation = tsl_loss(orientation, alpha_task);
+    let position_term = weights.gap.loss(position, alpha_task);
+    let orientation = weights.gap.loss(orientation, alpha_task);
     let action = Tensor::cat(action_gaps.iter().map(|g| g.clone().mean()).collect(), 0).mean();
-    let total = position.clone().mul_scalar(weights.position)
+    let posture = if posture.is_empty() { position_term.zeros_like() } else { weights.gap.loss(posture, alpha_task) };
+    let total = position_term.clone().mul_scalar(weights.position)
         + orientation.clone().mul_scalar(weights.orientation)
-        + action.clone().mul_scalar(weights.action);
-    TennisLoss { total, position, orientation, action }
+        + action.clone().mul_scalar(weights.action)
+        + posture.clone().mul_scalar(weights.posture);
+    TennisLoss { total, position: position_term, orientation, action, posture }
 }
 
 #[cfg(test)]
@@ -171,6 +225,20 @@ mod tests {
         let d2 = matrix(vec![0.1, 0.2], 2, 1, &dev);
         let loss2 = to_vec(tsl_loss(&[d0, d1, d2], 2.0))[0] as f64;
         assert!((loss2 - expected / 2.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn closing_loss_asks_for_the_next_distance() {
+        let dev = device();
+        let d0 = matrix(vec![0.0, 0.5], 2, 1, &dev);
+        let d1 = matrix(vec![0.1, 0.2], 2, 1, &dev);
+        let close = to_vec(closing_loss(&[d0.clone(), d1.clone()], 2.0))[0] as f64;
+        let expected = (0.1 + (-1.0f64).exp() * 0.2) / 2.0;
+        assert!((close - expected).abs() < 1e-6, "{close} vs {expected}");
+        // Pairs that start together: the same as Eq. 8-10.
+        let zero = matrix(vec![0.0, 0.0], 2, 1, &dev);
+        let keep = to_vec(tsl_loss(&[zero.clone(), d1.clone()], 2.0))[0];
+        assert!((to_vec(closing_loss(&[zero, d1], 2.0))[0] - keep).abs() < 1e-7);
     }
 
     #[test]
@@ -242,7 +310,7 @@ mod tests {
         let (p, o, g) =
             ([d(vec![0.0, 0.5]), d(vec![0.1, 0.2])], [d(vec![0.0, 0.0]), d(vec![0.3, 0.1])], [d(vec![0.4, 0.2])]);
         let weights = TennisWeights { position: 2.0, orientation: 0.5, action: 3.0, ..TennisWeights::default() };
-        let loss = tennis_loss(&p, &o, &g, &weights, 2.0);
+        let loss = tennis_loss(&p, &o, &g, &[], &weights, 2.0);
         let position = (0.1 + (-1.0f64).exp() * 0.3) / 2.0;
         let orientation = (0.3 + 0.1) / 2.0;
         let action = 0.3;

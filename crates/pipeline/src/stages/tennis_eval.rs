@@ -389,6 +389,8 @@ fn student_rows(
                 tip_distance: TipDistanceRow { after_10: tip.after_10, after_25: tip.after_25 },
                 unreachable_pairs: transfer.unreachable_pairs,
                 max_joint_speed: transfer.max_joint_speed,
+                own_state_rounds: transfer.replays.len().saturating_sub(1),
+                replay_gap: transfer.replays.last().map(|r| r.median_gap),
                 z_curve,
             },
         );

@@ -2,9 +2,12 @@
 //! the student with the TSL of Eq. 13 (bat tip, bat orientation, action magnitude).
 //!
 //! Start pairs come from the teacher and the simulation only: the frozen teacher plays
-//! `pool.games` whole games, z ~ N(0, 1) held per game, and its visited states (with the next
-//! `horizon` steps) become pairs whose student holds its bat as the teacher does (IK), with the
-//! same ball. No expert data; the student never plays.
+//! `pool.games` whole games (z ~ N(0, 1) per game, with the `pool` walk and redraws), and its
+//! visited states (with the next `horizon` steps) become pairs whose student holds its bat as
+//! the teacher does, with the same ball. No expert data. With `[own_states] rounds` > 0 (beyond the
+//! paper) the teacher's games are then replayed on the student, round after round, and the states
+//! it reaches become pairs too (`tsl_transfer::own_state_pairs`); the ball stays the teacher's, so
+//! the student still never plays.
 
 use std::time::Instant;
 
@@ -13,9 +16,12 @@ use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_assist::DecoderAgent;
 use tsl_envs::tennis::play_games;
-use tsl_models::{Architecture, CheckpointMeta, save_checkpoint};
+use tsl_models::{Architecture, CheckpointMeta, DenseMlp, save_checkpoint};
 use tsl_rng::Rng;
-use tsl_transfer::{TeacherVisits, TransferTask, tennis_parts, train_student};
+use tsl_transfer::{
+    TeacherGame, TeacherVisits, TransferConfig, TransferTask, own_state_pairs, refine_student, shadow_games,
+    tennis_parts, train_student,
+};
 
 use super::tennis_eval::{load_agent, load_teacher_agent};
 use super::{Context, seconds};
@@ -39,35 +45,83 @@ pub struct TennisTransferRecord {
     /// Per step: the loss and the mean bat-tip distance after the horizon / L.
     pub loss: Vec<f64>,
     pub distance_ratio: Vec<f64>,
+    /// The teacher's pool games replayed on the student before each round of pairs at its own
+    /// states (`[own_states]`, beyond the paper) and after the last: one entry with no rounds.
+    #[serde(default)]
+    pub replays: Vec<OwnStateRound>,
 }
 
-/// The teacher's visits: `pool.games` whole games, one z ~ N(0, 1) held per game.
-fn teacher_visits(ctx: &Context<TennisRun>, agent: &DecoderAgent, horizon: usize, seed: u64) -> Result<TeacherVisits> {
+/// One replay of the teacher's games on the student (`tsl_transfer::shadow_games`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct OwnStateRound {
+    /// Pairs its states gave.
+    pub pairs: usize,
+    /// Median bat-tip distance / L to the teacher over the replayed states.
+    pub median_gap: f64,
+    /// Median over games of the steps from the serve until the student's bat tip first strayed
+    /// more than `own_states.max_gap` L from the teacher's (then it is put back on the teacher's).
+    pub median_steps_held: f64,
+    pub resyncs_per_game: f64,
+}
+
+/// The teacher's games: `pool.games` whole games, each under a code z ~ N(0, 1), redrawn every
+/// `pool.hold_steps` steps (0: held for the game), plus the AR(1) offset of `pool.walk`.
+fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64) -> Result<Vec<TeacherGame>> {
     let cfg = &ctx.config.config;
     let p = &cfg.pool;
     let dof = agent.dof();
     let mut env = cfg.teacher_env(p.games, cfg.tennis.max_steps)?;
-    let codes: Vec<f32> = Rng::seed_from(seed).normals_f32(p.games);
+    let mut base_rng = Rng::seed_from(seed);
+    let mut base: Vec<f32> = base_rng.normals_f32(p.games);
+    let mut walk_rng = Rng::seed_from(seed ^ 0x5741_4c4b);
+    let mut offset = vec![0.0f64; p.games];
+    if let Some(w) = &p.walk {
+        offset.iter_mut().for_each(|o| *o = w.std * walk_rng.normal());
+    }
+    let mut step = 0usize;
+    let mut codes: Vec<Vec<f32>> = vec![Vec::new(); p.games];
     let all: Vec<usize> = (0..p.games).collect();
     let played = play_games(&mut env, seed, &all, |obs| {
         let games = obs.len() / (dof + 5);
-        agent.act(&codes[..games], obs)
+        if p.hold_steps > 0 && step > 0 && step.is_multiple_of(p.hold_steps) {
+            base = base_rng.normals_f32(p.games);
+        }
+        if let (Some(w), true) = (&p.walk, step > 0) {
+            let innovation = w.std * (1.0 - w.rho * w.rho).sqrt();
+            offset.iter_mut().for_each(|o| *o = w.rho * *o + innovation * walk_rng.normal());
+        }
+        let z: Vec<f32> = (0..games).map(|g| base[g] + offset[g] as f32).collect();
+        z.iter().zip(&mut codes).for_each(|(&v, c)| c.push(v));
+        step += 1;
+        agent.act(&z, obs)
     });
+    // The observation before step t is the state after step t - 1: a game of n recorded steps
+    // shows n states, the last one before the game ended.
+    Ok(played
+        .records
+        .iter()
+        .zip(codes)
+        .map(|(steps, codes)| TeacherGame {
+            codes: codes[..steps.len()].to_vec(),
+            joints: steps.iter().flat_map(|s| s.obs[..dof].iter().map(|&v| f64::from(v))).collect(),
+            balls: steps.iter().flat_map(|s| s.obs[dof..dof + 4].iter().map(|&v| f64::from(v))).collect(),
+        })
+        .collect())
+}
+
+/// The visits of the pairs: every `pool.every`-th step of each game with `horizon` more steps.
+fn teacher_visits(games: &[TeacherGame], dof: usize, horizon: usize, every: usize) -> TeacherVisits {
     let mut visits =
         TeacherVisits { dof, latent_dim: 1, horizon, joints: vec![], balls: vec![], codes: vec![], follows: vec![] };
-    for (game, steps) in played.records.iter().enumerate() {
-        // The observation before step t + i is the state after step t + i - 1: a game of n
-        // recorded steps shows n states, the last one before the game ended.
-        for t in (0..steps.len().saturating_sub(horizon)).step_by(p.every) {
-            for s in &steps[t..=t + horizon] {
-                visits.joints.extend(s.obs[..dof].iter().map(|&v| f64::from(v)));
-                visits.balls.extend(s.obs[dof..dof + 4].iter().map(|&v| f64::from(v)));
-            }
-            visits.codes.push(codes[game]);
-            visits.follows.push(t > 0 && p.every == 1);
+    for game in games {
+        for t in (0..game.steps().saturating_sub(horizon)).step_by(every) {
+            visits.joints.extend(&game.joints[t * dof..(t + horizon + 1) * dof]);
+            visits.balls.extend(&game.balls[t * 4..(t + horizon + 1) * 4]);
+            visits.codes.push(game.codes[t]);
+            visits.follows.push(t > 0 && every == 1);
         }
     }
-    Ok(visits)
+    visits
 }
 
 /// Transfers every teacher kind to student `name`; returns the records in teacher order.
@@ -83,13 +137,43 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
     let device = ctx.device()?.autodiff();
     let (_, teacher) = load_teacher_agent(ctx, kind, &ctx.device()?)?;
     let horizon = cfg.transfer.horizon;
-    let visits = teacher_visits(ctx, &teacher, horizon, ctx.seed_for(&format!("tennis visits {kind}")))?;
+    let mut games = teacher_games(ctx, &teacher, ctx.seed_for(&format!("tennis visits {kind}")))?;
+    let visits = teacher_visits(&games, teacher.dof(), horizon, cfg.pool.every);
     let mut rng = Rng::seed_from(ctx.seed_for(&format!("tennis pool {kind} {name}")));
-    let pool = task.start_pairs(&visits, horizon, &mut rng)?;
+    let mut pool = task.start_pairs(&visits, horizon, &mut rng)?;
     let pool_seconds = seconds(start);
     let seed = ctx.seed_for(&format!("tennis tsl {kind} {name}"));
-    let (student, history) = train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone())
-        .with_context(|| format!("transferring teacher `{kind}` to student `{name}`"))?;
+    let context = || format!("transferring teacher `{kind}` to student `{name}`");
+    let (mut student, mut history) =
+        train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone()).with_context(context)?;
+    let own = &cfg.own_states;
+    let mut rounds = Vec::with_capacity(own.rounds);
+    let (ready, _) = task.student_posture(&cfg.teacher_ready())?;
+    let round_config = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
+    for round in 0..=own.rounds {
+        if own.fresh_games && round > 0 {
+            // New serves and codes for every round, as DAgger collects new trajectories.
+            games = teacher_games(ctx, &teacher, ctx.seed_for(&format!("tennis own games {kind} {round}")))?;
+        }
+        let agent = DenseMlp::from_mlp(student.valid().mlp());
+        let shadows = shadow_games(&task, &agent, &games, &ready, own.max_gap)?;
+        let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every)?;
+        rounds.push(OwnStateRound {
+            pairs: pairs.len(),
+            median_gap: stats.median_gap,
+            median_steps_held: stats.median_steps_held,
+            resyncs_per_game: stats.resyncs_per_game,
+        });
+        if round == own.rounds {
+            break; // the last replay only measures the trained student
+        }
+        pool.append(pairs)?;
+        let seed = ctx.seed_for(&format!("tennis own states {kind} {name} {round}"));
+        let refined = refine_student(&task, &pool, &round_config, student, &device, seed, &mut ctx.bars.clone())
+            .with_context(context)?;
+        student = refined.0;
+        history.extend(refined.1);
+    }
     let seconds = seconds(start);
     let robot = cfg.student_robot(name)?;
     let meta = CheckpointMeta {
@@ -117,6 +201,7 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         final_loss: history.last().map_or(f64::NAN, |r| r.loss),
         loss: history.iter().map(|r| r.loss).collect(),
         distance_ratio: history.iter().map(|r| r.part(tennis_parts::DISTANCE_RATIO)).collect(),
+        replays: rounds,
     };
     ctx.save_record(&format!("transfer_{kind}_{name}"), &record)?;
     Ok(record)

@@ -1,0 +1,303 @@
+//! Tennis pairs at the student's own states, in rounds (beyond the paper: the paper's student
+//! never moves before it is trained, and only the teacher's states make pairs).
+//!
+//! The pure TSL pairs hold only states where the student's bat matches the teacher's; one step
+//! off them the student has never learned what to do, and its gap compounds. Here the frozen
+//! teacher's recorded games are replayed on the current student ([`shadow_games`]): from its ready
+//! pose it decodes each game's code, seeing the ball the teacher saw at the same step (the ball
+//! follows the teacher's path, as in every Tennis pair), and moves under its own joint-speed
+//! clamp. Every state it reaches becomes a pair with the teacher's state at the same step
+//! ([`own_state_pairs`]), so the pair starts where the student's own errors put it; with the
+//! gap-closing loss ([`GapTerm::Close`](crate::GapTerm)) the student learns to get back onto the
+//! teacher's path. Repeated in rounds, this is DAgger (Ross, Gordon and Bagnell, 2011) with the
+//! teacher's recorded path as the label: no expert data, no task reward, and the student never
+//! plays the environment (the ball is the teacher's).
+
+use tsl_models::DenseMlp;
+
+use crate::TransferError;
+use crate::rollout::parallel_map;
+use crate::task::StartPool;
+use crate::tennis::{BALL, PATH_WIDTH, TennisTransfer};
+use crate::tennis_pairs::path_row;
+
+/// One whole game the frozen teacher played: its code and its state at every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeacherGame {
+    /// `[steps, latent]`: the code it played under at each step.
+    pub codes: Vec<f32>,
+    /// `[steps, teacher dof]`: the joints before each step.
+    pub joints: Vec<f64>,
+    /// `[steps, 4]`: the ball's x, y, vx, vy at the same steps.
+    pub balls: Vec<f64>,
+}
+
+impl TeacherGame {
+    pub fn steps(&self) -> usize {
+        self.balls.len() / BALL
+    }
+
+    fn ball(&self, t: usize) -> &[f64] {
+        &self.balls[t * BALL..(t + 1) * BALL]
+    }
+
+    fn latent(&self) -> usize {
+        self.codes.len() / self.steps().max(1)
+    }
+
+    fn code(&self, t: usize) -> &[f32] {
+        let latent = self.latent();
+        &self.codes[t * latent..(t + 1) * latent]
+    }
+}
+
+/// One game replayed on the student.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shadow {
+    /// `[steps, student dof]`: the student's joints before each step.
+    pub joints: Vec<f64>,
+    /// Steps at which the student had lost the teacher (its bat tip more than `max_gap` L from
+    /// the teacher's) and was put back onto the teacher's bat pose by the pairs' IK.
+    pub resyncs: Vec<usize>,
+}
+
+/// Replays every game on the student from `start` (its ready pose), decoding each game's code
+/// with the teacher's ball of the same step. Where the student's bat tip ends up more than
+/// `max_gap` L from the teacher's, it is put back onto the teacher's bat pose (as a pair's
+/// student is): states that far off teach nothing, and a lost student can spin its joints far
+/// beyond any angle the teacher visits.
+pub fn shadow_games(
+    task: &TennisTransfer,
+    student: &DenseMlp,
+    games: &[TeacherGame],
+    start: &[f64],
+    max_gap: f64,
+) -> Result<Vec<Shadow>, TransferError> {
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    let latent = games.first().map_or(0, TeacherGame::latent);
+    let width = latent + ns + BALL;
+    let longest = games.iter().map(TeacherGame::steps).max().unwrap_or(0);
+    let mut q: Vec<Vec<f64>> = vec![start.to_vec(); games.len()];
+    let mut shadows: Vec<Shadow> =
+        games.iter().map(|g| Shadow { joints: Vec::with_capacity(g.steps() * ns), resyncs: vec![] }).collect();
+    for t in 0..longest {
+        let live: Vec<usize> = (0..games.len()).filter(|&g| t < games[g].steps()).collect();
+        let teacher_q = |g: usize| &games[g].joints[t * nt..(t + 1) * nt];
+        let lost: Vec<usize> = live.iter().copied().filter(|&g| tip_gap(task, teacher_q(g), &q[g]) > max_gap).collect();
+        let found = parallel_map(&lost, |_, &g| task.student_posture(teacher_q(g)))?;
+        for (&g, (posture, _)) in lost.iter().zip(found) {
+            q[g] = posture;
+            shadows[g].resyncs.push(t);
+        }
+        let mut input = Vec::with_capacity(live.len() * width);
+        for &g in &live {
+            shadows[g].joints.extend(&q[g]);
+            input.extend(games[g].code(t));
+            input.extend(q[g].iter().chain(games[g].ball(t)).map(|&v| v as f32));
+        }
+        let actions = student.forward(&input);
+        for (row, &g) in live.iter().enumerate() {
+            task.student_motion.apply(&mut q[g], &actions[row * ns..(row + 1) * ns]);
+        }
+    }
+    Ok(shadows)
+}
+
+/// The bat-tip distance / L between the teacher at `teacher_q` and the student at `student_q`.
+fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
+    let (a, b) = (task.teacher.chain.effector(teacher_q), task.student.chain.effector(student_q));
+    (a[0] - b[0]).hypot(a[1] - b[1]) / task.student.total_length()
+}
+
+/// What the replays showed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowStats {
+    /// Median bat-tip distance / L to the teacher over the replayed states.
+    pub median_gap: f64,
+    /// Median over games of the steps from the serve until the student first lost the teacher.
+    pub median_steps_held: f64,
+    /// Mean re-attachments per game.
+    pub resyncs_per_game: f64,
+}
+
+/// Pairs at the student's replayed states `shadows` (from [`shadow_games`]): every `every`-th
+/// step of each game that has `horizon` more steps, with the teacher's state and path from the
+/// same step.
+pub fn own_state_pairs(
+    task: &TennisTransfer,
+    games: &[TeacherGame],
+    shadows: &[Shadow],
+    horizon: usize,
+    every: usize,
+) -> Result<(StartPool, ShadowStats), TransferError> {
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    if shadows.len() != games.len() || every == 0 {
+        return Err(TransferError::Config(format!(
+            "own-state pairs: {} replays of {} games, every {every}",
+            shadows.len(),
+            games.len()
+        )));
+    }
+    let mut pool = StartPool {
+        teacher: vec![],
+        student: vec![],
+        codes: vec![],
+        teacher_path: vec![],
+        teacher_state_dim: nt + BALL,
+        student_state_dim: ns + BALL,
+        latent_dim: games.first().map_or(1, TeacherGame::latent),
+        horizon,
+        path_width: PATH_WIDTH + task.middle_links(),
+        unreachable: 0,
+    };
+    let (mut gaps, mut held) = (Vec::new(), Vec::new());
+    for (game, shadow) in games.iter().zip(shadows) {
+        let teacher_q = |t: usize| &game.joints[t * nt..(t + 1) * nt];
+        let student_q = |t: usize| &shadow.joints[t * ns..(t + 1) * ns];
+        let steps = game.steps();
+        gaps.extend((0..steps).map(|t| tip_gap(task, teacher_q(t), student_q(t))));
+        held.push(shadow.resyncs.first().copied().unwrap_or(steps) as f64);
+        for t in (0..steps.saturating_sub(horizon)).step_by(every) {
+            pool.teacher.extend(teacher_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
+            pool.student.extend(student_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
+            pool.codes.extend(game.code(t));
+            for i in t..=t + horizon {
+                let previous = (i > t).then(|| teacher_q(i - 1));
+                pool.teacher_path.extend(path_row(task, previous, teacher_q(i), game.ball(i)));
+            }
+        }
+    }
+    let resyncs = shadows.iter().map(|s| s.resyncs.len()).sum::<usize>() as f64 / shadows.len().max(1) as f64;
+    let stats =
+        ShadowStats { median_gap: median(&mut gaps), median_steps_held: median(&mut held), resyncs_per_game: resyncs };
+    Ok((pool, stats))
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use tsl_envs::Arm;
+    use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape};
+    use tsl_rng::Rng;
+
+    use super::*;
+    use crate::{JointMotion, TeacherVisits, TennisPairConfig, TennisRobot, TennisWeights, TransferTask};
+
+    const DT: f64 = 0.02;
+
+    fn arm(name: &str, links: Vec<f64>) -> Arm {
+        Arm::new(name, links, None, 0.65, 1.0).unwrap()
+    }
+
+    fn task(student: Arm, speed: f64) -> TennisTransfer {
+        let pairs = TennisPairConfig::default();
+        TennisTransfer::new(
+            TennisRobot { arm: arm("4r", vec![0.25; 4]), max_joint_speed: 5.0 },
+            TennisRobot { arm: student, max_joint_speed: speed },
+            DT,
+            TennisWeights::default(),
+            pairs,
+        )
+        .unwrap()
+    }
+
+    fn decoder(dof: usize, seed: u64) -> DenseMlp {
+        let device = DeviceKind::Ndarray.device().unwrap();
+        let _rng = crate::tests::device_rng();
+        device.seed(seed);
+        DenseMlp::from_mlp(Decoder::new(&MlpShape::new(2 + dof + BALL, &[16, 16], dof), &device).mlp())
+    }
+
+    /// A game of the 4R `teacher` decoder against a ball in ballistic flight.
+    fn game(teacher: &DenseMlp, steps: usize, seed: u64) -> TeacherGame {
+        let motion = JointMotion::Limited { dt: DT, max_joint_speed: 5.0 };
+        let mut rng = Rng::seed_from(seed);
+        let mut q = tsl_envs::tennis::default_posture(4);
+        let mut ball = [rng.uniform(0.4, 1.2), rng.uniform(0.3, 1.0), rng.uniform(-3.0, 3.0), rng.uniform(-2.0, 3.0)];
+        let code = rng.normals_f32(2);
+        let (mut joints, mut balls, mut codes) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..steps {
+            joints.extend(&q);
+            balls.extend(ball);
+            codes.extend(&code);
+            let input: Vec<f32> = code.iter().copied().chain(q.iter().chain(&ball).map(|&v| v as f32)).collect();
+            motion.apply(&mut q, &teacher.forward(&input));
+            ball = [ball[0] + DT * ball[2], ball[1] + DT * ball[3], ball[2], ball[3] - 9.81 * DT];
+        }
+        TeacherGame { codes, joints, balls }
+    }
+
+    #[test]
+    fn a_student_identical_to_the_teacher_replays_its_games_exactly() {
+        let teacher = decoder(4, 3);
+        let games: Vec<TeacherGame> = (0..3).map(|s| game(&teacher, 30 + 5 * s as usize, s)).collect();
+        let twin = task(arm("4r", vec![0.25; 4]), 5.0);
+        let start = tsl_envs::tennis::default_posture(4);
+        let shadows = shadow_games(&twin, &teacher, &games, &start, 1e-3).unwrap();
+        for (g, s) in games.iter().zip(&shadows) {
+            assert!(s.resyncs.is_empty(), "{:?}", s.resyncs);
+            assert_eq!(s.joints.len(), g.joints.len());
+            let worst = s.joints.iter().zip(&g.joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-5, "the twin strays {worst} rad from the teacher's joints");
+        }
+        // Its pairs are the teacher's own visits: the same states and paths as the pure TSL pairs.
+        let (pool, stats) = own_state_pairs(&twin, &games, &shadows, 2, 1).unwrap();
+        assert!(stats.median_gap < 1e-5 && stats.resyncs_per_game == 0.0, "{stats:?}");
+        assert_eq!(stats.median_steps_held, 35.0);
+        let mut visits = TeacherVisits {
+            dof: 4,
+            latent_dim: 2,
+            horizon: 2,
+            joints: vec![],
+            balls: vec![],
+            codes: vec![],
+            follows: vec![],
+        };
+        for g in &games {
+            for t in 0..g.steps() - 2 {
+                visits.joints.extend(&g.joints[t * 4..(t + 3) * 4]);
+                visits.balls.extend(&g.balls[t * BALL..(t + 3) * BALL]);
+                visits.codes.extend(g.code(t));
+            }
+        }
+        let pure = twin.start_pairs(&visits, 2, &mut Rng::seed_from(0)).unwrap();
+        assert_eq!((pool.len(), pool.teacher_path.len()), (pure.len(), pure.teacher_path.len()));
+        assert_eq!(pool.teacher_path, pure.teacher_path);
+        assert_eq!(pool.teacher, pure.teacher);
+        // The twin's own states are the teacher's (the pure pairs' IK may pick another posture).
+        let worst = pool.student.iter().zip(&pool.teacher).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst < 1e-5, "{worst}");
+    }
+
+    #[test]
+    fn a_lost_student_is_put_back_on_the_teachers_bat_and_never_strays_further() {
+        let teacher = decoder(4, 3);
+        let games: Vec<TeacherGame> = (0..4).map(|s| game(&teacher, 60, 10 + s)).collect();
+        let student = task(arm("5r", vec![0.2; 5]), 4.0);
+        let (start, _) = student.student_posture(&games[0].joints[..4]).unwrap();
+        let max_gap = 0.02;
+        let shadows = shadow_games(&student, &decoder(5, 7), &games, &start, max_gap).unwrap();
+        let resyncs: usize = shadows.iter().map(|s| s.resyncs.len()).sum();
+        assert!(resyncs >= 4, "an untrained student should lose a moving teacher, re-attached {resyncs} times");
+        for (g, s) in games.iter().zip(&shadows) {
+            for t in 0..g.steps() {
+                let gap = tip_gap(&student, &g.joints[t * 4..(t + 1) * 4], &s.joints[t * 5..(t + 1) * 5]);
+                let limit = if s.resyncs.contains(&t) { 1e-4 } else { max_gap };
+                assert!(gap <= limit, "step {t}: the student's bat is {gap} L off (resyncs {:?})", s.resyncs);
+            }
+        }
+        // Between re-attachments the student moves by its own decoder, within its speed limit.
+        let s = &shadows[0];
+        let free = (1..60).find(|t| !s.resyncs.contains(t)).unwrap();
+        let step: f64 =
+            (0..5).map(|j| (s.joints[free * 5 + j] - s.joints[(free - 1) * 5 + j]).abs()).fold(0.0, f64::max);
+        assert!(step > 0.0 && step <= DT * 4.0 + 1e-12, "{step}");
+    }
+}
