@@ -10,6 +10,12 @@ use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
 use tsl_pipeline::{Context, TaskRun, TennisRun, stages};
 
+/// Burn's CPU backends allocate a fresh output buffer for every tensor operation; with glibc's
+/// allocator each 1 MB buffer of a 4096 x 64 batch is a new mmap, page-faulted and zeroed, then
+/// unmapped. mimalloc keeps the freed pages for the next operation.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "tsl",
@@ -81,6 +87,9 @@ enum Command {
         /// Timed steps after warm-up.
         #[arg(long, default_value_t = 20)]
         steps: usize,
+        /// Threads of one cVAE or TSL step (the batch split on forked graphs; 1: one pass).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -134,8 +143,8 @@ fn main_result() -> Result<()> {
             print_json(&run.run()?)?;
             eprintln!("wrote {}", run.report_path().display());
         }
-        Command::Bench { device, steps, json } => {
-            let result = tsl_pipeline::bench::run(device, steps)?;
+        Command::Bench { device, steps, threads, json } => {
+            let result = tsl_pipeline::bench::run(device, steps, threads)?;
             if json {
                 println!("{}", serde_json::to_string(&result)?);
             } else {

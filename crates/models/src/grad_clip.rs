@@ -170,7 +170,8 @@ mod tests {
         let (model, _) = model_and_grads();
         let expected = norm_of(&read_out(&model, &GradientsParams::from_grads(loss_of(&model).backward(), &model)));
 
-        let optim = OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: Some(1e-3) };
+        let optim =
+            OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: Some(1e-3), threads: 1 };
         let mut trainer = Trainer::new(&optim);
         assert_eq!(trainer.last_grad_norm(), None);
         let loss = loss_of(&model);

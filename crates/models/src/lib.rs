@@ -14,6 +14,7 @@
 //!
 //! Depends on burn and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
 
+mod batch_parts;
 mod checkpoint;
 mod cvae;
 mod dense;
@@ -26,6 +27,7 @@ mod tensors;
 mod train;
 mod vae_training;
 
+pub use batch_parts::BatchPart;
 pub use checkpoint::{
     Architecture, CheckpointMeta, Expectation, load_cvae, load_decoder, load_weights, save_checkpoint, save_weights,
 };

@@ -57,7 +57,7 @@ mod tests {
     }
 
     fn optim() -> OptimConfig {
-        OptimConfig { lr: 1e-2, weight_decay: 1e-3, lr_final_ratio: 1.0, grad_clip_norm: Some(1.0) }
+        OptimConfig { lr: 1e-2, weight_decay: 1e-3, lr_final_ratio: 1.0, grad_clip_norm: Some(1.0), threads: 1 }
     }
 
     /// A fixed regression loss: the same inputs and targets at every step.

@@ -56,12 +56,12 @@ fn fit_learns_a_regression_and_stops_on_nan() {
     let x = matrix(xs, 256, 1, &device);
     let y = matrix(ys, 256, 1, &device);
     let model = Mlp::new(&MlpShape::new(1, &[16], 1), &device);
-    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
-    let mse = |m: &Mlp, _: usize| {
+    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 };
+    let mse = |m: &Mlp, _: &usize, _: BatchPart| {
         let err = (m.forward(x.clone()) - y.clone()).square().mean();
         StepLoss { total: err.clone(), parts: vec![("mse", err)] }
     };
-    let (_, history) = fit(model, 300, &optim, "regression", mse, &mut Silent).unwrap();
+    let (_, history) = fit(model, 300, &optim, "regression", |step| step, mse, &mut Silent).unwrap();
     let first = history[0].loss;
     let last = history.last().unwrap().loss;
     assert!(last < first * 0.05, "loss {first} -> {last}");
@@ -69,12 +69,12 @@ fn fit_learns_a_regression_and_stops_on_nan() {
     assert!((history[10].part("mse") - history[10].loss).abs() < 1e-12);
 
     let model = Mlp::new(&MlpShape::new(1, &[4], 1), &device);
-    let nan_at_5 = |m: &Mlp, step: usize| {
+    let nan_at_5 = |m: &Mlp, step: &usize, _: BatchPart| {
         let out = m.forward(x.clone()).mean();
-        let total = if step == 5 { out.clone().div_scalar(0.0).mul_scalar(0.0) } else { out };
+        let total = if *step == 5 { out.clone().div_scalar(0.0).mul_scalar(0.0) } else { out };
         StepLoss { total, parts: vec![] }
     };
-    let err = fit(model, 10, &optim, "diverging", nan_at_5, &mut Silent).unwrap_err().to_string();
+    let err = fit(model, 10, &optim, "diverging", |step| step, nan_at_5, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("diverging") && err.contains("step 5"), "{err}");
 }
 
@@ -84,26 +84,26 @@ fn loss_parts_are_named_in_records_and_errors() {
     let device = cpu().autodiff();
     device.seed(4);
     let x = matrix(lcg_values(32, 5), 32, 1, &device);
-    let optim = OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
-    let loss_at = |m: &Mlp, step: usize| {
+    let optim = OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 };
+    let loss_at = |m: &Mlp, step: &usize, _: BatchPart| {
         let out = m.forward(x.clone()).square().mean();
-        let zeta = if step == 2 { out.clone().div_scalar(0.0) } else { out.clone().mul_scalar(2.0) };
+        let zeta = if *step == 2 { out.clone().div_scalar(0.0) } else { out.clone().mul_scalar(2.0) };
         StepLoss { total: out.clone(), parts: vec![("zeta", zeta), ("alpha", out.mul_scalar(3.0))] }
     };
     let model = Mlp::new(&MlpShape::new(1, &[4], 1), &device);
-    let (_, history) = fit(model.clone(), 2, &optim, "named", loss_at, &mut Silent).unwrap();
+    let (_, history) = fit(model.clone(), 2, &optim, "named", |step| step, loss_at, &mut Silent).unwrap();
     let r = &history[1];
     assert!((r.part("zeta") - 2.0 * r.loss).abs() < 1e-6 && (r.part("alpha") - 3.0 * r.loss).abs() < 1e-6);
     assert_eq!(r.parts.get("beta"), None);
     let json = serde_json::to_string(&r.parts).unwrap();
     assert!(json.starts_with("{\"zeta\":") && json.contains(",\"alpha\":"), "{json}");
-    let err = fit(model, 3, &optim, "named", loss_at, &mut Silent).unwrap_err().to_string();
+    let err = fit(model, 3, &optim, "named", |step| step, loss_at, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("step 2") && err.contains("loss part `zeta`"), "{err}");
 }
 
 #[test]
 fn lr_schedule_is_cosine_to_the_final_ratio() {
-    let o = OptimConfig { lr: 1.0, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None };
+    let o = OptimConfig { lr: 1.0, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None, threads: 1 };
     assert!((o.lr_at(0, 101) - 1.0).abs() < 1e-12);
     assert!((o.lr_at(50, 101) - 0.55).abs() < 1e-12);
     assert!((o.lr_at(100, 101) - 0.1).abs() < 1e-12);
@@ -181,7 +181,7 @@ fn labelled_decoder_learns_to_follow_its_code() {
         head_hidden: 8,
         decoder_hidden: vec![32],
     };
-    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None };
+    let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 };
     let config = VaeTrainingConfig { epochs: 60, batch: 256, kl_weight: 0.0, latent_dim: 1, optim };
     let (decoder, losses) =
         train_labelled_decoder(&data, &codes, 0.05, &shape, &config, &device, 1, "labelled", &mut Silent).unwrap();
@@ -198,4 +198,41 @@ fn labelled_decoder_learns_to_follow_its_code() {
     assert!((out[1] - out[0] - 1.0).abs() < 0.15, "{out:?}");
     // Codes of the wrong length are refused.
     assert!(train_labelled_decoder(&data, &codes[1..], 0.05, &shape, &config, &device, 1, "x", &mut Silent).is_err());
+}
+
+/// A step on two threads (two halves of the batch on forked graphs) moves the weights as one
+/// whole-batch step does, up to the order of the sums, and the same way every time.
+#[test]
+fn two_threads_train_as_one_up_to_rounding() {
+    let device = cpu().autodiff();
+    let (xs, n) = (lcg_values(512, 7), 512);
+    let ys: Vec<f32> = xs.iter().map(|x| (3.0 * x).cos()).collect();
+    let model = Mlp::new(&MlpShape::new(1, &[16, 16], 1), &device);
+    let loss = |m: &Mlp, _: &usize, part: BatchPart| {
+        let rows = part.rows(n);
+        let x = matrix(xs[rows.clone()].to_vec(), rows.len(), 1, &device);
+        let y = matrix(ys[rows.clone()].to_vec(), rows.len(), 1, &device);
+        let err = (m.forward(x) - y).square().mean();
+        StepLoss { total: err.clone(), parts: vec![("mse", err)] }
+    };
+    let train = |threads: usize| {
+        let optim = OptimConfig { lr: 1e-2, threads, ..OptimConfig::default() };
+        let (trained, history) = fit(model.clone(), 20, &optim, "split", |step| step, loss, &mut Silent).unwrap();
+        (trained.export(), history)
+    };
+    let ((one, h1), (two, h2), (again, _)) = (train(1), train(2), train(2));
+    assert_eq!(two, again, "two threads give the same weights run after run");
+    let worst = one
+        .iter()
+        .zip(&two)
+        .flat_map(|((w1, b1), (w2, b2))| w1.iter().zip(w2).chain(b1.iter().zip(b2)))
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "weights apart by {worst}");
+    assert!(one.iter().zip(&train(1).0).all(|(a, b)| a == b), "one thread is bit for bit the same each time");
+    for (a, b) in h1.iter().zip(&h2) {
+        assert!((a.loss - b.loss).abs() < 1e-5 * a.loss.max(1e-3), "step {}: {} vs {}", a.step, a.loss, b.loss);
+        assert!((a.part("mse") - b.part("mse")).abs() < 1e-5 * a.loss.max(1e-3));
+    }
+    assert!(h1.last().unwrap().loss < h1[0].loss, "it learns");
 }

@@ -1,6 +1,7 @@
 //! The one training loop of the project: teacher VAE, direct VAE and TSL student all run here.
 //!
-//! The caller supplies the loss of step `i` for the current model; the loop does backward,
+//! The caller supplies the batch of step `i` and the loss of (a part of) it for the current
+//! model; the loop does backward (on one thread, or on one per part of the batch),
 //! the Adam step (with L2 weight decay, as the paper's Adam), the learning-rate schedule, NaN
 //! detection and progress reporting. Plain on purpose: forward, loss, `backward()`,
 //! `GradientsParams::from_grads`, `optimizer.step`.
@@ -19,6 +20,7 @@ use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::ModelError;
+use crate::batch_parts::{BatchPart, parted_gradients};
 use crate::grad_clip::clip_global_norm;
 
 /// Optimiser settings shared by every trainer.
@@ -39,10 +41,26 @@ pub struct OptimConfig {
     /// `max / (norm + 1e-6)` (see [`clip_global_norm`](crate::clip_global_norm)); `None` does not clip.
     #[serde(default)]
     pub grad_clip_norm: Option<f64>,
+    /// Threads one step of [`fit`] runs on: the batch in that many parts, each on its own
+    /// autodiff graph (see `batch_parts.rs`). 1 (the default) is one pass over the whole batch,
+    /// bit for bit as before the option existed.
+    #[serde(default = "one_thread")]
+    pub threads: usize,
 }
 
 fn one() -> f64 {
     1.0
+}
+
+fn one_thread() -> usize {
+    1
+}
+
+impl Default for OptimConfig {
+    /// Adam at 1e-3, no weight decay, a constant learning rate, no clipping, one thread.
+    fn default() -> Self {
+        Self { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 }
+    }
 }
 
 impl OptimConfig {
@@ -154,7 +172,12 @@ impl Trainer {
     /// Back-propagates `loss` (a scalar of `model`'s graph), clips the gradient by its global
     /// norm if configured, and takes one Adam step with `lr` (weight decay is added after clipping).
     pub fn step<M: Module>(&mut self, model: M, loss: Tensor<1>, lr: f64) -> M {
-        let mut grads = GradientsParams::from_grads(loss.backward(), &model);
+        let grads = GradientsParams::from_grads(loss.backward(), &model);
+        self.step_gradients(model, grads, lr)
+    }
+
+    /// [`step`](Self::step) from gradients already taken.
+    pub fn step_gradients<M: Module>(&mut self, model: M, mut grads: GradientsParams, lr: f64) -> M {
         if let Some(max_norm) = self.grad_clip_norm {
             let (clipped, norm) = clip_global_norm(&model, grads, max_norm);
             grads = clipped;
@@ -194,26 +217,15 @@ impl Trainer {
     }
 }
 
-/// Trains `model` for `steps` steps of `loss_at`. `label` names the run in progress output and in
-/// the error when a loss goes NaN or infinite, which stops training at once.
-pub fn fit<M, F>(
-    mut model: M,
-    steps: usize,
-    optim: &OptimConfig,
-    label: &str,
-    mut loss_at: F,
-    progress: &mut dyn Progress,
-) -> Result<(M, Vec<StepRecord>), ModelError>
-where
-    M: Module,
-    F: FnMut(&M, usize) -> StepLoss,
-{
-    let mut trainer = Trainer::new(optim);
-    let mut history = Vec::with_capacity(steps);
-    progress.begin(label, steps);
-    for step in 0..steps {
-        let loss = loss_at(&model, step);
-        // One read-back per step for the total and every part.
+/// The values of one step's loss, read back from the device in one transfer.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepValues {
+    total: f64,
+    parts: Vec<(&'static str, f64)>,
+}
+
+impl StepValues {
+    pub(crate) fn read(loss: &StepLoss) -> Result<Self, ModelError> {
         let mut scalars = vec![loss.total.clone().detach()];
         scalars.extend(loss.parts.iter().map(|(_, p)| p.clone().detach()));
         let values: Vec<f64> = Tensor::cat(scalars, 0)
@@ -223,20 +235,66 @@ where
             .into_iter()
             .map(f64::from)
             .collect();
-        let (total, part_values) = values.split_first().expect("the total is read back");
-        let parts = Parts(loss.parts.iter().map(|(name, _)| *name).zip(part_values.iter().copied()).collect());
+        let (total, parts) = values.split_first().expect("the total is read back");
+        Ok(Self { total: *total, parts: loss.parts.iter().map(|(name, _)| *name).zip(parts.iter().copied()).collect() })
+    }
+
+    pub(crate) fn scaled(&self, factor: f64) -> Self {
+        Self { total: self.total * factor, parts: self.parts.iter().map(|(n, v)| (*n, v * factor)).collect() }
+    }
+
+    pub(crate) fn plus(&self, other: &Self) -> Self {
+        let parts = self.parts.iter().zip(&other.parts).map(|((n, a), (_, b))| (*n, a + b)).collect();
+        Self { total: self.total + other.total, parts }
+    }
+}
+
+/// Trains `model` for `steps` steps. At each step `prepare(step)` makes the step's batch (its
+/// random draws happen here, once per step, in order), and `loss(model, batch, part)` gives the
+/// loss of the rows `part` covers: the whole batch with `optim.threads = 1`, else one of
+/// `threads` parts, each on its own thread and autodiff graph (`batch_parts.rs`). `label` names
+/// the run in progress output and in the error when a loss goes NaN or infinite, which stops
+/// training at once.
+pub fn fit<M, B, P, L>(
+    mut model: M,
+    steps: usize,
+    optim: &OptimConfig,
+    label: &str,
+    mut prepare: P,
+    loss: L,
+    progress: &mut dyn Progress,
+) -> Result<(M, Vec<StepRecord>), ModelError>
+where
+    M: Module + Sync,
+    B: Sync,
+    P: FnMut(usize) -> B,
+    L: Fn(&M, &B, BatchPart) -> StepLoss + Sync,
+{
+    let mut trainer = Trainer::new(optim);
+    let mut history = Vec::with_capacity(steps);
+    progress.begin(label, steps);
+    for step in 0..steps {
+        let batch = prepare(step);
+        let (values, grads) = if optim.threads <= 1 {
+            let whole = loss(&model, &batch, BatchPart::WHOLE);
+            let values = StepValues::read(&whole)?;
+            (values, GradientsParams::from_grads(whole.total.backward(), &model))
+        } else {
+            parted_gradients(&model, &batch, &loss, optim.threads)?
+        };
+        let parts = Parts(values.parts);
         let bad_part = parts.iter().find(|(_, v)| !v.is_finite());
-        if !total.is_finite() || bad_part.is_some() {
+        if !values.total.is_finite() || bad_part.is_some() {
             progress.end();
             let what = match bad_part {
-                Some((name, _)) if total.is_finite() => format!("loss part `{name}`"),
+                Some((name, _)) if values.total.is_finite() => format!("loss part `{name}`"),
                 _ => "loss".to_string(),
             };
             return Err(ModelError::NonFinite { label: label.to_string(), step, what });
         }
-        model = trainer.step(model, loss.total, optim.lr_at(step, steps));
-        history.push(StepRecord { step, loss: *total, parts });
-        progress.step(step, *total);
+        model = trainer.step_gradients(model, grads, optim.lr_at(step, steps));
+        history.push(StepRecord { step, loss: values.total, parts });
+        progress.step(step, values.total);
     }
     progress.end();
     Ok((model, history))

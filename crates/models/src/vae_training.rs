@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use tsl_rng::Rng;
 
 use crate::ModelError;
+use crate::batch_parts::BatchPart;
 use crate::cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 use crate::tensors::{gather_rows, matrix};
 use crate::train::{OptimConfig, Progress, StepLoss, StepRecord, fit};
@@ -118,7 +119,7 @@ pub fn train_labelled_decoder(
 /// The one loop over (state, action) batches both VAE trainings run in [`fit`]: `step` gives the
 /// loss of a batch (its states, actions, row indices and N(0, I) noise for the code).
 #[allow(clippy::too_many_arguments)]
-fn fit_pairs<M: burn::module::Module>(
+fn fit_pairs<M: burn::module::Module + Sync>(
     model: M,
     data: &PairData,
     latent: usize,
@@ -126,7 +127,7 @@ fn fit_pairs<M: burn::module::Module>(
     device: &Device,
     seed: u64,
     label: &str,
-    mut step: impl FnMut(&M, Tensor<2>, Tensor<2>, &[usize], Tensor<2>) -> VaeLoss,
+    step: impl Fn(&M, Tensor<2>, Tensor<2>, &[usize], Tensor<2>) -> VaeLoss + Sync,
     progress: &mut dyn Progress,
 ) -> Result<(M, EpochLosses), ModelError> {
     let n = data.len();
@@ -135,18 +136,23 @@ fn fit_pairs<M: burn::module::Module>(
     let steps = config.epochs * per_epoch;
     let mut rng = Rng::seed_from(seed);
     let mut order: Vec<usize> = (0..n).collect();
-    let loss_at = |model: &M, i: usize| {
+    // The step's rows and code noise are drawn here, in order; a part of the batch takes its rows.
+    let prepare = |i: usize| {
         let k = i % per_epoch;
         if k == 0 {
             rng.shuffle(&mut order);
         }
-        let rows = &order[k * batch..(k + 1) * batch];
+        (order[k * batch..(k + 1) * batch].to_vec(), rng.normals_f32(batch * latent))
+    };
+    let loss = |model: &M, (rows, noise): &(Vec<usize>, Vec<f32>), part: BatchPart| {
+        let range = part.rows(rows.len());
+        let (rows, size) = (&rows[range.clone()], range.len());
         let (s, a) = data.gather(rows, device);
-        let noise = matrix(rng.normals_f32(batch * latent), batch, latent, device);
+        let noise = matrix(noise[range.start * latent..range.end * latent].to_vec(), size, latent, device);
         let loss = step(model, s, a, rows, noise);
         StepLoss { total: loss.total, parts: vec![("reconstruction", loss.reconstruction), ("kl", loss.kl)] }
     };
-    let (model, history) = fit(model, steps, &config.optim, label, loss_at, progress)?;
+    let (model, history) = fit(model, steps, &config.optim, label, prepare, loss, progress)?;
     Ok((model, epoch_means(&history, per_epoch)))
 }
 

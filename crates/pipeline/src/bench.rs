@@ -5,7 +5,8 @@
 //! frozen 5R teacher's path comes precomputed with the start pool), both through the real training loop; (c) one forward of a
 //! 9 -> 64 -> 64 -> 4 policy at batch 64 on the device, and the same with the plain-Rust forward;
 //! (d) PPO end to end on the Tennis task with the settings of `configs/tennis.toml` (64 4R games,
-//! 128-step rollouts, 4 epochs of 4 minibatches, 64-64 networks): rollout plus update, per update.
+//! 128-step rollouts, 4 epochs of 4 minibatches, 64-64 networks): rollout plus update, per update,
+//! and the update alone. `scripts/bench_torch.py` does the same work in PyTorch.
 
 use std::time::Instant;
 
@@ -25,6 +26,8 @@ use tsl_transfer::{CircleTransfer, PoolConfig, TransferConfig, TransferTask, tra
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
     pub device: String,
+    /// Threads of one cVAE or TSL step (`OptimConfig::threads`).
+    pub threads: usize,
     pub cvae_step_ms: f64,
     pub tsl_step_ms: f64,
     pub infer64_us: f64,
@@ -33,6 +36,8 @@ pub struct BenchResult {
     pub ppo_tennis_env_steps_per_s: f64,
     /// Share of that PPO time spent collecting rollouts (the rest: minibatch updates).
     pub ppo_rollout_share: f64,
+    /// The update of one rollout (4 epochs of 4 minibatches of 2048), mean over every update.
+    pub ppo_update_ms: f64,
     pub steps: usize,
 }
 
@@ -57,7 +62,7 @@ fn median_step_ms(clock: &StepClock, warmup: usize) -> f64 {
     tsl_report::median(&ms)
 }
 
-pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
+pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult> {
     let warmup = 5;
     let device = kind.device()?;
     let ad = device.clone().autodiff();
@@ -68,7 +73,7 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     let states: Vec<f32> = (0..batch * 5).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
     let actions: Vec<f32> = (0..batch * 5).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
     let data = PairData { states: &states, actions: &actions, state_dim: 5, action_dim: 5 };
-    let optim = OptimConfig { lr: 1e-3, weight_decay: 1e-3, lr_final_ratio: 1.0, grad_clip_norm: None };
+    let optim = OptimConfig { lr: 1e-3, weight_decay: 1e-3, lr_final_ratio: 1.0, grad_clip_norm: None, threads };
     let vae_cfg =
         VaeTrainingConfig { epochs: warmup + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
     let mut clock = StepClock { ends: Vec::new() };
@@ -130,14 +135,17 @@ pub fn run(kind: DeviceKind, steps: usize) -> Result<BenchResult> {
     let summary = ppo.train(&mut env, None, &mut clock)?;
     let ppo_tennis_env_steps_per_s = (128 * games) as f64 / (median_step_ms(&clock, warmup) / 1e3);
     let ppo_rollout_share = summary.rollout_seconds / (summary.rollout_seconds + summary.update_seconds);
+    let ppo_update_ms = summary.update_seconds / (warmup + steps) as f64 * 1e3;
     Ok(BenchResult {
         device: kind.to_string(),
+        threads,
         cvae_step_ms,
         tsl_step_ms,
         infer64_us,
         infer64_dense_us,
         ppo_tennis_env_steps_per_s,
         ppo_rollout_share,
+        ppo_update_ms,
         steps,
     })
 }

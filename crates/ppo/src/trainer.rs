@@ -408,7 +408,7 @@ impl MinibatchStats {
 }
 
 fn optim_config(c: &PpoConfig) -> OptimConfig {
-    OptimConfig { lr: c.lr, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: c.max_grad_norm }
+    OptimConfig { lr: c.lr, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: c.max_grad_norm, threads: 1 }
 }
 
 fn means(recent: &VecDeque<(f64, usize)>) -> (f64, f64) {

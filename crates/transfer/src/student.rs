@@ -3,7 +3,7 @@
 
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
-use tsl_models::{Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix};
+use tsl_models::{BatchPart, Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix};
 use tsl_rng::Rng;
 
 use crate::TransferError;
@@ -38,7 +38,7 @@ impl TransferConfig {
 /// Trains a fresh student decoder for `task` on `pool` (from [`TransferTask::start_pairs`]),
 /// which holds the frozen teacher's behaviour (its starts, codes and paths). `device` must have
 /// autodiff. Returns the student and the per-step records, whose parts are the task's.
-pub fn train_student<T: TransferTask>(
+pub fn train_student<T: TransferTask + Sync>(
     task: &T,
     pool: &StartPool,
     config: &TransferConfig,
@@ -55,7 +55,7 @@ pub fn train_student<T: TransferTask>(
 /// Trains `student` further for `config.steps` steps on `pool` (the rounds of pairs at the
 /// student's own states, see [`own_state_pairs`](crate::own_state_pairs)), with a fresh optimiser
 /// and learning-rate schedule.
-pub fn refine_student<T: TransferTask>(
+pub fn refine_student<T: TransferTask + Sync>(
     task: &T,
     pool: &StartPool,
     config: &TransferConfig,
@@ -73,13 +73,16 @@ pub fn refine_student<T: TransferTask>(
     let rows =
         |data: &[f32], width: usize, idx: &[usize]| matrix(gather_rows(data, width, idx), idx.len(), width, device);
 
-    let loss_at = |student: &Decoder, _step: usize| {
-        let idx: Vec<usize> = (0..batch).map(|_| rng.below(pool.len())).collect();
-        let z = rows(&pool.codes, latent, &idx);
-        let path = rows(&pool.teacher_path, width * (horizon + 1), &idx);
+    // The step's rows are drawn here, in order; a part of the batch takes its share of them.
+    let prepare = |_step: usize| -> Vec<usize> { (0..batch).map(|_| rng.below(pool.len())).collect() };
+    let loss = |student: &Decoder, idx: &Vec<usize>, part: BatchPart| {
+        let idx = &idx[part.rows(idx.len())];
+        let size = idx.len();
+        let z = rows(&pool.codes, latent, idx);
+        let path = rows(&pool.teacher_path, width * (horizon + 1), idx);
         let teacher_path: Vec<Tensor<2>> =
-            (0..=horizon).map(|i| path.clone().slice([0..batch, width * i..width * (i + 1)])).collect();
-        let mut state = rows(&pool.student, ns, &idx);
+            (0..=horizon).map(|i| path.clone().slice([0..size, width * i..width * (i + 1)])).collect();
+        let mut state = rows(&pool.student, ns, idx);
         let mut terms = vec![task.terms(&model, state.clone(), None, teacher_path[0].clone())];
         for target in &teacher_path[1..] {
             let action = student.forward(z.clone(), state.clone());
@@ -89,7 +92,7 @@ pub fn refine_student<T: TransferTask>(
         task.loss(terms, config.alpha_task)
     };
     let label = format!("transfer {}", task.student_name());
-    let (student, history) = fit(student, config.steps, &config.optim, &label, loss_at, progress)?;
+    let (student, history) = fit(student, config.steps, &config.optim, &label, prepare, loss, progress)?;
     Ok((student, history))
 }
 

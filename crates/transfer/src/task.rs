@@ -24,7 +24,7 @@ pub trait TransferTask {
     /// What the loss compares at one step, for a batch.
     type Terms;
     /// The task's constants on the training device (the student's batched FK), made once per run.
-    type Model;
+    type Model: Sync;
 
     /// The student robot's name, for progress labels.
     fn student_name(&self) -> &str;
