@@ -87,7 +87,7 @@ enum Command {
         /// Timed steps after warm-up.
         #[arg(long, default_value_t = 20)]
         steps: usize,
-        /// Threads of one cVAE or TSL step (the batch split on forked graphs; 1: one pass).
+        /// Threads of one cVAE, TSL or PPO minibatch step (the batch split on forked graphs; 1: one pass).
         #[arg(long, default_value_t = 1)]
         threads: usize,
         /// Print one JSON object.

@@ -38,8 +38,29 @@ impl BatchPart {
     }
 }
 
-/// The step's values (the parts' means) and the summed gradients of `count` parts of `batch`.
-pub(crate) fn parted_gradients<M, B, L>(
+/// The loss values and gradients of one step on `batch`: one pass over the whole batch for
+/// `count <= 1`, else the parts' means and summed gradients of `count` parts, each on its own
+/// thread and fork of `model`.
+pub fn batch_gradients<M, B, L>(
+    model: &M,
+    batch: &B,
+    loss: &L,
+    count: usize,
+) -> Result<(StepValues, GradientsParams), ModelError>
+where
+    M: Module + Sync,
+    B: Sync,
+    L: Fn(&M, &B, BatchPart) -> StepLoss + Sync,
+{
+    if count <= 1 {
+        let whole = loss(model, batch, BatchPart::WHOLE);
+        let values = StepValues::read(&whole)?;
+        return Ok((values, GradientsParams::from_grads(whole.total.backward(), model)));
+    }
+    parted_gradients(model, batch, loss, count)
+}
+
+fn parted_gradients<M, B, L>(
     model: &M,
     batch: &B,
     loss: &L,

@@ -27,7 +27,7 @@ mod tensors;
 mod train;
 mod vae_training;
 
-pub use batch_parts::BatchPart;
+pub use batch_parts::{BatchPart, batch_gradients};
 pub use checkpoint::{
     Architecture, CheckpointMeta, Expectation, load_cvae, load_decoder, load_weights, save_checkpoint, save_weights,
 };
@@ -39,7 +39,7 @@ pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{Mlp, MlpShape};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, Trainer, fit};
+pub use train::{OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, StepValues, Trainer, fit};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]

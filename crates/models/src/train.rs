@@ -20,7 +20,7 @@ use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::ModelError;
-use crate::batch_parts::{BatchPart, parted_gradients};
+use crate::batch_parts::{BatchPart, batch_gradients};
 use crate::grad_clip::clip_global_norm;
 
 /// Optimiser settings shared by every trainer.
@@ -219,9 +219,9 @@ impl Trainer {
 
 /// The values of one step's loss, read back from the device in one transfer.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct StepValues {
-    total: f64,
-    parts: Vec<(&'static str, f64)>,
+pub struct StepValues {
+    pub total: f64,
+    pub parts: Vec<(&'static str, f64)>,
 }
 
 impl StepValues {
@@ -275,13 +275,7 @@ where
     progress.begin(label, steps);
     for step in 0..steps {
         let batch = prepare(step);
-        let (values, grads) = if optim.threads <= 1 {
-            let whole = loss(&model, &batch, BatchPart::WHOLE);
-            let values = StepValues::read(&whole)?;
-            (values, GradientsParams::from_grads(whole.total.backward(), &model))
-        } else {
-            parted_gradients(&model, &batch, &loss, optim.threads)?
-        };
+        let (values, grads) = batch_gradients(&model, &batch, &loss, optim.threads)?;
         let parts = Parts(values.parts);
         let bad_part = parts.iter().find(|(_, v)| !v.is_finite());
         if !values.total.is_finite() || bad_part.is_some() {

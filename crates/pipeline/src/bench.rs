@@ -26,7 +26,7 @@ use tsl_transfer::{CircleTransfer, PoolConfig, TransferConfig, TransferTask, tra
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
     pub device: String,
-    /// Threads of one cVAE or TSL step (`OptimConfig::threads`).
+    /// Threads of one cVAE, TSL or PPO minibatch step (`OptimConfig::threads`, `PpoConfig::threads`).
     pub threads: usize,
     pub cvae_step_ms: f64,
     pub tsl_step_ms: f64,
@@ -126,6 +126,7 @@ pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult
         num_minibatches: 4,
         init_log_std: -0.5,
         total_env_steps: (warmup + steps) * 128 * games,
+        threads,
         ..PpoConfig::default()
     };
     let mut env = TennisEnv::new(PlanarChain::new(vec![0.25; 4])?, TennisConfig::default(), games)

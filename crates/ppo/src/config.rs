@@ -51,6 +51,9 @@ pub struct PpoConfig {
     pub seed: u64,
     /// Write a checkpoint every this many updates (when a checkpoint path is given): 10.
     pub checkpoint_every: usize,
+    /// Threads of one minibatch step: the minibatch in that many parts on forked graphs
+    /// (`tsl_models::batch_gradients`); 1, bit for bit one pass: 1.
+    pub threads: usize,
 }
 
 impl Default for PpoConfig {
@@ -79,6 +82,7 @@ impl Default for PpoConfig {
             target_kl: None,
             seed: 1,
             checkpoint_every: 10,
+            threads: 1,
         }
     }
 }

@@ -8,14 +8,16 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
-use tsl_models::{OptimConfig, Progress, Trainer, gather_rows, matrix, param_ids};
+use tsl_models::{
+    BatchPart, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix, param_ids,
+};
 use tsl_rng::Rng;
 
 use crate::PpoError;
 use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{LossTargets, LossWeights, PpoLoss, normalize_advantages, ppo_loss};
+use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 
@@ -349,29 +351,65 @@ impl Ppo {
     ) -> Result<MinibatchStats, PpoError> {
         let d = &self.device;
         let pick = |v: &[f32]| mb.iter().map(|&i| v[i]).collect::<Vec<f32>>();
-        let obs = matrix(gather_rows(&buffer.obs, buffer.obs_dim, mb), mb.len(), buffer.obs_dim, d);
-        let actions = matrix(gather_rows(&buffer.actions, buffer.action_dim, mb), mb.len(), buffer.action_dim, d);
-        let mut adv = pick(&buffer.advantages);
+        let mut advantages = pick(&buffer.advantages);
         if self.config.normalize_advantages {
-            normalize_advantages(&mut adv);
+            // Over the whole minibatch, before it is split into parts.
+            normalize_advantages(&mut advantages);
         }
-        let targets = LossTargets {
-            old_log_probs: vector(pick(&buffer.log_probs), d),
-            advantages: vector(adv, d),
-            returns: vector(pick(&buffer.returns), d),
-            old_values: vector(pick(&buffer.values), d),
+        let rows = Minibatch {
+            obs: gather_rows(&buffer.obs, buffer.obs_dim, mb),
+            actions: gather_rows(&buffer.actions, buffer.action_dim, mb),
+            advantages,
+            log_probs: pick(&buffer.log_probs),
+            returns: pick(&buffer.returns),
+            values: pick(&buffer.values),
         };
-        let (log_probs, entropy) = self.policy.evaluate(obs.clone(), actions);
-        let values = self.policy.value(obs);
-        let loss = ppo_loss(log_probs, values, entropy, targets, weights);
-        let stats = MinibatchStats::read(&loss);
+        let (obs_dim, action_dim) = (buffer.obs_dim, buffer.action_dim);
+        let loss = |policy: &Policy, rows: &Minibatch, part: BatchPart| {
+            let range = part.rows(rows.advantages.len());
+            let n = range.len();
+            let take = |v: &[f32], width: usize| v[range.start * width..range.end * width].to_vec();
+            let obs = matrix(take(&rows.obs, obs_dim), n, obs_dim, d);
+            let actions = matrix(take(&rows.actions, action_dim), n, action_dim, d);
+            let targets = LossTargets {
+                old_log_probs: vector(take(&rows.log_probs, 1), d),
+                advantages: vector(take(&rows.advantages, 1), d),
+                returns: vector(take(&rows.returns, 1), d),
+                old_values: vector(take(&rows.values, 1), d),
+            };
+            let (log_probs, entropy) = policy.evaluate(obs.clone(), actions);
+            let values = policy.value(obs);
+            let l = ppo_loss(log_probs, values, entropy, targets, weights);
+            StepLoss {
+                total: l.total,
+                parts: vec![
+                    ("policy", l.policy),
+                    ("value", l.value),
+                    ("entropy", l.entropy),
+                    ("approx_kl", l.approx_kl),
+                    ("clip_fraction", l.clip_fraction),
+                ],
+            }
+        };
+        let (values, grads) = batch_gradients(&self.policy, &rows, &loss, self.config.threads)?;
+        let stats = MinibatchStats::from_values(&values);
         if let Some((what, _)) = stats.named().into_iter().find(|(_, v)| !v.is_finite()) {
             return Err(PpoError::NonFinite { update: self.updates, what });
         }
         let policy = self.policy.clone();
-        self.policy = self.optimizer.step(policy, loss.total, lr);
+        self.policy = self.optimizer.step_gradients(policy, grads, lr);
         Ok(stats)
     }
+}
+
+/// The rows of one minibatch, gathered from the rollout (row-major, advantages normalised).
+struct Minibatch {
+    obs: Vec<f32>,
+    actions: Vec<f32>,
+    advantages: Vec<f32>,
+    log_probs: Vec<f32>,
+    returns: Vec<f32>,
+    values: Vec<f32>,
 }
 
 /// The statistics of one minibatch step, read back from the device in one transfer.
@@ -386,12 +424,16 @@ struct MinibatchStats {
 }
 
 impl MinibatchStats {
-    fn read(loss: &PpoLoss) -> Self {
-        let parts = [&loss.total, &loss.policy, &loss.value, &loss.entropy, &loss.approx_kl, &loss.clip_fraction];
-        let values = tsl_models::to_vec(Tensor::cat(parts.iter().map(|t| (*t).clone().detach()).collect(), 0));
-        let [total, policy, value, entropy, approx_kl, clip_fraction] =
-            values.try_into().expect("six scalars were read back");
-        Self { total, policy, value, entropy, approx_kl, clip_fraction }
+    fn from_values(values: &StepValues) -> Self {
+        let part = |name: &str| values.parts.iter().find(|(n, _)| *n == name).map_or(f32::NAN, |(_, v)| *v as f32);
+        Self {
+            total: values.total as f32,
+            policy: part("policy"),
+            value: part("value"),
+            entropy: part("entropy"),
+            approx_kl: part("approx_kl"),
+            clip_fraction: part("clip_fraction"),
+        }
     }
 
     /// Every value with the name errors use.

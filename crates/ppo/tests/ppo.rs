@@ -13,6 +13,40 @@ fn device() -> burn::tensor::Device {
     DeviceKind::Flex.device().unwrap().autodiff()
 }
 
+/// Burn's device seed is process-wide: tests that seed it and draw weights hold this.
+static SEEDING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Minibatch steps on two threads (two halves on forked graphs) train the policy as one pass
+/// does, up to the order of the sums, and the same way every time.
+#[test]
+fn two_threads_train_the_policy_as_one_up_to_rounding() {
+    let train = |threads: usize| {
+        let config = PpoConfig {
+            total_env_steps: 4 * 32 * 2,
+            num_steps: 32,
+            num_minibatches: 2,
+            update_epochs: 2,
+            threads,
+            ..Default::default()
+        };
+        let mut env = Pendulum::new(4);
+        let mut ppo = {
+            let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+            Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device())
+        };
+        ppo.train(&mut env, None, &mut Silent).unwrap();
+        let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+        (ppo.agent().act(&obs), ppo.history.iter().map(|r| r.value_loss).collect::<Vec<_>>())
+    };
+    let ((one, v1), (two, v2), (again, _)) = (train(1), train(2), train(2));
+    assert_eq!(two, again, "two threads give the same policy run after run");
+    let worst = one.iter().zip(&two).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "actions apart by {worst}");
+    for (a, b) in v1.iter().zip(&v2) {
+        assert!((a - b).abs() < 1e-4 * a.abs().max(1e-3), "value loss {a} vs {b}");
+    }
+}
+
 #[test]
 fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     let dir = std::env::temp_dir().join(format!("tsl-ppo-test-{}", std::process::id()));
@@ -27,7 +61,10 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     };
     let mut env = Pendulum::new(4);
     let device = device();
-    let mut ppo = Ppo::new(config.clone(), env.obs_dim(), env.action_dim(), 4, &device);
+    let mut ppo = {
+        let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+        Ppo::new(config.clone(), env.obs_dim(), env.action_dim(), 4, &device)
+    };
     let before = ppo.agent();
     let summary = ppo.train(&mut env, Some(&path), &mut Silent).unwrap();
     assert_eq!((summary.env_steps, summary.updates), (256, 2));
