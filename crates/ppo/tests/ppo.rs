@@ -30,10 +30,9 @@ fn two_threads_train_the_policy_as_one_up_to_rounding() {
             ..Default::default()
         };
         let mut env = Pendulum::new(4);
-        let mut ppo = {
-            let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
-            Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device())
-        };
+        // Training draws from the device's random stream too: hold the lock throughout.
+        let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+        let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device());
         ppo.train(&mut env, None, &mut Silent).unwrap();
         let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
         (ppo.agent().act(&obs), ppo.history.iter().map(|r| r.value_loss).collect::<Vec<_>>())
@@ -61,10 +60,8 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     };
     let mut env = Pendulum::new(4);
     let device = device();
-    let mut ppo = {
-        let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
-        Ppo::new(config.clone(), env.obs_dim(), env.action_dim(), 4, &device)
-    };
+    let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+    let mut ppo = Ppo::new(config.clone(), env.obs_dim(), env.action_dim(), 4, &device);
     let before = ppo.agent();
     let summary = ppo.train(&mut env, Some(&path), &mut Silent).unwrap();
     assert_eq!((summary.env_steps, summary.updates), (256, 2));
