@@ -5,7 +5,8 @@
 //! - [`ConditionalVae`] and its [`Decoder`] (the assistive controller), with [`vae_loss`]
 //!   (Eq. 1-4 of the paper).
 //! - [`fit`]: the one training loop (Adam, schedule, NaN stop, progress); [`train_vae`] runs
-//!   a VAE in it. [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's
+//!   a VAE in it. [`batch_gradients`] (file `batch_parts.rs`) is its step's backward, on one
+//!   thread or on several forked graphs over parts of the batch (`OptimConfig::threads`). [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's
 //!   `clip_grad_norm_`).
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
 //!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
