@@ -52,8 +52,14 @@ pub struct PpoConfig {
     /// Write a checkpoint every this many updates (when a checkpoint path is given): 10.
     pub checkpoint_every: usize,
     /// Threads of one minibatch step: the minibatch in that many parts on forked graphs
-    /// (`tsl_models::batch_gradients`); 1, bit for bit one pass: 1.
+    /// (`tsl_models::batch_gradients`); 1, bit for bit one pass: 1. Left out of the JSON when 1,
+    /// so that configs and checkpoints written before the setting existed read and compare the same.
+    #[serde(skip_serializing_if = "is_one")]
     pub threads: usize,
+}
+
+fn is_one(threads: &usize) -> bool {
+    *threads == 1
 }
 
 impl Default for PpoConfig {
@@ -105,5 +111,24 @@ impl PpoConfig {
     /// Learning rate of update `update` (0-based) of `updates`.
     pub fn lr_at(&self, update: usize, updates: usize) -> f64 {
         if self.anneal_lr && updates > 0 { self.lr * (1.0 - update as f64 / updates as f64) } else { self.lr }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One thread is left out of the JSON, so checkpoints and training labels written before the
+    /// setting existed compare equal; other counts are written and read back.
+    #[test]
+    fn one_thread_is_not_written() {
+        let json = serde_json::to_string(&PpoConfig::default()).unwrap();
+        assert!(!json.contains("threads"), "{json}");
+        let two = PpoConfig { threads: 2, ..PpoConfig::default() };
+        let json = serde_json::to_string(&two).unwrap();
+        assert!(json.contains("\"threads\":2"), "{json}");
+        assert_eq!(serde_json::from_str::<PpoConfig>(&json).unwrap(), two);
+        let old: PpoConfig = serde_json::from_str("{}").unwrap();
+        assert_eq!(old.threads, 1);
     }
 }

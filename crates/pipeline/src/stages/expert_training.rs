@@ -30,12 +30,14 @@ pub struct ExpertTrainingRecord {
 /// The fingerprint of what shapes the policy: the task, the body and the training settings.
 /// Left out, so that changing them keeps a checkpoint usable: the evaluation and dataset
 /// settings, the training budget (a larger `total_env_steps` resumes and trains on; the
-/// learning-rate annealing then follows the new total) and the checkpoint interval.
+/// learning-rate annealing then follows the new total), the checkpoint interval and the threads of
+/// a minibatch step (they change only the order of sums).
 pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
     let c = &ctx.config.config;
     let mut training = c.expert_training.clone();
     training.ppo.total_env_steps = 0;
     training.ppo.checkpoint_every = 0;
+    training.ppo.threads = 1;
     let what = serde_json::to_string(&(&c.tennis, &c.teacher, &training, ctx.seed))?;
     Ok(format!("tennis/{}/{}", c.teacher.robot, tsl_artifacts::content_hash(what.as_bytes())))
 }
