@@ -57,20 +57,6 @@ where
         let values = StepValues::read(&whole)?;
         return Ok((values, GradientsParams::from_grads(whole.total.backward(), model)));
     }
-    parted_gradients(model, batch, loss, count)
-}
-
-fn parted_gradients<M, B, L>(
-    model: &M,
-    batch: &B,
-    loss: &L,
-    count: usize,
-) -> Result<(StepValues, GradientsParams), ModelError>
-where
-    M: Module + Sync,
-    B: Sync,
-    L: Fn(&M, &B, BatchPart) -> StepLoss + Sync,
-{
     let device = model.devices().into_iter().next().expect("a model with parameters has a device");
     let results: Vec<Result<(StepValues, GradientsParams), ModelError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..count)
