@@ -13,6 +13,7 @@
 //! teacher's recorded path as the label: no expert data, no task reward, and the student never
 //! plays the environment (the ball is the teacher's).
 
+use serde::{Deserialize, Serialize};
 use tsl_models::DenseMlp;
 
 use crate::TransferError;
@@ -110,11 +111,12 @@ fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
 }
 
 /// What the replays showed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ShadowStats {
     /// Median bat-tip distance / L to the teacher over the replayed states.
     pub median_gap: f64,
-    /// Median over games of the steps from the serve until the student first lost the teacher.
+    /// Median over games of the steps from the serve until the student's bat tip first strayed
+    /// more than `max_gap` L from the teacher's (then it is put back on the teacher's).
     pub median_steps_held: f64,
     /// Mean re-attachments per game.
     pub resyncs_per_game: f64,

@@ -390,7 +390,7 @@ fn student_rows(
                 unreachable_pairs: transfer.unreachable_pairs,
                 max_joint_speed: transfer.max_joint_speed,
                 own_state_rounds: transfer.replays.len().saturating_sub(1),
-                replay_gap: transfer.replays.last().map(|r| r.median_gap),
+                replay_gap: transfer.replays.last().map(|r| r.stats.median_gap),
                 z_curve,
             },
         );

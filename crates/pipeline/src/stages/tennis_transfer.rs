@@ -19,8 +19,8 @@ use tsl_envs::tennis::play_games;
 use tsl_models::{Architecture, CheckpointMeta, DenseMlp, save_checkpoint};
 use tsl_rng::Rng;
 use tsl_transfer::{
-    TeacherGame, TeacherVisits, TransferConfig, TransferTask, own_state_pairs, refine_student, shadow_games,
-    tennis_parts, train_student,
+    ShadowStats, TeacherGame, TeacherVisits, TransferConfig, TransferTask, own_state_pairs, refine_student,
+    shadow_games, tennis_parts, train_student,
 };
 
 use super::tennis_eval::{load_agent, load_teacher_agent};
@@ -56,12 +56,8 @@ pub struct TennisTransferRecord {
 pub struct OwnStateRound {
     /// Pairs its states gave.
     pub pairs: usize,
-    /// Median bat-tip distance / L to the teacher over the replayed states.
-    pub median_gap: f64,
-    /// Median over games of the steps from the serve until the student's bat tip first strayed
-    /// more than `own_states.max_gap` L from the teacher's (then it is put back on the teacher's).
-    pub median_steps_held: f64,
-    pub resyncs_per_game: f64,
+    #[serde(flatten)]
+    pub stats: ShadowStats,
 }
 
 /// The teacher's games: `pool.games` whole games, each under a code z ~ N(0, 1), redrawn every
@@ -158,12 +154,7 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         let agent = DenseMlp::from_mlp(student.valid().mlp());
         let shadows = shadow_games(&task, &agent, &games, &ready, own.max_gap)?;
         let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every)?;
-        rounds.push(OwnStateRound {
-            pairs: pairs.len(),
-            median_gap: stats.median_gap,
-            median_steps_held: stats.median_steps_held,
-            resyncs_per_game: stats.resyncs_per_game,
-        });
+        rounds.push(OwnStateRound { pairs: pairs.len(), stats });
         if round == own.rounds {
             break; // the last replay only measures the trained student
         }
