@@ -136,18 +136,35 @@ impl PlanarChain {
             p.check(self.dof())?;
         }
         match target {
-            IkTarget::Position(t) => iterate(q0, posture, options, |q| {
-                let e = self.effector(q);
-                ([t[0] - e[0], t[1] - e[1]], self.jacobian(q))
-            }),
-            IkTarget::Pose { position: t, orientation, orientation_weight: w } => iterate(q0, posture, options, |q| {
+            IkTarget::Position(t) => iterate(q0, posture, options, |q| (self.position_error(t, q), self.jacobian(q))),
+            IkTarget::Pose { position, orientation, orientation_weight: w } => iterate(q0, posture, options, |q| {
                 // Weighting both the error and the Jacobian row keeps them consistent.
-                let e = self.effector(q);
-                let de = wrap_angle(orientation - self.orientation(q));
                 let cols = self.pose_jacobian(q).into_iter().map(|[a, b, c]| [a, b, w * c]).collect();
-                ([t[0] - e[0], t[1] - e[1], w * de], cols)
+                (self.pose_error(position, orientation, w, q), cols)
             }),
         }
+    }
+
+    /// The task error IK minimises, as a length: the effector's distance from a position target,
+    /// or for a pose the norm of that distance and the weighted wrapped angle error. Panics on a
+    /// wrong `q` length.
+    pub fn residual(&self, target: IkTarget, q: &[f64]) -> f64 {
+        match target {
+            IkTarget::Position(t) => norm(&self.position_error(t, q)),
+            IkTarget::Pose { position, orientation, orientation_weight: w } => {
+                norm(&self.pose_error(position, orientation, w, q))
+            }
+        }
+    }
+
+    fn position_error(&self, target: [f64; 2], q: &[f64]) -> [f64; 2] {
+        let e = self.effector(q);
+        [target[0] - e[0], target[1] - e[1]]
+    }
+
+    fn pose_error(&self, position: [f64; 2], orientation: f64, weight: f64, q: &[f64]) -> [f64; 3] {
+        let [dx, dy] = self.position_error(position, q);
+        [dx, dy, weight * wrap_angle(orientation - self.orientation(q))]
     }
 
     /// Resolved-rate control: joint speeds qdot = J# v + (I - J# J) * gain * W (rest - q), with J# the damped

@@ -250,14 +250,11 @@ pub fn lead_posture(from: &Arm, from_q: &[f64], to: &Arm) -> MiddlePose {
     to.chain.pose_with_middle_angles(middle, tip, orientation, from_q[1])
 }
 
-/// [`lead_posture`] as an IK solution: the residual of the bat pose it missed, in m.
+/// [`lead_posture`] as an IK solution, with the IK residual of the bat pose it missed.
 fn lead_solution(from: &Arm, from_q: &[f64], to: &Arm) -> IkSolution {
     let pose = lead_posture(from, from_q, to);
-    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
-    let reached = to.chain.effector(&pose.q);
-    let miss = (reached[0] - tip[0]).hypot(reached[1] - tip[1])
-        + to.total_length() * (to.chain.orientation(&pose.q) - orientation).abs();
-    IkSolution { q: pose.q, residual: miss, iterations: 0 }
+    let target = pose_target(to, from.chain.effector(from_q), from.chain.orientation(from_q));
+    IkSolution { residual: to.chain.residual(target, &pose.q), q: pose.q, iterations: 0 }
 }
 
 /// IK to the bat pose from the shape posture `shape`, pulled towards it in the null space; the

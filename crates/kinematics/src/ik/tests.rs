@@ -206,3 +206,21 @@ fn uniform_bend_frees_the_base() {
     assert_eq!(p.weights, vec![0.0, 1.0, 1.0]);
     assert_eq!(p.gain, 0.5);
 }
+
+/// The residual is the one the solver reports, and a hand-computed norm off target.
+#[test]
+fn residual_is_the_solvers_task_error() {
+    let chain = PlanarChain::new(vec![0.3, 0.3, 0.2]).unwrap();
+    let target = IkTarget::Pose { position: [0.9, 0.2], orientation: 0.1, orientation_weight: 0.8 };
+    // Out of reach (0.92 m > 0.8 m): the closest configuration keeps a residual.
+    let found = chain.solve_ik_closest(target, &[0.2, 0.1, 0.0], None, &IkOptions::default()).unwrap();
+    assert!(found.residual > 0.1);
+    assert!((chain.residual(target, &found.q) - found.residual).abs() < 1e-12);
+    // At q = 0 the tip is at (0.8, 0) with angle 0, and the angle error wraps.
+    let expected = (0.1f64.powi(2) + 0.2f64.powi(2) + (0.8f64 * 0.1).powi(2)).sqrt();
+    assert!((chain.residual(target, &[0.0; 3]) - expected).abs() < 1e-12);
+    let turned =
+        IkTarget::Pose { position: [0.8, 0.0], orientation: 0.1 + 2.0 * std::f64::consts::PI, orientation_weight: 0.8 };
+    assert!((chain.residual(turned, &[0.0; 3]) - 0.08).abs() < 1e-12);
+    assert!((chain.residual(IkTarget::Position([0.8, 0.3]), &[0.0; 3]) - 0.3).abs() < 1e-12);
+}
