@@ -190,13 +190,8 @@ mod tests {
     use tsl_rng::Rng;
 
     use super::*;
+    use crate::tennis_tests::{DT, arm};
     use crate::{JointMotion, TeacherVisits, TennisPairConfig, TennisRobot, TennisWeights, TransferTask};
-
-    const DT: f64 = 0.02;
-
-    fn arm(name: &str, links: Vec<f64>) -> Arm {
-        Arm::new(name, links, None, 0.65, 1.0).unwrap()
-    }
 
     fn task(student: Arm, speed: f64) -> TennisTransfer {
         let pairs = TennisPairConfig::default();

@@ -11,13 +11,13 @@ use tsl_rng::Rng;
 use super::*;
 use crate::tennis::{PATH_WIDTH, parts};
 
-const DT: f64 = 0.02;
+pub(crate) const DT: f64 = 0.02;
 
 fn cpu() -> Device {
     DeviceKind::Ndarray.device().unwrap()
 }
 
-fn arm(name: &str, links: Vec<f64>) -> Arm {
+pub(crate) fn arm(name: &str, links: Vec<f64>) -> Arm {
     Arm::new(name, links, None, 0.65, 1.0).unwrap()
 }
 
