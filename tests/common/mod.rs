@@ -1,4 +1,5 @@
 //! What the end-to-end tests share: the binary, scratch folders and JSON reading.
+#![allow(dead_code)] // each test binary uses its own part of these helpers
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -11,14 +11,24 @@
 //!   players' knowledge of an agent and the figure "impact height against z".
 //! - [`play_assisted`], [`sweep_z`]: seeded whole games, the same serves for every agent;
 //!   [`replay_codes`]: a student replays the codes a player gave the teacher (Fig. 10 of Tennis).
+//! - [`live`]: a person steering an agent step by step (Circle and Tennis), the model behind
+//!   `tsl play`: inputs in, exact states out, no terminal.
 //!
 //! Depends on `envs` (the Tennis simulation), `models` (the plain-Rust decoder forward),
 //! `kinematics` and `rng`; knows nothing of training.
 
 mod agent;
 mod games;
+pub mod live;
+pub mod live_circle;
+pub mod live_tennis;
+#[cfg(test)]
+mod live_tests;
 mod players;
 
 pub use agent::DecoderAgent;
 pub use games::{ZCurve, ZPoint, play_assisted, replay_codes, sweep_z};
+pub use live::{LiveInput, LiveScene, LiveState, RecordedTick, SESSION_FORMAT, SessionHeader, Tick};
+pub use live_circle::{CircleAgent, CircleLive, CircleState};
+pub use live_tennis::{LiveGame, TennisLive, TennisLiveState, TennisSeat};
 pub use players::{LookaheadConfig, Player, PlayerConfig, TremorConfig};

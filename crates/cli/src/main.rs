@@ -80,6 +80,10 @@ enum Command {
     /// Every stage in order (Circle: expert, teacher, transfers, direct VAEs, evaluation;
     /// Tennis: expert training, its evaluation, its datasets, the teachers, the assistive games).
     Run(Common),
+    /// Steer an agent with z in the terminal: Circle, the arrow keys (or WASD) move a 2-D z;
+    /// Tennis, up/down a 1-D z, at the game's 50 Hz. Space pauses, r resets, tab switches agent,
+    /// q quits.
+    Play(PlayArgs),
     /// Time the hot loops (cVAE step, TSL step, batch-64 inference).
     Bench {
         #[arg(long, default_value = "ndarray")]
@@ -94,6 +98,92 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Args)]
+struct PlayArgs {
+    #[command(flatten)]
+    common: Common,
+    /// `teacher`, a student's name (`4r`, `3r`, `5r`) or `random-NAME` (an untrained decoder).
+    #[arg(long, default_value = "teacher")]
+    agent: String,
+    /// Circle: draw the teacher driven by the same z beside the agent (the only value: teacher).
+    #[arg(long, value_parser = ["teacher"])]
+    ghost: Option<String>,
+    /// Tennis: the teacher kind whose decoder and students play (default: the config's first).
+    #[arg(long)]
+    teacher: Option<String>,
+    /// Write the session (the input and the state after it, per step) as JSON lines.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Play a recording back, checking every recorded state.
+    #[arg(long, conflicts_with = "script")]
+    replay: Option<PathBuf>,
+    /// Drive z from a script: lines `STEPS Z...`, `reset`, `switch AGENT`.
+    #[arg(long)]
+    script: Option<PathBuf>,
+    /// No terminal: a script or a replay runs at full speed (the default when standard output
+    /// is not a terminal).
+    #[arg(long)]
+    headless: bool,
+    /// Quit after this many seconds.
+    #[arg(long)]
+    seconds: Option<f64>,
+    /// Tennis: play this many games, then save them as `--player`'s for `tsl eval`.
+    #[arg(long, requires = "player")]
+    games: Option<usize>,
+    /// Tennis: the person's name in the study (letters, digits, `-`, `_`).
+    #[arg(long, requires = "games", conflicts_with = "replay")]
+    player: Option<String>,
+}
+
+fn play(args: PlayArgs) -> Result<()> {
+    use std::io::IsTerminal;
+    use tsl_play::{Driver, PlayOptions};
+    let run = open(&args.common)?;
+    if let Some(player) = &args.player {
+        tsl_pipeline::people::check_player(player)?;
+    }
+    let mut setup = run.live_scene(&args.agent, args.ghost.is_some(), args.teacher.as_deref())?;
+    let driver = match (&args.script, &args.replay) {
+        (Some(path), _) => Driver::Script(path.clone()),
+        (_, Some(path)) => Driver::Replay(path.clone()),
+        _ => Driver::Keyboard,
+    };
+    let headless = args.headless || (driver != Driver::Keyboard && !std::io::stdout().is_terminal());
+    let options = PlayOptions { driver, record: args.record, headless, seconds: args.seconds, games: args.games };
+    let outcome = tsl_play::play(&mut setup.scene, &setup.header, &options)?;
+    eprintln!(
+        "{} steps in {:.1} s; {} frames ({:.1} frames/s)",
+        outcome.steps,
+        outcome.seconds,
+        outcome.frames,
+        outcome.frames_per_second()
+    );
+    if let Some(n) = outcome.replayed {
+        eprintln!("replay: {n} recorded states reproduced exactly");
+    }
+    if let Some(path) = &outcome.recording {
+        eprintln!("wrote {}", path.display());
+    }
+    if let tsl_assist::LiveScene::Tennis(t) = &setup.scene {
+        let contacts: Vec<String> = t.finished().iter().map(|g| g.bounces.to_string()).collect();
+        eprintln!(
+            "games: {} ended (wall contacts {}), {} abandoned",
+            contacts.len(),
+            contacts.join(" "),
+            t.abandoned()
+        );
+    }
+    if let Some(player) = &args.player {
+        let driver = match options.driver {
+            Driver::Keyboard => "keyboard",
+            Driver::Script(_) => "script",
+            Driver::Replay(_) => "replay",
+        };
+        eprintln!("wrote {}", run.save_played(player, &setup.scene, driver)?.display());
+    }
+    Ok(())
 }
 
 fn open(common: &Common) -> Result<TaskRun> {
@@ -143,6 +233,7 @@ fn main_result() -> Result<()> {
             print_json(&run.run()?)?;
             eprintln!("wrote {}", run.report_path().display());
         }
+        Command::Play(args) => play(args)?,
         Command::Bench { device, steps, threads, json } => {
             let result = tsl_pipeline::bench::run(device, steps, threads)?;
             if json {

@@ -41,8 +41,8 @@ pub struct TennisStepInfo {
     pub shaping: f64,
 }
 
-/// The state of one game, for drawing, tests and evaluation scenarios.
-#[derive(Debug, Clone, PartialEq)]
+/// The state of one game, for drawing, tests, evaluation scenarios and `tsl play` recordings.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TennisState {
     pub q: Vec<f64>,
     pub ball: [f64; 2],

@@ -58,6 +58,13 @@ impl RunDir {
     pub fn record(&self, stage: &str) -> PathBuf {
         self.root.join("records").join(format!("{stage}.json"))
     }
+    /// The Tennis games people played with `tsl play --games N --player NAME`, one file each.
+    pub fn people(&self) -> PathBuf {
+        self.root.join("people")
+    }
+    pub fn person(&self, name: &str) -> PathBuf {
+        self.people().join(format!("{name}.json"))
+    }
     pub fn plot(&self, name: &str) -> PathBuf {
         self.root.join("plots").join(format!("{name}.svg"))
     }

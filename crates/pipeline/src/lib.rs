@@ -5,13 +5,16 @@
 //! VAEs -> the assistive games with scripted players (Fig. 12, 13) -> report. The stages live in
 //! [`stages`]; [`TaskRun`] is the one place a task is picked (it holds the subcommands);
 //! [`AnyConfig`] tells the tasks' TOML configs apart ([`LoadedConfig`] for Circle, [`TennisRun`]
-//! for Tennis) and [`settings`] reads and checks them; [`bench`] times the hot loops. Depends on every library crate of the workspace; the `tsl` binary only parses
+//! for Tennis) and [`settings`] reads and checks them; [`bench`] times the hot loops; [`play`] builds
+//! the live scenes of `tsl play` from a run's models and [`people`] keeps the games people played. Depends on every library crate of the workspace; the `tsl` binary only parses
 //! arguments and calls in here.
 
 pub mod bench;
 pub mod config;
 pub mod figures;
 pub mod layout;
+pub mod people;
+pub mod play;
 pub mod progress;
 mod report_page;
 pub mod settings;
@@ -25,6 +28,7 @@ pub mod tennis_students;
 pub mod tennis_summary;
 
 pub use config::{Config, LoadedConfig};
+pub use play::PlaySetup;
 pub use settings::{Loaded, RunSettings};
 pub use stages::Context;
 pub use summary::Summary;

@@ -25,6 +25,16 @@ impl Bars {
         Self { bar: None, visible: std::io::stderr().is_terminal(), has_status: false, last_status: None }
     }
 
+    /// A message for the person running the command (a resumed checkpoint, a figure left out):
+    /// the one way library code speaks to the terminal, printed above any bar, never behind a
+    /// bar's or the `tsl play` UI's back.
+    pub fn note(&self, message: &str) {
+        match &self.bar {
+            Some(bar) if self.visible => bar.println(message),
+            _ => eprintln!("{message}"),
+        }
+    }
+
     /// A bar for work that is not a training loop (expert rollouts, evaluation).
     pub fn task(&self, label: &str, total: u64) -> ProgressBar {
         self.make(label, total, "")

@@ -42,7 +42,7 @@ pub fn write_expert_figures(
         report.per_target.iter().map(|t| ImpactSet { target: t.target, impacts: t.shots.clone() }).collect();
     if sets.iter().all(|s| s.impacts.is_empty()) {
         // An expert that never reaches the wall (early in training) has no distribution to draw.
-        eprintln!("warning: the expert made no wall impact; plots/expert_impacts.svg is not drawn");
+        ctx.bars.note("warning: the expert made no wall impact; plots/expert_impacts.svg is not drawn");
     } else {
         save(
             "expert_impacts",

@@ -75,8 +75,10 @@ fn write_figures(
         "assist_bounces",
         grouped_box_plot("Wall contacts per 30 s game", "contacts per game", &groups)?,
         format!(
-            "Fig. 13: wall contacts per whole 30 s game, {} seeded games per box (the same serves for every \
-             agent and player); box p25-p75 with the median, whiskers p10-p90, the mean as a marker.",
+            "Fig. 13: wall contacts per whole 30 s game, {} seeded games per box of a scripted player (the same \
+             serves for every agent and player); `person NAME` groups are games people played with `tsl play`, \
+             one at a time from the play seed's serves; box p25-p75 with the median, whiskers p10-p90, the mean \
+             as a marker.",
             record.expert_bounces.len()
         ),
     )?;
@@ -169,13 +171,13 @@ pub fn write(
     let mut rows = Vec::new();
     for (kind, row) in &summary.teachers {
         let mut r = vec![agent_name(kind)];
-        r.extend(players.iter().map(|p| format!("{:.1}", row.mean_bounces.get(*p).copied().unwrap_or(f64::NAN))));
+        r.extend(players.iter().map(|p| row.mean_bounces.get(*p).map_or("-".into(), |m| format!("{m:.1}"))));
         rows.push(r);
     }
     if let Some(row) = summary.teachers.values().next() {
         let mut r = vec![RANDOM_INIT.to_string()];
         r.extend(
-            players.iter().map(|p| format!("{:.1}", row.random_init_mean_bounces.get(*p).copied().unwrap_or(f64::NAN))),
+            players.iter().map(|p| row.random_init_mean_bounces.get(*p).map_or("-".into(), |m| format!("{m:.1}"))),
         );
         rows.push(r);
     }
@@ -202,7 +204,7 @@ pub fn write(
     for (kind, row) in &summary.teachers {
         for (name, st) in &row.students {
             let mut r = vec![format!("student {kind}/{name}")];
-            r.extend(players.iter().map(|p| format!("{:.2}", st.mean_bounces.get(*p).copied().unwrap_or(f64::NAN))));
+            r.extend(players.iter().map(|p| st.mean_bounces.get(*p).map_or("-".into(), |m| format!("{m:.2}"))));
             r.extend(players.iter().map(|p| opt(st.retention.get(*p).copied().flatten(), 3)));
             r.push(opt(st.tip_distance.after_10, 3));
             r.push(format!("{}", st.unreachable_pairs));

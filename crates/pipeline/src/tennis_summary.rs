@@ -15,6 +15,10 @@ pub struct TennisSummary {
     pub teachers: BTreeMap<String, TeacherRow>,
     /// Whole games every player played with every agent (the same serves for all).
     pub games: usize,
+    /// People's games saved by `tsl play --games N --player NAME`, by name; each is also a
+    /// player (`person NAME`) in the rows of the agents they played.
+    #[serde(default)]
+    pub people: BTreeMap<String, crate::people::PersonRow>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -65,7 +65,7 @@ pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTra
             }
             ppo.config.total_env_steps = ppo_config.total_env_steps;
             ppo.config.checkpoint_every = ppo_config.checkpoint_every;
-            eprintln!("resuming {} at {} env steps", path.display(), ppo.env_steps);
+            ctx.bars.note(&format!("resuming {} at {} env steps", path.display(), ppo.env_steps));
             ppo
         }
         _ => {

@@ -8,10 +8,10 @@ mod expert_eval;
 mod expert_training;
 mod teacher;
 mod tennis_dataset;
-mod tennis_eval;
+pub(crate) mod tennis_eval;
 mod tennis_teacher;
-mod tennis_transfer;
-mod transfer;
+pub(crate) mod tennis_transfer;
+pub(crate) mod transfer;
 
 use std::path::Path;
 use std::time::Instant;
@@ -25,7 +25,9 @@ pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
-pub use tennis_eval::{AgentGames, RANDOM_INIT, TennisEvalRecord, agent_name, eval_tennis, run_tennis};
+pub use tennis_eval::{
+    AgentGames, RANDOM_INIT, TennisEvalRecord, agent_name, eval_tennis, random_student_name, run_tennis, student_name,
+};
 pub use tennis_teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
 pub use tennis_transfer::{TennisTransferRecord, transfer_tennis};
 pub use transfer::{TransferRecord, transfer};

@@ -24,6 +24,7 @@ use super::tennis_teacher::TennisTeacherRecord;
 use super::tennis_transfer::{TennisTransferRecord, load_student_agent};
 use super::transfer::require;
 use super::{Context, seconds};
+use crate::people::{self, PersonRow};
 use crate::tennis_config::TennisRun;
 use crate::tennis_summary::{
     ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow, ZCurvePoint,
@@ -130,6 +131,15 @@ pub(crate) fn load_agent(
     Ok((decoder, agent))
 }
 
+/// A randomly initialised decoder of student `name`'s shape: the baseline of its rows.
+pub(crate) fn random_student_agent(ctx: &Context<TennisRun>, name: &str, device: &Device) -> Result<DecoderAgent> {
+    let cfg = &ctx.config.config;
+    let ns = cfg.student_robot(name)?.arm.dof();
+    device.seed(ctx.seed_for(&format!("random init tennis {name}")));
+    let random = Decoder::new(&MlpShape::new(1 + DecoderAgent::state_dim(ns), &cfg.transfer.hidden, ns), device);
+    DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), ns).map_err(anyhow::Error::msg)
+}
+
 /// Makes `n` games of the agent's own arm.
 type EnvMaker<'a> = &'a dyn Fn(usize) -> Result<TennisEnv>;
 
@@ -234,10 +244,7 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let mut tip_distance = BTreeMap::new();
     for name in &students {
         let student_envs = |n: usize| Ok(cfg.student_env(name, n, max_steps)?.0);
-        let ns = cfg.student_robot(name)?.arm.dof();
-        device.seed(ctx.seed_for(&format!("random init tennis {name}")));
-        let random = Decoder::new(&MlpShape::new(1 + DecoderAgent::state_dim(ns), &cfg.transfer.hidden, ns), &device);
-        let random_agent = DecoderAgent::new(DenseMlp::from_mlp(random.mlp()), ns).map_err(anyhow::Error::msg)?;
+        let random_agent = random_student_agent(ctx, name, &device)?;
         let random_name = random_student_name(name);
         agents.insert(random_name.clone(), play_agent(ctx, &random_name, &random_agent, &student_envs, false)?);
         bar.inc(1);
@@ -261,14 +268,39 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     bar.finish_and_clear();
     let eval_seconds = seconds(start);
 
-    let players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
+    let mut players: Vec<String> = cfg.eval.players().iter().map(|p| p.name().to_string()).collect();
+    let people = add_people(ctx, &mut agents, &mut players)?;
     let record = TennisEvalRecord { agents, expert_bounces, players, tip_distance };
     ctx.save_record("eval_tennis", &record)?;
     let teachers = teacher_records(ctx)?;
-    let summary = summarise(ctx, &record, &teachers, &transfer_records(ctx)?, expert_meta.train_seconds, eval_seconds)?;
+    let mut summary =
+        summarise(ctx, &record, &teachers, &transfer_records(ctx)?, expert_meta.train_seconds, eval_seconds)?;
+    summary.people = people;
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
     Ok(summary)
+}
+
+/// Every person's counted games become a player (`person NAME`) of the agents they played.
+fn add_people(
+    ctx: &Context<TennisRun>,
+    agents: &mut BTreeMap<String, AgentGames>,
+    players: &mut Vec<String>,
+) -> Result<BTreeMap<String, PersonRow>> {
+    let names: Vec<String> = agents.keys().cloned().collect();
+    let mut rows = BTreeMap::new();
+    for (name, file) in people::load_all(ctx)? {
+        let (bounces, row) = people::counted(ctx, &file, &names);
+        let key = people::player_key(&name);
+        if !bounces.is_empty() {
+            players.push(key.clone());
+        }
+        for (agent, b) in bounces {
+            agents.get_mut(&agent).expect("counted games are of known agents").bounces.insert(key.clone(), b);
+        }
+        rows.insert(name, row);
+    }
+    Ok(rows)
 }
 
 /// Every teacher's training record, in name order.
@@ -328,6 +360,7 @@ fn summarise(
         expert: ExpertRow { mean_bounces: mean_bounces(&record.expert_bounces) },
         teachers: rows,
         games: cfg.eval.games,
+        people: BTreeMap::new(),
     })
 }
 
