@@ -152,6 +152,18 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     assert!(o.status.success(), "{}", stderr(&o));
     let before = std::fs::read(out.join("expert/policy.json")).unwrap();
 
+    // CoachGAN: the small config's barely trained expert never meets the ball after the line,
+    // and says so in one line; its settings are checked; it needs a Tennis config.
+    let err = stderr(&tsl(&["coachgan", "--student", "3r", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("[coachgan]: the expert made no bat contact after the ball crossed line_x = 1"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    let behind = edited_config(&dir, &cfg, "line_x = 1.0", "line_x = -1.0");
+    let err = stderr(&tsl(&["coachgan", "--student", "3r", "--config", &behind, "--out", out_s]));
+    assert!(err.contains("edited.toml") && err.contains("[coachgan]: line_x must be > 0"), "{err}");
+    let circle = root().join("configs/circle-small.toml").to_string_lossy().into_owned();
+    let err = stderr(&tsl(&["coachgan", "--student", "4r", "--config", &circle]));
+    assert!(err.contains("`tsl coachgan` needs a Tennis config"), "{err}");
+
     // A 3R teacher's config does not take the 4R expert.
     let three = edited_config(&dir, &cfg, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.3, 0.3]");
     let o = tsl(&["eval", "--expert", "--config", &three, "--out", out_s]);

@@ -66,6 +66,16 @@ enum Command {
         #[arg(long)]
         student: String,
     },
+    /// The CoachGAN baseline on Tennis (the paper's Sect. 3): the expert's contacts, the teacher
+    /// GAN (once), the student generator against its frozen critic, and their tests beside the
+    /// TSL students on the same serves.
+    Coachgan {
+        #[command(flatten)]
+        common: Common,
+        /// The student's name in the config's [students] tables, e.g. 3r.
+        #[arg(long)]
+        student: String,
+    },
     /// Evaluate and write summary.json, figures, report.html (Circle: the students, all of the
     /// config's by default; Tennis: the teachers in the assistive games with scripted players);
     /// with --expert (Tennis), evaluate the RL expert and write expert.json and its figures.
@@ -219,6 +229,7 @@ fn main_result() -> Result<()> {
         Command::GenExpert(c) => eprintln!("{}", open(&c)?.gen_expert()?),
         Command::TrainTeacher(c) => eprintln!("{}", open(&c)?.train_teacher()?),
         Command::Transfer { common, student } => eprintln!("{}", open(&common)?.transfer(&student)?),
+        Command::Coachgan { common, student } => eprintln!("{}", open(&common)?.coachgan(&student)?),
         Command::Eval { common, student, expert } => {
             let run = open(&common)?;
             if expert {

@@ -242,8 +242,8 @@ fn rate<const M: usize>(cols: &[[f64; M]], v: [f64; M], q: &[f64], posture: Opti
     qdot
 }
 
-/// Wrap to (-pi, pi].
-fn wrap_angle(a: f64) -> f64 {
+/// An angle wrapped to (-pi, pi]: a difference of angles taken the short way round.
+pub fn wrap_angle(a: f64) -> f64 {
     let r = a.rem_euclid(2.0 * PI);
     if r > PI { r - 2.0 * PI } else { r }
 }

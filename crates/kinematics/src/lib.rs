@@ -26,6 +26,6 @@ mod tensor_fk;
 
 pub use chain::PlanarChain;
 pub use error::KinematicsError;
-pub use ik::{IkOptions, IkSolution, IkTarget, Posture};
+pub use ik::{IkOptions, IkSolution, IkTarget, Posture, wrap_angle};
 pub use middle::MiddlePose;
 pub use tensor_fk::TensorChain;

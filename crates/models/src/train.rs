@@ -122,6 +122,11 @@ impl StepRecord {
 pub struct Parts(Vec<(&'static str, f64)>);
 
 impl Parts {
+    /// Appends the part `name` (loops of their own, e.g. two alternating optimisers, record here).
+    pub fn push(&mut self, name: &'static str, value: f64) {
+        self.0.push((name, value));
+    }
+
     pub fn get(&self, name: &str) -> Option<f64> {
         self.0.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
     }

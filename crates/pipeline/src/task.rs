@@ -137,6 +137,27 @@ impl TaskRun {
         }
     }
 
+    /// `tsl coachgan --student NAME` (Tennis): the CoachGAN baseline; returns a line per result.
+    pub fn coachgan(&self, student: &str) -> Result<String> {
+        let r = stages::coachgan(self.tennis("coachgan")?, student)?;
+        let tsl: Vec<String> = r.tsl_first_return.iter().map(|(k, v)| format!("TSL {k}/{student} {v:.3}")).collect();
+        Ok(format!(
+            "coachgan {student}: {:.1} s; proposal error / L p50 {:.4} p90 {:.4} (untrained {:.4}, teacher {:.4}); \
+             interception {:.3} of {} serves (untrained {:.3}, teacher {:.3}); first return: {}expert {:.3}",
+            r.seconds,
+            r.proposal_error.p50,
+            r.proposal_error.p90,
+            r.random_init_proposal_error.p50,
+            r.teacher_proposal_error.p50,
+            r.interception,
+            r.serves,
+            r.random_init_interception,
+            r.teacher_interception,
+            tsl.iter().map(|t| format!("{t}, ")).collect::<String>(),
+            r.expert_first_return
+        ))
+    }
+
     /// `tsl eval`: summary.json, the figures and report.html (Circle: of `student` or all).
     pub fn eval(&self, student: Option<&str>) -> Result<Value> {
         Ok(match self {

@@ -49,6 +49,9 @@ pub struct TennisRun {
     pub own_states: OwnStates,
     /// Students by name: `[students.3r] links = [...], max_joint_speed = ...`.
     pub students: BTreeMap<String, TennisStudent>,
+    /// `[coachgan]`: the CoachGAN baseline of `tsl coachgan` (the paper's Sect. 3).
+    #[serde(default)]
+    pub coachgan: Option<tsl_transfer::CoachGanConfig>,
 }
 
 /// Where a Tennis teacher's code z comes from.
@@ -193,6 +196,9 @@ impl RunSettings for TennisRun {
         }
         let arm = self.teacher_chain()?;
         self.task_config(arm.dof(), self.tennis.max_steps).map_err(|e| anyhow::anyhow!("[tennis] {e}"))?;
+        if let Some(c) = &self.coachgan {
+            c.validate().map_err(|e| anyhow::anyhow!("[coachgan]: {e}"))?;
+        }
         let t = &self.expert_training;
         if t.num_envs == 0 || t.episode_steps == 0 {
             bail!("[expert_training]: num_envs and episode_steps must be at least 1");

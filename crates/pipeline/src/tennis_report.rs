@@ -14,7 +14,8 @@ use crate::stages::{Context, RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord,
 use crate::tennis_config::TennisRun;
 use crate::tennis_summary::TennisSummary;
 
-fn epochs(name: &str, ys: &[f64]) -> Series {
+/// A curve of `ys` against 1, 2, ... (epochs or steps).
+pub(crate) fn epochs(name: &str, ys: &[f64]) -> Series {
     Series { name: name.to_string(), points: ys.iter().enumerate().map(|(i, y)| (i as f64 + 1.0, *y)).collect() }
 }
 
@@ -219,11 +220,31 @@ pub fn write(
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
     }
+    coachgan_table(&mut page, summary);
     page.heading("What z does")
         .table(&["teacher", "Spearman(z, impact)", "impact range (m)", "reconstruction", "KL"], &z_rows);
     page.heading("Figures");
     for f in &figures {
         page.figure(&f.path, &f.caption);
+    }
+    for name in summary.coachgan.keys() {
+        let plot = format!("coachgan_critic_{name}");
+        if ctx.dir.plot(&plot).exists() {
+            page.figure(
+                &format!("plots/{plot}.svg"),
+                &format!(
+                    "As the paper's Fig. 2: the CoachGAN critic's score (dark: the expert's, relative to the map's \
+                     highest) over bat-tip positions for one held-out ball, the {name} student's proposals and the \
+                     best one as an arm, and the expert's real contact."
+                ),
+            );
+        }
+    }
+    if ctx.dir.plot("coachgan_teacher_loss").exists() {
+        page.figure(
+            "plots/coachgan_teacher_loss.svg",
+            "CoachGAN's teacher pair: critic and generator losses per step.",
+        );
     }
     for name in ["expert_return", "expert_impacts", "expert_game"] {
         if ctx.dir.plot(name).exists() {
@@ -233,4 +254,65 @@ pub fn write(
     page.json("summary.json", &serde_json::to_value(summary)?);
     tsl_artifacts::write_atomic(&ctx.dir.report(), page.render().as_bytes())?;
     Ok(())
+}
+
+/// CoachGAN beside the TSL on the same serves (`tsl coachgan`).
+fn coachgan_table(page: &mut Report, summary: &TennisSummary) {
+    if summary.coachgan.is_empty() {
+        return;
+    }
+    let mut rows = Vec::new();
+    for (name, c) in &summary.coachgan {
+        let f = |v: f64| format!("{v:.4}");
+        rows.push(vec![
+            format!("CoachGAN {name}"),
+            format!("{:.1}", c.transfer_s),
+            f(c.proposal_error_p50),
+            f(c.proposal_error_p90),
+            format!("{:.3} (interception)", c.interception),
+        ]);
+        rows.push(vec![
+            format!("untrained {name} generator"),
+            "-".into(),
+            f(c.random_init_proposal_error_p50),
+            "-".into(),
+            format!("{:.3} (interception)", c.random_init_interception),
+        ]);
+        for (kind, share) in &c.tsl_first_return {
+            let seconds = c.tsl_transfer_s.get(kind).map_or("-".into(), |s| format!("{s:.1}"));
+            rows.push(vec![
+                format!("TSL {kind}/{name}"),
+                seconds,
+                "-".into(),
+                "-".into(),
+                format!("{share:.3} (first return, `const` player)"),
+            ]);
+        }
+    }
+    if let Some(c) = summary.coachgan.values().next() {
+        rows.push(vec![
+            "CoachGAN teacher (4R)".into(),
+            "-".into(),
+            format!("{:.4}", c.teacher_proposal_error_p50),
+            "-".into(),
+            format!("{:.3} (interception)", c.teacher_interception),
+        ]);
+        rows.push(vec![
+            "PPO expert (sees P_wall)".into(),
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            format!("{:.3} (first return)", c.expert_first_return),
+        ]);
+    }
+    let c = summary.coachgan.values().next().expect("not empty");
+    page.heading("CoachGAN beside the TSL (the paper's Sect. 3)")
+        .table(&["method", "transfer (s)", "proposal error / L p50", "p90", "ball back at the wall"], &rows);
+    page.paragraph(&format!(
+        "Proposal error: the best of {} proposals by the critic against the expert's real contact, over {} \
+         held-out contacts. The last column is over the same {} serves for every row: for CoachGAN the arm \
+         moves at its joint-speed limit to its proposal when the ball crosses the line and holds it there; for \
+         the TSL students and the expert, whether the first ball came back.",
+        c.proposals, c.heldout_contacts, c.serves
+    ));
 }

@@ -19,6 +19,34 @@ pub struct TennisSummary {
     /// player (`person NAME`) in the rows of the agents they played.
     #[serde(default)]
     pub people: BTreeMap<String, crate::people::PersonRow>,
+    /// `tsl coachgan --student NAME` results by student, beside the TSL's on the same serves.
+    #[serde(default)]
+    pub coachgan: BTreeMap<String, CoachGanRow>,
+}
+
+/// CoachGAN (the paper's Sect. 3) for one student, and the TSL students on the same serves.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CoachGanRow {
+    /// Training the student generator against the frozen critic, s.
+    pub transfer_s: f64,
+    /// Distance from the best of `proposals` proposals to the expert's contact / L, on
+    /// `heldout_contacts` held-out contacts: the student, an untrained one, the teacher.
+    pub proposal_error_p50: f64,
+    pub proposal_error_p90: f64,
+    pub random_init_proposal_error_p50: f64,
+    pub teacher_proposal_error_p50: f64,
+    pub heldout_contacts: usize,
+    pub proposals: usize,
+    /// Share of `serves` serves whose ball reached the wall when the arm moved to the proposal.
+    pub interception: f64,
+    pub random_init_interception: f64,
+    pub teacher_interception: f64,
+    pub serves: usize,
+    /// Per teacher kind: the TSL student's transfer time (s) and first-return share on the same
+    /// serves (the `const` player).
+    pub tsl_transfer_s: BTreeMap<String, f64>,
+    pub tsl_first_return: BTreeMap<String, f64>,
+    pub expert_first_return: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

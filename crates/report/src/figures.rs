@@ -1,5 +1,5 @@
 //! Charts as SVG documents (640x420): line charts, scatter plots, histograms, bar charts,
-//! curves with bands, grouped box plots and the Tennis task's impact distribution, all drawn
+//! curves with bands, grouped box plots, heat maps and the Tennis task's impact distribution, all drawn
 //! on the common chart frame (`frame.rs`).
 
 use plotters::coord::ranged1d::{Ranged, SegmentValue};
@@ -18,6 +18,8 @@ pub use bands::{Band, curves_with_bands};
 mod boxes;
 mod grouped;
 pub use grouped::{BoxGroup, grouped_box_plot};
+mod heat;
+pub use heat::{HeatGrid, Overlay, heat_map};
 mod histogram;
 pub use histogram::{HistogramSeries, bin_counts, histogram};
 mod tennis;

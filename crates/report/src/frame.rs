@@ -175,9 +175,18 @@ pub(crate) fn min_max(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 }
 
 pub(crate) fn draw_legend<X: Ranged, Y: Ranged>(chart: &mut Chart<'_, X, Y>, what: &str) -> Result<(), ReportError> {
+    draw_legend_at(chart, SeriesLabelPosition::UpperRight, what)
+}
+
+/// The legend of every chart, at `position` (where the chart's data leaves room).
+pub(crate) fn draw_legend_at<X: Ranged, Y: Ranged>(
+    chart: &mut Chart<'_, X, Y>,
+    position: SeriesLabelPosition,
+    what: &str,
+) -> Result<(), ReportError> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.3))
         .label_font(("sans-serif", 15))

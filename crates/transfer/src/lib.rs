@@ -16,12 +16,17 @@
 //!   pairs at the states the student reaches when the teacher's games are replayed on it, for
 //!   DAgger-style rounds.
 //! - [`JointMotion`]: the joint step of both tasks, in plain Rust and on tensors.
+//! - CoachGAN (file `coachgan.rs`, the paper's Sect. 3): the baseline beside the TSL, a teacher
+//!   GAN over the bat tip at contact and a student generator trained against its frozen critic;
+//!   its data and interception test in `coachgan_isv.rs`.
 //!
 //! Depends on `kinematics` (FK, IK, differentiable FK), `models` (decoders, training loop),
 //! `envs` (arms and the Circle task's start region) and `rng`. The student never sees the expert
 //! or its data.
 
 mod circle;
+mod coachgan;
+mod coachgan_isv;
 mod evaluate;
 mod motion;
 mod own_states;
@@ -33,6 +38,11 @@ mod tennis_pairs;
 mod tsl_loss;
 
 pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
+pub use coachgan::{
+    AdversarialPair, CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, GanTraining, IsvData, IsvScale, Proposal, Proposer,
+    critic_shape, generator_shape, train_student_generator, train_teacher_pair,
+};
+pub use coachgan_isv::{Interception, IsvSample, crossed, intercept, isv_samples};
 pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
 pub use motion::JointMotion;
 pub use own_states::{Shadow, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
@@ -56,6 +66,8 @@ pub enum TransferError {
     Config(String),
 }
 
+#[cfg(test)]
+mod coachgan_tests;
 #[cfg(test)]
 mod tennis_tests;
 #[cfg(test)]

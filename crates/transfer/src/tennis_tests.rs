@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use burn::tensor::{Device, Tensor};
 use tsl_envs::Arm;
+use tsl_kinematics::wrap_angle;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, Silent, matrix, to_vec};
 use tsl_rng::Rng;
 
@@ -78,11 +79,6 @@ fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64) -> Teache
     out
 }
 
-fn wrap(a: f64) -> f64 {
-    let r = a.rem_euclid(2.0 * PI);
-    if r > PI { r - 2.0 * PI } else { r }
-}
-
 #[test]
 fn ik_pairs_start_at_the_teachers_bat_pose_with_the_same_ball() {
     let teacher = random_teacher(1);
@@ -103,7 +99,7 @@ fn ik_pairs_start_at_the_teachers_bat_pose_with_the_same_ball() {
             }
             let (et, es) = (teacher_chain.effector(&qt), student.chain.effector(&qs));
             let tip = (et[0] - es[0]).hypot(et[1] - es[1]);
-            let turn = wrap(teacher_chain.orientation(&qt) - student.chain.orientation(&qs)).abs();
+            let turn = wrap_angle(teacher_chain.orientation(&qt) - student.chain.orientation(&qs)).abs();
             if tip.max(turn) > 1e-4 {
                 continue; // one of the counted unreachable pairs
             }

@@ -3,6 +3,7 @@
 //! Each reads what the stage before it wrote in the run folder and writes its own files and a
 //! record of what it measured.
 
+mod coachgan;
 mod eval;
 mod expert_eval;
 mod expert_training;
@@ -20,6 +21,7 @@ use anyhow::{Context as _, Result};
 use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
 
+pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use eval::{StudentEval, eval};
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};

@@ -18,6 +18,7 @@ use tsl_envs::tennis::play_games;
 use tsl_models::{Decoder, DenseMlp, Expectation, MlpShape, load_decoder};
 use tsl_report::{mean, median, spearman};
 
+use super::coachgan::CoachGanStudentRecord;
 use super::expert_training::load_expert;
 use super::tennis_dataset::TennisDatasetsRecord;
 use super::tennis_teacher::TennisTeacherRecord;
@@ -27,7 +28,8 @@ use super::{Context, seconds};
 use crate::people::{self, PersonRow};
 use crate::tennis_config::TennisRun;
 use crate::tennis_summary::{
-    ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow, ZCurvePoint,
+    CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
+    ZCurvePoint,
 };
 
 /// Every game of one agent, kept for the figures (`records/eval_tennis.json`).
@@ -276,9 +278,49 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     let mut summary =
         summarise(ctx, &record, &teachers, &transfer_records(ctx)?, expert_meta.train_seconds, eval_seconds)?;
     summary.people = people;
+    summary.coachgan = coachgan_rows(ctx, &summary.timings_s.transfer)?;
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
     Ok(summary)
+}
+
+/// The `tsl coachgan` records of the config's students, where they exist.
+fn coachgan_rows(
+    ctx: &Context<TennisRun>,
+    tsl_seconds: &BTreeMap<String, f64>,
+) -> Result<BTreeMap<String, CoachGanRow>> {
+    let mut rows = BTreeMap::new();
+    for name in ctx.config.config.students.keys() {
+        if !ctx.dir.record(&format!("coachgan_{name}")).exists() {
+            continue;
+        }
+        let r: CoachGanStudentRecord = ctx.load_record(&format!("coachgan_{name}"), "coachgan")?;
+        let tsl_transfer_s = r
+            .tsl_first_return
+            .keys()
+            .filter_map(|kind| Some((kind.clone(), *tsl_seconds.get(&format!("{kind}/{name}"))?)))
+            .collect();
+        rows.insert(
+            name.clone(),
+            CoachGanRow {
+                transfer_s: r.seconds,
+                proposal_error_p50: r.proposal_error.p50,
+                proposal_error_p90: r.proposal_error.p90,
+                random_init_proposal_error_p50: r.random_init_proposal_error.p50,
+                teacher_proposal_error_p50: r.teacher_proposal_error.p50,
+                heldout_contacts: r.heldout_contacts,
+                proposals: r.proposals,
+                interception: r.interception,
+                random_init_interception: r.random_init_interception,
+                teacher_interception: r.teacher_interception,
+                serves: r.serves,
+                tsl_transfer_s,
+                tsl_first_return: r.tsl_first_return,
+                expert_first_return: r.expert_first_return,
+            },
+        );
+    }
+    Ok(rows)
 }
 
 /// Every person's counted games become a player (`person NAME`) of the agents they played.
@@ -361,6 +403,7 @@ fn summarise(
         teachers: rows,
         games: cfg.eval.games,
         people: BTreeMap::new(),
+        coachgan: BTreeMap::new(),
     })
 }
 

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::boxes::{draw_box, legend_entry};
 use crate::error::{ReportError, draw_err};
-use crate::frame::{Axes, MARGIN, SIZE, TITLE_H, chart_frame, colour, min_max, padded, svg_document};
+use crate::frame::{Axes, MARGIN, SIZE, TITLE_H, chart_frame, colour, draw_legend_at, min_max, padded, svg_document};
 
 /// The wall impact heights of the shots aimed at one target height, for
 /// [`impact_distribution`].
@@ -73,14 +73,7 @@ pub fn impact_distribution(title: &str, targets: &[ImpactSet]) -> Result<String,
         for (k, (t, v)) in sets.iter().enumerate() {
             draw_box(&mut chart, *t, half, v, colour(k), &what)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(draw_err(&what))
+        draw_legend_at(&mut chart, SeriesLabelPosition::UpperLeft, &what)
     })
 }
 
