@@ -51,6 +51,13 @@ fn run_writes_the_contract_and_is_reproducible() {
     }
     assert_eq!(students, other["students"]);
     assert_eq!(summary["teacher"], other["teacher"]);
+    // Every model, sidecar, dataset and figure is byte for byte the same; only the files that
+    // hold wall-clock times (records, the summary, the report) differ.
+    let files = common::files_under(&a);
+    assert!(files.iter().any(|f| f.ends_with("students/4r/student.safetensors")));
+    for f in files.iter().filter(|f| !common::holds_timings(f)) {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs between runs");
+    }
 }
 
 #[test]
@@ -118,4 +125,60 @@ fn config_errors_name_the_file_and_the_key() {
 
     let err = stderr(&tsl(&["run", "--config", &small_config(), "--device", "tpu"]));
     assert!(err.contains("tpu") && err.contains("ndarray"), "{err}");
+}
+
+/// The start time of process `pid` as the lock file records it (field 22 of /proc/PID/stat).
+fn start_time(pid: u32) -> String {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    stat[stat.rfind(')').unwrap() + 2..].split_whitespace().nth(19).unwrap().to_string()
+}
+
+#[test]
+fn one_writer_per_run_folder() {
+    let dir = scratch("lock");
+    let out = dir.join("run");
+    let out_s = out.to_str().unwrap();
+    let cfg = small_config();
+    // Two runs started together on one folder: one of them is told the folder is busy.
+    let spawn = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_tsl"))
+            .args(["run", "--config", &cfg, "--out", out_s])
+            .current_dir(root())
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    let outputs = [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()];
+    let busy: Vec<&std::process::Output> =
+        outputs.iter().filter(|o| String::from_utf8_lossy(&o.stderr).contains("the folder is busy")).collect();
+    // The run takes seconds and the lock is the first thing each takes, so they overlap.
+    assert_eq!((outputs.iter().filter(|o| o.status.success()).count(), busy.len()), (1, 1));
+    let err = String::from_utf8_lossy(&busy[0].stderr).into_owned();
+    assert!(err.contains("runs `tsl run --config"), "names the holder's command: {err}");
+    assert!(!out.join(".tsl.lock").exists(), "the lock goes with its holder");
+
+    // A lock held by a live process names it; reading commands still work; a dead holder's
+    // lock is taken over.
+    let mut holder = std::process::Command::new("sleep").arg("30").spawn().unwrap();
+    let lock = out.join(".tsl.lock");
+    std::fs::write(&lock, format!("{} {} transfer --student 4r", holder.id(), start_time(holder.id()))).unwrap();
+    let o = tsl(&["eval", "--config", &cfg, "--out", out_s]);
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert!(
+        err.contains(".tsl.lock") && err.contains(&format!("process {} runs `tsl transfer --student 4r`", holder.id())),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    let script = dir.join("z.txt");
+    std::fs::write(&script, "5 0.1 0.2\n").unwrap();
+    let o = tsl(&["play", "--config", &cfg, "--out", out_s, "--agent", "4r", "--script", script.to_str().unwrap()]);
+    assert!(o.status.success(), "play only reads: {}", stderr(&o));
+    holder.kill().unwrap();
+    holder.wait().unwrap();
+    let o = tsl(&["eval", "--config", &cfg, "--out", out_s]);
+    assert!(o.status.success(), "the dead holder's lock is taken over: {}", stderr(&o));
+    assert!(!lock.exists());
 }

@@ -17,6 +17,20 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     let o = tsl(&["run", "--config", &small_config(), "--out", out_s]);
     assert!(o.status.success(), "{}", stderr(&o));
 
+    // The same run again: the same models and datasets, byte for byte.
+    let again = dir.join("again");
+    let o = tsl(&["run", "--config", &small_config(), "--out", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let files = common::files_under(&out);
+    assert!(files.iter().any(|f| f.ends_with("teachers/aim/teacher.safetensors")));
+    for f in files.iter().filter(|f| !common::holds_timings(f)) {
+        assert_eq!(
+            std::fs::read(out.join(f)).unwrap(),
+            std::fs::read(again.join(f)).unwrap(),
+            "{f} differs between runs"
+        );
+    }
+
     let report = read_json(&out.join("expert.json"));
     assert_eq!(report["task"], "tennis");
     assert_eq!(report["robot"], "4r");

@@ -35,3 +35,30 @@ pub fn stderr(out: &Output) -> String {
 pub fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
 }
+
+/// Every file under `dir`, as paths relative to it, sorted.
+pub fn files_under(dir: &Path) -> Vec<String> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(root, &path, out);
+            } else {
+                out.push(path.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+/// Files that hold wall-clock times by design: the stage records, the summary and report, the
+/// expert's report, and the PPO checkpoint's sidecar (its training history) and optimiser state
+/// (burnpack lays the tensors' data out in hash order).
+pub fn holds_timings(file: &str) -> bool {
+    file.starts_with("records/")
+        || ["summary.json", "report.html", "expert.json", "expert/policy.json", "expert/policy.optim.bpk"]
+            .contains(&file)
+}

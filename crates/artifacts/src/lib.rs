@@ -5,7 +5,12 @@
 //! or a bad input never leaves a half-written file or destroys the previous one. Loaders use
 //! [`read_json`] and [`check_field`], whose errors name the file and the field in one line.
 //! [`content_hash`] fingerprints configs so an artifact records which config made it.
+//! [`FolderLock`] keeps a run folder to one writing process at a time.
 //! Depends on serde only.
+
+mod lock;
+
+pub use lock::{FolderLock, LOCK_FILE};
 
 use std::fmt::Display;
 use std::io::Write;

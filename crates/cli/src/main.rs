@@ -191,6 +191,8 @@ fn play(args: PlayArgs) -> Result<()> {
             Driver::Script(_) => "script",
             Driver::Replay(_) => "replay",
         };
+        // The session only reads the run folder; saving the games writes into it.
+        let _lock = run.lock(&format!("play --player {player}"))?;
         eprintln!("wrote {}", run.save_played(player, &setup.scene, driver)?.display());
     }
     Ok(())
@@ -221,17 +223,38 @@ fn print_expert(ctx: &Context<TennisRun>, report: &stages::ExpertReport) -> Resu
     Ok(())
 }
 
+/// Opens the run and takes its folder's writer lock, named after the command line.
+fn open_writer(common: &Common) -> Result<(TaskRun, tsl_artifacts::FolderLock)> {
+    let run = open(common)?;
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    let lock = run.lock(&command.join(" "))?;
+    Ok((run, lock))
+}
+
 fn main_result() -> Result<()> {
     match Cli::parse().command {
         Command::TrainExpert { common, restart } => {
-            print_training(&stages::train_expert(open(&common)?.tennis("train-expert")?, restart)?)
+            let (run, _lock) = open_writer(&common)?;
+            print_training(&stages::train_expert(run.tennis("train-expert")?, restart)?)
         }
-        Command::GenExpert(c) => eprintln!("{}", open(&c)?.gen_expert()?),
-        Command::TrainTeacher(c) => eprintln!("{}", open(&c)?.train_teacher()?),
-        Command::Transfer { common, student } => eprintln!("{}", open(&common)?.transfer(&student)?),
-        Command::Coachgan { common, student } => eprintln!("{}", open(&common)?.coachgan(&student)?),
+        Command::GenExpert(c) => {
+            let (run, _lock) = open_writer(&c)?;
+            eprintln!("{}", run.gen_expert()?);
+        }
+        Command::TrainTeacher(c) => {
+            let (run, _lock) = open_writer(&c)?;
+            eprintln!("{}", run.train_teacher()?);
+        }
+        Command::Transfer { common, student } => {
+            let (run, _lock) = open_writer(&common)?;
+            eprintln!("{}", run.transfer(&student)?);
+        }
+        Command::Coachgan { common, student } => {
+            let (run, _lock) = open_writer(&common)?;
+            eprintln!("{}", run.coachgan(&student)?);
+        }
         Command::Eval { common, student, expert } => {
-            let run = open(&common)?;
+            let (run, _lock) = open_writer(&common)?;
             if expert {
                 let ctx = run.tennis("eval --expert")?;
                 return print_expert(ctx, &stages::eval_expert(ctx)?);
@@ -240,7 +263,7 @@ fn main_result() -> Result<()> {
             eprintln!("wrote {}", run.report_path().display());
         }
         Command::Run(c) => {
-            let run = open(&c)?;
+            let (run, _lock) = open_writer(&c)?;
             print_json(&run.run()?)?;
             eprintln!("wrote {}", run.report_path().display());
         }

@@ -63,9 +63,31 @@ pub fn save_weights<M: Module>(model: &M, meta_path: &Path) -> Result<(String, S
     let error = |e: &dyn std::fmt::Display| ModelError::Weights { path: weights.clone(), message: e.to_string() };
     let mut store = SafetensorsStore::from_bytes(None);
     model.save_into(&mut store).map_err(|e| error(&e))?;
-    let bytes = store.get_bytes().map_err(|e| error(&e))?;
+    let bytes = canonical_safetensors(&store.get_bytes().map_err(|e| error(&e))?).map_err(|e| error(&e))?;
     write_atomic(&weights, &bytes)?;
     Ok((weights.file_name().unwrap_or_default().to_string_lossy().into_owned(), content_hash(&bytes)))
+}
+
+/// The same SafeTensors file with its JSON header's keys in sorted order. Burn writes the
+/// header's `__metadata__` map in hash-map order, which differs from save to save: two identical
+/// models gave different bytes and so different `weights_hash` values. The tensors and their
+/// offsets (relative to the data) are unchanged; the header is padded with spaces to a multiple
+/// of 8 bytes, as the format allows.
+pub fn canonical_safetensors(bytes: &[u8]) -> Result<Vec<u8>, String> {
+    let len = bytes.get(..8).ok_or("shorter than its 8-byte header length")?;
+    let n = usize::try_from(u64::from_le_bytes(len.try_into().expect("8 bytes"))).unwrap_or(usize::MAX);
+    let header = bytes.get(8..8usize.saturating_add(n)).ok_or("the header runs past the end of the file")?;
+    // serde_json's map keeps keys sorted (the workspace does not turn on `preserve_order`).
+    let value: serde_json::Value = serde_json::from_slice(header).map_err(|e| format!("header: {e}"))?;
+    let mut text = serde_json::to_string(&value).map_err(|e| format!("header: {e}"))?;
+    while text.len() % 8 != 0 {
+        text.push(' ');
+    }
+    let mut out = Vec::with_capacity(bytes.len());
+    out.extend_from_slice(&(text.len() as u64).to_le_bytes());
+    out.extend_from_slice(text.as_bytes());
+    out.extend_from_slice(&bytes[8 + n..]);
+    Ok(out)
 }
 
 /// Reads the weights file `weights_file` next to `meta_path`, checks it against `weights_hash`

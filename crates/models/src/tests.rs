@@ -157,6 +157,38 @@ fn checkpoint_round_trip_and_checks() {
 }
 
 #[test]
+fn the_same_model_saves_to_the_same_bytes() {
+    let device = cpu();
+    device.seed(8);
+    let dir = std::env::temp_dir().join(format!("tsl-models-bytes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let shape = CvaeShape::paper(5, 5, 2);
+    let vae = ConditionalVae::new(&shape, &device);
+    // Each save builds its header maps afresh; their hash order differed from save to save.
+    let files: Vec<Vec<u8>> = (0..8)
+        .map(|i| {
+            let path = dir.join(format!("m{i}.json"));
+            save_checkpoint(&vae, &path, meta("5r", shape.clone())).unwrap();
+            std::fs::read(dir.join(format!("m{i}.safetensors"))).unwrap()
+        })
+        .collect();
+    assert!(files.iter().all(|f| f == &files[0]), "byte-identical weight files");
+    let sidecar = |i: usize| std::fs::read_to_string(dir.join(format!("m{i}.json"))).unwrap();
+    assert_eq!(sidecar(0).replace("m0.", "m7."), sidecar(7), "the same weights hash");
+    let header =
+        |b: &[u8]| String::from_utf8(b[8..8 + u64::from_le_bytes(b[..8].try_into().unwrap()) as usize].to_vec());
+    let text = header(&files[0]).unwrap();
+    let (format, producer) = (text.find("\"format\"").unwrap(), text.find("\"producer\"").unwrap());
+    assert!(format < producer, "metadata keys in sorted order: {text}");
+
+    // The canonical form of a file is itself, and a header whose length runs past the end is refused.
+    assert_eq!(canonical_safetensors(&files[0]).unwrap(), files[0]);
+    let mut broken = files[0].clone();
+    broken[..8].copy_from_slice(&u64::MAX.to_le_bytes());
+    assert!(canonical_safetensors(&broken).unwrap_err().contains("past the end"));
+}
+
+#[test]
 fn device_names_parse() {
     assert_eq!("flex".parse::<DeviceKind>().unwrap(), DeviceKind::Flex);
     assert!("tpu".parse::<DeviceKind>().unwrap_err().contains("ndarray"));

@@ -185,6 +185,16 @@ impl TaskRun {
         })
     }
 
+    /// The run folder's writer lock for `command` (held until dropped): a second writer of the
+    /// same folder is refused with the holder's pid and command. Read-only commands take none.
+    pub fn lock(&self, command: &str) -> Result<tsl_artifacts::FolderLock> {
+        let dir = match self {
+            Self::Circle(ctx) => ctx.dir.root(),
+            Self::Tennis(ctx) => ctx.dir.root(),
+        };
+        Ok(tsl_artifacts::FolderLock::acquire(dir, command)?)
+    }
+
     /// Where the run's report page is.
     pub fn report_path(&self) -> std::path::PathBuf {
         match self {

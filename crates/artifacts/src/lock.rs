@@ -1,0 +1,133 @@
+//! One writer per run folder: a lock file that names its holder.
+//!
+//! `FOLDER/.tsl.lock` holds the holder's pid, the start time of that process (so a pid reused by
+//! another process after a crash is not taken for the holder) and its command. It is made with
+//! `create_new`, so of two processes that start together exactly one gets it; it is removed when
+//! the [`FolderLock`] is dropped (return, error, panic); a lock whose process is gone (killed,
+//! crashed) is taken over.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::ArtifactError;
+
+/// The name of the lock file inside a run folder.
+pub const LOCK_FILE: &str = ".tsl.lock";
+
+/// Held while a command writes into a run folder.
+#[derive(Debug)]
+pub struct FolderLock {
+    path: PathBuf,
+    mine: String,
+}
+
+/// This process's start time in clock ticks since boot (field 22 of `/proc/PID/stat`); `None`
+/// where there is no `/proc` or no such process.
+fn start_time(pid: u32) -> Option<String> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count from after it.
+    let after = &stat[stat.rfind(')')? + 2..];
+    after.split_whitespace().nth(19).map(str::to_string)
+}
+
+/// Whether the process that wrote `holder` (`pid start command`) still runs. Without `/proc`
+/// every holder is taken to be alive.
+fn alive(holder: &str) -> bool {
+    let mut words = holder.split_whitespace();
+    let (Some(pid), Some(start)) = (words.next().and_then(|p| p.parse::<u32>().ok()), words.next()) else {
+        return false; // not a lock this program wrote: a half-written one, take it over
+    };
+    if !Path::new("/proc/self/stat").exists() {
+        return true;
+    }
+    start_time(pid).is_some_and(|s| s == start)
+}
+
+impl FolderLock {
+    /// Takes the lock of `folder` (created if missing) for `command`, or says who holds it.
+    pub fn acquire(folder: &Path, command: &str) -> Result<Self, ArtifactError> {
+        std::fs::create_dir_all(folder).map_err(|source| ArtifactError::Io { path: folder.to_path_buf(), source })?;
+        let path = folder.join(LOCK_FILE);
+        let pid = std::process::id();
+        let mine = format!("{pid} {} {command}", start_time(pid).unwrap_or_else(|| "0".into()));
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(mut file) => {
+                    file.write_all(mine.as_bytes())
+                        .map_err(|source| ArtifactError::Io { path: path.clone(), source })?;
+                    return Ok(Self { path, mine });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                    if alive(&holder) {
+                        let mut words = holder.splitn(3, ' ');
+                        let (pid, _, command) = (words.next(), words.next(), words.next());
+                        return Err(ArtifactError::invalid(
+                            folder,
+                            LOCK_FILE,
+                            format!(
+                                "the folder is busy: process {} runs `tsl {}`; wait for it, or use another --out",
+                                pid.unwrap_or("?"),
+                                command.unwrap_or("?")
+                            ),
+                        ));
+                    }
+                    // The holder is gone: its lock is stale. Only one of two processes that both
+                    // saw it removes this very file; the other's create_new then fails again.
+                    let _ = std::fs::remove_file(&path);
+                }
+                Err(source) => return Err(ArtifactError::Io { path, source }),
+            }
+        }
+        Err(ArtifactError::invalid(folder, LOCK_FILE, "the folder is busy: another process took the lock just now"))
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        // Only our own lock is removed (not one another process took over meanwhile).
+        if std::fs::read_to_string(&self.path).is_ok_and(|h| h == self.mine) {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn folder(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("tsl-lock-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    #[test]
+    fn one_holder_at_a_time_and_the_lock_goes_with_it() {
+        let dir = folder("one");
+        let lock = FolderLock::acquire(&dir, "transfer --student 4r").unwrap();
+        let err = FolderLock::acquire(&dir, "eval").unwrap_err().to_string();
+        assert!(err.contains(".tsl.lock") && err.contains(&format!("process {}", std::process::id())), "{err}");
+        assert!(err.contains("runs `tsl transfer --student 4r`"), "{err}");
+        drop(lock);
+        assert!(!dir.join(LOCK_FILE).exists());
+        let _again = FolderLock::acquire(&dir, "eval").unwrap();
+    }
+
+    #[test]
+    fn a_dead_holders_lock_is_taken_over() {
+        let dir = folder("stale");
+        std::fs::create_dir_all(&dir).unwrap();
+        // A process that has ended: its pid no longer has this start time.
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        child.wait().unwrap();
+        std::fs::write(dir.join(LOCK_FILE), format!("{pid} 1 run")).unwrap();
+        let lock = FolderLock::acquire(&dir, "run").unwrap();
+        assert!(std::fs::read_to_string(dir.join(LOCK_FILE)).unwrap().starts_with(&std::process::id().to_string()));
+        drop(lock);
+        // A half-written lock (no pid) is stale too.
+        std::fs::write(dir.join(LOCK_FILE), "").unwrap();
+        assert!(FolderLock::acquire(&dir, "run").is_ok());
+    }
+}
