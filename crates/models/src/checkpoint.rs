@@ -115,9 +115,41 @@ pub fn save_checkpoint<M: Module>(
     Ok(meta)
 }
 
+/// The widest layer and the most weights a checkpoint may ask for: far beyond every model here,
+/// far below what would exhaust memory when a damaged sidecar asks for a network to be built.
+const MAX_WIDTH: usize = 1 << 16;
+const MAX_WEIGHTS: usize = 1 << 26;
+
+/// Refuses an architecture with a zero or absurd width before anything is allocated for it.
+fn check_size(meta_path: &Path, architecture: &Architecture) -> Result<(), ArtifactError> {
+    let shapes = match architecture {
+        Architecture::Cvae(c) => vec![
+            MlpShape::new(c.state_dim + c.action_dim, &[c.encoder_hidden, c.head_hidden], c.latent_dim),
+            c.decoder_shape(),
+        ],
+        Architecture::Decoder(shape) => vec![shape.clone()],
+    };
+    let mut weights = 0usize;
+    for shape in &shapes {
+        if shape.0.len() < 2 || shape.0.iter().any(|&w| w == 0 || w > MAX_WIDTH) {
+            return Err(ArtifactError::invalid(
+                meta_path,
+                "architecture",
+                format!("widths {:?} out of range", shape.0),
+            ));
+        }
+        weights = shape.0.windows(2).fold(weights, |n, w| n.saturating_add(w[0].saturating_mul(w[1])));
+    }
+    if weights > MAX_WEIGHTS {
+        return Err(ArtifactError::invalid(meta_path, "architecture", format!("{weights} weights is too many")));
+    }
+    Ok(())
+}
+
 /// Reads the metadata and checks it against what the caller expects.
 fn read_checked(meta_path: &Path, expect: &Expectation) -> Result<CheckpointMeta, ModelError> {
     let meta: CheckpointMeta = read_json(meta_path)?;
+    check_size(meta_path, &meta.architecture)?;
     if let Some(task) = expect.task {
         check_field(meta_path, "task", &meta.task.as_str(), &task)?;
     }
