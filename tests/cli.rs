@@ -20,15 +20,15 @@ fn run_writes_the_contract_and_is_reproducible() {
     assert_eq!(summary["task"], "circle");
     assert_eq!(summary["seed"], 3);
     for key in ["expert", "teacher", "eval"] {
-        assert!(summary["timings_s"][key].as_f64().unwrap() >= 0.0, "timings_s.{key}");
+        assert!(summary["timings_s"][key].as_f64().unwrap() > 0.0, "timings_s.{key}");
     }
     assert!(summary["timings_s"]["transfer"]["4r"].as_f64().is_some());
     assert!(summary["teacher"]["final_reconstruction_loss"].as_f64().unwrap().is_finite());
     let s = &summary["students"]["4r"];
     for key in ["distance_ratio", "random_init_distance_ratio", "direct_vae_distance_ratio"] {
-        for p in ["p50", "p90", "p99", "max"] {
-            assert!(s[key][p].as_f64().unwrap() >= 0.0, "{key}.{p}");
-        }
+        // Distances of different arms are never all zero, and percentiles rise.
+        let q: Vec<f64> = ["p50", "p90", "p99", "max"].iter().map(|p| s[key][p].as_f64().unwrap()).collect();
+        assert!(q[0] > 0.0 && q.windows(2).all(|w| w[0] <= w[1]) && q[3].is_finite(), "{key}: {q:?}");
     }
     assert!(s["direct_vae_train_s"].as_f64().unwrap() > 0.0);
     assert!(s["mean_travel_ratio"].as_f64().unwrap() > 0.0);

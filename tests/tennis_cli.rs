@@ -37,9 +37,9 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     assert_eq!(report["env_steps"], 1024);
     assert!(report["train_s"].as_f64().unwrap() > 0.0);
     assert!(report["env_steps_per_s"].as_f64().unwrap() > 0.0);
-    for key in ["mean_bounces", "median_bounces", "mean_reward"] {
-        assert!(report[key].as_f64().unwrap() >= 0.0, "{key}");
-    }
+    // The paper's reward pays alpha every step the ball is up: every game earns some.
+    assert!(report["mean_reward"].as_f64().unwrap() > 0.0);
+    assert!(report["median_bounces"].as_f64().unwrap() >= 1.0);
     let (p50, p90) = (report["impact_error"]["p50"].as_f64().unwrap(), report["impact_error"]["p90"].as_f64().unwrap());
     assert!(0.0 <= p50 && p50 <= p90, "impact error {p50} {p90}");
     let targets = report["per_target"].as_array().unwrap();
@@ -91,7 +91,7 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!(t["teacher"][kind].as_f64().unwrap() > 0.0, "timings_s.teacher.{kind}");
         let row = &summary["teachers"][kind];
         assert!(row["final_reconstruction_loss"].as_f64().unwrap() > 0.0, "{kind}");
-        assert!(row["final_kl"].as_f64().unwrap() >= 0.0, "{kind}");
+        assert!(row["final_kl"].as_f64().unwrap().is_finite(), "{kind}");
         for player in ["const", "tremor", "lookahead"] {
             // Served at the wall, every game has its first impact whatever the arm does.
             assert!(row["mean_bounces"][player].as_f64().unwrap() >= 1.0, "{kind} {player}");

@@ -108,12 +108,10 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[test]
-#[ignore = "trains for minutes; run with --ignored --nocapture"]
-fn ppo_learns_pendulum() {
-    let num_envs = 32;
-    let config = PpoConfig {
-        total_env_steps: 1_000_000,
+/// PPO's Pendulum-v1 settings for `steps` env steps.
+fn pendulum_config(steps: usize) -> PpoConfig {
+    PpoConfig {
+        total_env_steps: steps,
         num_steps: 128,
         lr: 1e-3,
         gamma: 0.95,
@@ -122,7 +120,46 @@ fn ppo_learns_pendulum() {
         num_minibatches: 8,
         seed: 3,
         ..Default::default()
+    }
+}
+
+/// The mean return of 40 evaluation episodes of the agent after `steps` env steps of PPO on
+/// Pendulum-v1 (32 games), and before any.
+fn pendulum_returns(steps: usize) -> (f64, f64) {
+    let num_envs = 32;
+    let config = pendulum_config(steps);
+    let mut env = Pendulum::new(num_envs);
+    let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+    let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
+    let mean = |ppo: &Ppo| {
+        let returns = evaluate(&ppo.agent(), &mut Pendulum::new(20), 40, 12345);
+        returns.iter().sum::<f64>() / returns.len() as f64
     };
+    let before = mean(&ppo);
+    ppo.train(&mut env, None, &mut Silent).unwrap();
+    (before, mean(&ppo))
+}
+
+/// PPO learns, at a size CI runs: a broken PPO (the advantage's sign flipped, say) misses the bar.
+#[test]
+fn ppo_learns_pendulum_in_ci() {
+    let start = Instant::now();
+    let (before, after) = pendulum_returns(PENDULUM_CI_STEPS);
+    println!(
+        "pendulum {PENDULUM_CI_STEPS} steps: mean return {before:.1} -> {after:.1} in {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    assert!(after >= PENDULUM_CI_BAR, "mean return {before:.1} -> {after:.1}, bar {PENDULUM_CI_BAR}");
+}
+
+const PENDULUM_CI_STEPS: usize = 32 * 128 * 40;
+const PENDULUM_CI_BAR: f64 = -400.0;
+
+#[test]
+#[ignore = "trains for minutes; run with --ignored --nocapture"]
+fn ppo_learns_pendulum() {
+    let num_envs = 32;
+    let config = pendulum_config(1_000_000);
     let mut env = Pendulum::new(num_envs);
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
     let start = Instant::now();

@@ -58,12 +58,15 @@ pub struct TennisReward {
 impl Default for TennisReward {
     fn default() -> Self {
         // beta small against gamma: with beta = gamma the calibration policy ignored the target.
-        Self { alpha: 0.01, beta: 0.1, gamma: 2.0, sigma: 0.1, hit_bonus: 0.3 }
+        // sigma 0.2, hit bonus 0.1: the setting the Tennis expert learned with (sigma 0.1 left no
+        // gradient towards far targets; a bonus of 0.3 taught a fast low volley instead of aiming).
+        Self { alpha: 0.01, beta: 0.1, gamma: 2.0, sigma: 0.2, hit_bonus: 0.1 }
     }
 }
 
 impl Default for TennisConfig {
-    /// The 4R teacher's task (links of 0.25 m).
+    /// The 4R teacher's task (links of 0.25 m), as `configs/tennis.toml` sets it (a test holds
+    /// the two together).
     fn default() -> Self {
         let wall_x = 1.5;
         Self {
@@ -79,7 +82,7 @@ impl Default for TennisConfig {
             serve_y: [1.0, 1.4],
             serve_vx: [-2.0, -1.2],
             serve_vy: [0.0, 1.0],
-            target_height: [0.4, 1.4],
+            target_height: [0.3, 1.5],
             fail_height: -0.3,
             court_x: [-1.5, wall_x + 0.5],
             max_steps: 1500,

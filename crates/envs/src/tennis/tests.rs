@@ -210,7 +210,7 @@ fn reward_of_a_crafted_wall_impact() {
     let want = rw.alpha + rw.beta + rw.gamma;
     assert!((out.rewards[0] as f64 - want).abs() < 1e-6, "{} vs {want}", out.rewards[0]);
     // One sigma off the target: gamma exp(-1).
-    set_ball(&mut env, posture, [1.44, 0.9], [2.0, 0.0], 0.8);
+    set_ball(&mut env, posture, [1.44, 0.8 + rw.sigma], [2.0, 0.0], 0.8);
     let out = step(&mut env, &[0.0; 4]);
     let want = rw.alpha + rw.beta + rw.gamma * (-1.0f64).exp();
     assert!((out.rewards[0] as f64 - want).abs() < 1e-5, "{} vs {want}", out.rewards[0]);
@@ -242,7 +242,8 @@ fn shaping_only_in_training_mode() {
         assert!(env.state(0).ball_velocity[0] > 0.0);
         rewards.push(total);
     }
-    assert!((rewards[0] - 0.3).abs() < 1e-6 && rewards[1].abs() < 1e-6, "{rewards:?}");
+    let bonus = TennisReward::default().hit_bonus;
+    assert!((rewards[0] - bonus).abs() < 1e-6 && rewards[1].abs() < 1e-6, "{rewards:?}");
 }
 
 #[test]
