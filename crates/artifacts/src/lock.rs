@@ -4,7 +4,7 @@
 //! another process after a crash is not taken for the holder) and its command. It is made with
 //! `create_new`, so of two processes that start together exactly one gets it; it is removed when
 //! the [`FolderLock`] is dropped (return, error, panic); a lock whose process is gone (killed,
-//! crashed) is taken over.
+//! crashed) is taken over, and the temporaries a killed writer left behind are removed.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -55,6 +55,7 @@ impl FolderLock {
                 Ok(mut file) => {
                     file.write_all(mine.as_bytes())
                         .map_err(|source| ArtifactError::Io { path: path.clone(), source })?;
+                    sweep_temporaries(folder);
                     return Ok(Self { path, mine });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
@@ -80,6 +81,26 @@ impl FolderLock {
             }
         }
         Err(ArtifactError::invalid(folder, LOCK_FILE, "the folder is busy: another process took the lock just now"))
+    }
+}
+
+/// Removes the temporaries (`NAME.PID.tmp`, see [`write_atomic`](crate::write_atomic)) that a
+/// killed writer left in `folder` and below. Only the lock's holder writes there, so every other
+/// process's temporary is dead.
+fn sweep_temporaries(folder: &Path) {
+    let me = format!(".{}.tmp", std::process::id());
+    let Ok(entries) = std::fs::read_dir(folder) else { return };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if path.is_dir() {
+            sweep_temporaries(&path);
+        } else if name.ends_with(".tmp") && !name.ends_with(&me) {
+            let pid = name.trim_end_matches(".tmp").rsplit('.').next().and_then(|p| p.parse::<u32>().ok());
+            if pid.is_some() {
+                let _ = std::fs::remove_file(&path);
+            }
+        }
     }
 }
 
@@ -126,6 +147,12 @@ mod tests {
         let lock = FolderLock::acquire(&dir, "run").unwrap();
         assert!(std::fs::read_to_string(dir.join(LOCK_FILE)).unwrap().starts_with(&std::process::id().to_string()));
         drop(lock);
+        // The temporaries a killed writer left are swept when the lock is taken; other files stay.
+        std::fs::create_dir_all(dir.join("teacher")).unwrap();
+        std::fs::write(dir.join("teacher/teacher.json.4242.tmp"), "half").unwrap();
+        std::fs::write(dir.join("teacher/teacher.json"), "{}").unwrap();
+        drop(FolderLock::acquire(&dir, "run").unwrap());
+        assert!(!dir.join("teacher/teacher.json.4242.tmp").exists() && dir.join("teacher/teacher.json").exists());
         // A half-written lock (no pid) is stale too.
         std::fs::write(dir.join(LOCK_FILE), "").unwrap();
         assert!(FolderLock::acquire(&dir, "run").is_ok());
