@@ -40,14 +40,24 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> ArtifactError + '_ {
     move |source| ArtifactError::Io { path: path.to_path_buf(), source }
 }
 
+/// The temporary sibling process `pid` writes `path` through: `NAME.PID.tmp`.
+fn temporary_of(path: &Path, pid: u32) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".{pid}.tmp"));
+    path.with_file_name(name)
+}
+
+/// The process whose temporary (see [`temporary_of`]) the file `name` is, if it is one.
+pub(crate) fn temporary_owner(name: &str) -> Option<u32> {
+    name.strip_suffix(".tmp")?.rsplit('.').next()?.parse().ok()
+}
+
 /// Writes `bytes` to `path` through a temporary sibling and a rename; creates parent folders.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ArtifactError> {
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io_error(parent))?;
     }
-    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
+    let tmp = temporary_of(path, std::process::id());
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
         file.write_all(bytes)?;

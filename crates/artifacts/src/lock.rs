@@ -9,7 +9,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::ArtifactError;
+use crate::{ArtifactError, temporary_owner};
 
 /// The name of the lock file inside a run folder.
 pub const LOCK_FILE: &str = ".tsl.lock";
@@ -88,18 +88,13 @@ impl FolderLock {
 /// killed writer left in `folder` and below. Only the lock's holder writes there, so every other
 /// process's temporary is dead.
 fn sweep_temporaries(folder: &Path) {
-    let me = format!(".{}.tmp", std::process::id());
     let Ok(entries) = std::fs::read_dir(folder) else { return };
     for entry in entries.flatten() {
         let path = entry.path();
-        let name = entry.file_name().to_string_lossy().into_owned();
         if path.is_dir() {
             sweep_temporaries(&path);
-        } else if name.ends_with(".tmp") && !name.ends_with(&me) {
-            let pid = name.trim_end_matches(".tmp").rsplit('.').next().and_then(|p| p.parse::<u32>().ok());
-            if pid.is_some() {
-                let _ = std::fs::remove_file(&path);
-            }
+        } else if temporary_owner(&entry.file_name().to_string_lossy()).is_some_and(|pid| pid != std::process::id()) {
+            let _ = std::fs::remove_file(&path);
         }
     }
 }

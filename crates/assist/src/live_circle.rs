@@ -130,11 +130,6 @@ impl CircleLive {
         self.steps
     }
 
-    /// The arm in control and its joints.
-    pub fn arm(&self) -> (&Arm, &[f64]) {
-        (&self.agents[self.active].arm, &self.q)
-    }
-
     /// The base, every joint and the effector of the arm in control.
     pub fn joints(&self) -> Vec<[f64; 2]> {
         self.agents[self.active].arm.chain.joint_positions(&self.q)

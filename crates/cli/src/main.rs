@@ -186,11 +186,7 @@ fn play(args: PlayArgs) -> Result<()> {
         );
     }
     if let Some(player) = &args.player {
-        let driver = match options.driver {
-            Driver::Keyboard => "keyboard",
-            Driver::Script(_) => "script",
-            Driver::Replay(_) => "replay",
-        };
+        let driver = options.driver.name();
         // The session only reads the run folder; saving the games writes into it.
         let _lock = run.lock(&format!("play --player {player}"))?;
         eprintln!("wrote {}", run.save_played(player, &setup.scene, driver)?.display());

@@ -58,6 +58,11 @@ impl RunDir {
     pub fn record(&self, stage: &str) -> PathBuf {
         self.root.join("records").join(format!("{stage}.json"))
     }
+    /// A file of CoachGAN's (`tsl coachgan`): `isv.json` (the expert's contacts),
+    /// `teacher_{generator,critic}.json`, `students/NAME/generator.json`.
+    pub fn coachgan(&self, file: &str) -> PathBuf {
+        self.root.join("coachgan").join(file)
+    }
     /// The Tennis games people played with `tsl play --games N --player NAME`, one file each.
     pub fn people(&self) -> PathBuf {
         self.root.join("people")

@@ -79,8 +79,6 @@ fn circle_scene(ctx: &Context, agent: &str, ghost: bool) -> Result<CircleLive> {
         return Err(unknown_agent(&ctx.config.path, agent, students));
     }
     let device = ctx.device()?;
-    let hint = format!("train-teacher --config {}", ctx.config.path.display());
-    require(&ctx.dir.teacher(), &hint)?;
     let teacher_decoder = load_teacher(ctx, &device)?;
     let teacher_mlp = DenseMlp::from_mlp(teacher_decoder.mlp());
     let latent = teacher_mlp.input_dim() - cfg.teacher.links.len();

@@ -258,9 +258,8 @@ pub fn write(
 
 /// CoachGAN beside the TSL on the same serves (`tsl coachgan`).
 fn coachgan_table(page: &mut Report, summary: &TennisSummary) {
-    if summary.coachgan.is_empty() {
-        return;
-    }
+    // The teacher's, the expert's and the test sizes are the same in every student's row.
+    let Some(first) = summary.coachgan.values().next() else { return };
     let mut rows = Vec::new();
     for (name, c) in &summary.coachgan {
         let f = |v: f64| format!("{v:.4}");
@@ -289,23 +288,20 @@ fn coachgan_table(page: &mut Report, summary: &TennisSummary) {
             ]);
         }
     }
-    if let Some(c) = summary.coachgan.values().next() {
-        rows.push(vec![
-            "CoachGAN teacher (4R)".into(),
-            "-".into(),
-            format!("{:.4}", c.teacher_proposal_error_p50),
-            "-".into(),
-            format!("{:.3} (interception)", c.teacher_interception),
-        ]);
-        rows.push(vec![
-            "PPO expert (sees P_wall)".into(),
-            "-".into(),
-            "-".into(),
-            "-".into(),
-            format!("{:.3} (first return)", c.expert_first_return),
-        ]);
-    }
-    let c = summary.coachgan.values().next().expect("not empty");
+    rows.push(vec![
+        "CoachGAN teacher (4R)".into(),
+        "-".into(),
+        format!("{:.4}", first.teacher_proposal_error_p50),
+        "-".into(),
+        format!("{:.3} (interception)", first.teacher_interception),
+    ]);
+    rows.push(vec![
+        "PPO expert (sees P_wall)".into(),
+        "-".into(),
+        "-".into(),
+        "-".into(),
+        format!("{:.3} (first return)", first.expert_first_return),
+    ]);
     page.heading("CoachGAN beside the TSL (the paper's Sect. 3)")
         .table(&["method", "transfer (s)", "proposal error / L p50", "p90", "ball back at the wall"], &rows);
     page.paragraph(&format!(
@@ -313,6 +309,6 @@ fn coachgan_table(page: &mut Report, summary: &TennisSummary) {
          held-out contacts. The last column is over the same {} serves for every row: for CoachGAN the arm \
          moves at its joint-speed limit to its proposal when the ball crosses the line and holds it there; for \
          the TSL students and the expert, whether the first ball came back.",
-        c.proposals, c.heldout_contacts, c.serves
+        first.proposals, first.heldout_contacts, first.serves
     ));
 }

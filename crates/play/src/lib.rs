@@ -34,6 +34,17 @@ pub enum Driver {
     Replay(PathBuf),
 }
 
+impl Driver {
+    /// `keyboard`, `script` or `replay`: shown in the UI and saved with a player's games.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Keyboard => "keyboard",
+            Self::Script(_) => "script",
+            Self::Replay(_) => "replay",
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct PlayOptions {
     pub driver: Driver,
@@ -144,39 +155,20 @@ impl Queue {
         })
     }
 
-    /// Applies the next input; false when there is none left.
-    pub fn advance(&mut self, session: &mut Session) -> Result<bool> {
+    /// Applies the next input and returns it; `None` when there is none left.
+    pub fn advance(&mut self, session: &mut Session) -> Result<Option<LiveInput>> {
         match self {
             Self::Script(inputs) => match inputs.next() {
-                Some(input) => session.apply(&input).map(|()| true),
-                None => Ok(false),
+                Some(input) => session.apply(&input).map(|()| Some(input)),
+                None => Ok(None),
             },
             Self::Replay(recording, at) => match recording.ticks.get(*at) {
                 Some((line, tick)) => {
                     *at += 1;
-                    session.replay(&recording.path, *line, tick).map(|()| true)
+                    session.replay(&recording.path, *line, tick).map(|()| Some(tick.input.clone()))
                 }
-                None => Ok(false),
+                None => Ok(None),
             },
-        }
-    }
-
-    /// The code of the input just applied, for the z panel.
-    pub fn last_code(&self) -> Option<Vec<f64>> {
-        let input = match self {
-            Self::Script(_) => return None,
-            Self::Replay(recording, at) => &recording.ticks.get(at.checked_sub(1)?)?.1.input,
-        };
-        match input {
-            LiveInput::Step { z } => Some(z.clone()),
-            _ => None,
-        }
-    }
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Script(_) => "script",
-            Self::Replay(..) => "replay",
         }
     }
 }
@@ -193,7 +185,7 @@ pub fn play(scene: &mut LiveScene, header: &SessionHeader, options: &PlayOptions
     if options.headless {
         let mut session = Session::new(scene, header, options)?;
         let queue = queue.as_mut().expect("checked above");
-        while !session.done() && queue.advance(&mut session)? {}
+        while !session.done() && queue.advance(&mut session)?.is_some() {}
         return session.finish(0, start, replay);
     }
     terminal::check_size()?;

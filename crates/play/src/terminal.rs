@@ -91,7 +91,7 @@ pub fn run(session: &mut Session, mut queue: Option<Queue>, options: &PlayOption
     let _restore = Restore;
     let dt = Duration::from_secs_f64(session.scene.dt());
     let keyboard = queue.is_none();
-    let driver = queue.as_ref().map_or("keyboard", Queue::name);
+    let driver = options.driver.name();
     let mut keys =
         Keys { z: vec![0.0; session.scene.latent_dim()], paused: false, quit: false, pending: VecDeque::new() };
     let start = Instant::now();
@@ -119,12 +119,12 @@ pub fn run(session: &mut Session, mut queue: Option<Queue>, options: &PlayOption
                     Some(input) => session.apply(&input)?,
                     None => session.apply(&LiveInput::Step { z: keys.z.clone() })?,
                 },
-                Some(q) => {
-                    finished = !q.advance(session)?;
-                    if let Some(z) = q.last_code() {
-                        keys.z = z;
-                    }
-                }
+                Some(q) => match q.advance(session)? {
+                    // The z panel shows the code the script or recording gave.
+                    Some(LiveInput::Step { z }) => keys.z = z,
+                    Some(_) => {}
+                    None => finished = true,
+                },
             }
             next_step += dt;
             // After a stall (a slow frame, a suspended terminal) the game goes on from now

@@ -104,7 +104,7 @@ fn made_with(c: &CoachGanConfig) -> String {
 
 /// The expert's contacts, made once per setting.
 fn isv_file(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<IsvFile> {
-    let path = ctx.dir.root().join("coachgan/isv.json");
+    let path = ctx.dir.coachgan("isv.json");
     if path.exists() {
         let file: IsvFile = tsl_artifacts::read_json(&path)?;
         if file.made_with == made_with(c) {
@@ -148,13 +148,16 @@ fn losses(history: &[StepRecord], part: &str) -> Vec<f64> {
     history.iter().map(|r| r.part(part)).collect()
 }
 
-/// The teacher pair, trained once per setting.
-fn teacher_pair(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<(Decoder, Decoder, CoachGanTeacherRecord)> {
+/// The teacher pair, trained on `data`'s training contacts once per setting.
+fn teacher_pair(
+    ctx: &Context<TennisRun>,
+    c: &CoachGanConfig,
+    data: &IsvFile,
+) -> Result<(Decoder, Decoder, CoachGanTeacherRecord)> {
     let cfg = &ctx.config.config;
     let device = ctx.device()?;
     let (robot, links) = (&cfg.teacher.robot, &cfg.teacher.links);
-    let paths =
-        [ctx.dir.root().join("coachgan/teacher_generator.json"), ctx.dir.root().join("coachgan/teacher_critic.json")];
+    let paths = [ctx.dir.coachgan("teacher_generator.json"), ctx.dir.coachgan("teacher_critic.json")];
     let record: Option<CoachGanTeacherRecord> = ctx.load_record("coachgan_teacher", "coachgan").ok();
     let key = format!("{} hidden {:?} noise {} teacher {:?}", made_with(c), c.hidden, c.noise_dim, c.teacher);
     if let Some(r) = record.filter(|r| r.made_with == key && paths.iter().all(|p| p.exists())) {
@@ -163,7 +166,7 @@ fn teacher_pair(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<(Decoder
         let critic = load_decoder(&paths[1], &expect, &device)?.0;
         return Ok((generator, critic, r));
     }
-    let data = IsvData::new(&isv_file(ctx, c)?.train);
+    let data = IsvData::new(&data.train);
     let start = Instant::now();
     let autodiff = device.clone().autodiff();
     let (pair, history) = train_teacher_pair(
@@ -233,8 +236,8 @@ pub fn coachgan(ctx: &Context<TennisRun>, name: &str) -> Result<CoachGanStudentR
     let c = config(ctx)?;
     let robot = cfg.student_robot(name)?;
     let device = ctx.device()?;
-    let (teacher_gen, critic, teacher) = teacher_pair(ctx, c)?;
     let data = isv_file(ctx, c)?;
+    let (teacher_gen, critic, teacher) = teacher_pair(ctx, c, &data)?;
 
     let start = Instant::now();
     let seed = ctx.seed_for(&format!("coachgan student {name}"));
@@ -250,7 +253,7 @@ pub fn coachgan(ctx: &Context<TennisRun>, name: &str) -> Result<CoachGanStudentR
     let generator = generator.valid();
     let transfer_seconds = seconds(start);
     let links = robot.arm.chain.links();
-    let path = ctx.dir.root().join(format!("coachgan/students/{name}/generator.json"));
+    let path = ctx.dir.coachgan(&format!("students/{name}/generator.json"));
     save_checkpoint(&generator, &path, meta(ctx, name, links, &generator, "coachgan student generator"))?;
 
     let length: f64 = cfg.teacher.links.iter().sum();

@@ -30,7 +30,7 @@ pub struct TransferRecord {
 pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {
     let cfg = &ctx.config.config;
     let path = ctx.dir.teacher();
-    require(&path, "train-teacher")?;
+    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
     let expect =
         Expectation { task: Some(&cfg.task), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
     Ok(load_decoder(&path, &expect, device)?.0)
