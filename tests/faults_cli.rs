@@ -98,8 +98,6 @@ fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
 }
 
 #[test]
-#[ignore = "finds a real fault not yet mended: a kill between PPO's optimiser-file write and its \
-            sidecar's leaves an `optimizer_hash` mismatch, and the rerun refuses to resume"]
 fn a_killed_expert_training_resumes_to_its_total() {
     let dir = scratch("faults-ppo");
     let cfg = config(
@@ -119,4 +117,76 @@ fn a_killed_expert_training_resumes_to_its_total() {
     assert_eq!(ra["env_steps"], 24576);
     assert_eq!(rb["env_steps"], ra["env_steps"]);
     assert_eq!(rb["updates"], ra["updates"]);
+}
+
+/// A tmpfs mounted for one test, unmounted when dropped (also when the test fails).
+struct Tmpfs(std::path::PathBuf);
+
+impl Tmpfs {
+    /// Mounts a tmpfs at `dir`; `None` (the reason printed) where mounting is not allowed.
+    fn mount(dir: &Path) -> Option<Self> {
+        std::fs::create_dir_all(dir).unwrap();
+        let o = Command::new("mount").args(["-t", "tmpfs", "-o", "size=64m", "tmpfs"]).arg(dir).output();
+        match o {
+            Ok(o) if o.status.success() => Some(Self(dir.to_path_buf())),
+            Ok(o) => {
+                eprintln!("skipped: cannot mount a tmpfs (run as root): {}", String::from_utf8_lossy(&o.stderr).trim());
+                None
+            }
+            Err(e) => {
+                eprintln!("skipped: no `mount` command: {e}");
+                None
+            }
+        }
+    }
+
+    /// Shrinks the tmpfs to what it holds plus `free_kib`.
+    fn leave_free(&self, free_kib: u64) {
+        let df = Command::new("df").args(["--output=used", "-k"]).arg(&self.0).output().unwrap();
+        let used: u64 = String::from_utf8_lossy(&df.stdout).lines().nth(1).unwrap().trim().parse().unwrap();
+        let size = format!("remount,size={}k", used + free_kib);
+        assert!(Command::new("mount").args(["-o", &size]).arg(&self.0).status().unwrap().success());
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// A full disk stops a stage with a one-line error naming the file and leaves the previous run's
+/// artefacts as they were, with no temporary behind.
+#[test]
+fn a_full_disk_stops_a_stage_and_leaves_the_previous_files_whole() {
+    let dir = scratch("faults-disk");
+    let cfg = "configs/circle-small.toml";
+    let done = dir.join("done");
+    for stage in ["gen-expert", "train-teacher"] {
+        let o = tsl(&[stage, "--config", cfg, "--out", done.to_str().unwrap()]);
+        assert!(o.status.success(), "{stage}: {}", stderr(&o));
+    }
+    let Some(disk) = Tmpfs::mount(&dir.join("disk")) else { return };
+    let out = disk.0.join("run");
+    assert!(Command::new("cp").arg("-r").arg(&done).arg(&out).status().unwrap().success());
+    let before: Vec<(String, Vec<u8>)> =
+        files_under(&out).into_iter().map(|f| (f.clone(), std::fs::read(out.join(&f)).unwrap())).collect();
+    let weights = std::fs::metadata(out.join("teacher/teacher.safetensors")).unwrap().len();
+    // Room for the lock and the small files, not for a second copy of the teacher's weights.
+    let free_kib = 12;
+    assert!(weights > 2 * 1024 * free_kib, "the weights ({weights} B) would fit");
+    disk.leave_free(free_kib);
+    let o = tsl(&["train-teacher", "--config", cfg, "--out", out.to_str().unwrap()]);
+    let error = stderr(&o);
+    assert!(!o.status.success(), "train-teacher wrote {weights} B into {free_kib} KiB");
+    assert_eq!(error.matches("No space left on device").count(), 1, "said once: {error}");
+    assert!(error.contains(&out.display().to_string()), "the error names no file: {error}");
+    assert_eq!(error.trim().lines().count(), 1, "{error}");
+    let after: Vec<(String, Vec<u8>)> =
+        files_under(&out).into_iter().map(|f| (f.clone(), std::fs::read(out.join(&f)).unwrap())).collect();
+    let names = |files: &[(String, Vec<u8>)]| files.iter().map(|(f, _)| f.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&after), names(&before), "files added or lost (temporaries, the lock)");
+    for ((name, a), (_, b)) in before.iter().zip(&after) {
+        assert!(a == b, "{name} changed");
+    }
 }

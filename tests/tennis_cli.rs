@@ -9,6 +9,26 @@ fn small_config() -> String {
     root().join("configs/tennis-small.toml").to_string_lossy().into_owned()
 }
 
+/// The small config's expert cannot learn in its budget (it checks the plumbing); this test
+/// checks the learning: the real Tennis config for 1M env steps (about 20 s on 2 cores) more than
+/// doubles the training return. Measured when written: 0.38 over the first five updates, 0.96 over
+/// the last five; with the advantage sign flipped, 0.38 to 0.30.
+#[test]
+fn the_tennis_expert_learns_in_a_million_steps() {
+    let dir = scratch("tennis-learns");
+    let real = root().join("configs/tennis.toml").to_string_lossy().into_owned();
+    let cfg = edited_config(&dir, &real, "total_env_steps = 16_000_000", "total_env_steps = 1_048_576");
+    let out = dir.join("run");
+    let o = tsl(&["train-expert", "--config", &cfg, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let history = read_json(&out.join("expert/policy.json"))["history"].as_array().unwrap().clone();
+    let mean_return = |updates: &[serde_json::Value]| {
+        updates.iter().map(|u| u["mean_return"].as_f64().unwrap()).sum::<f64>() / updates.len() as f64
+    };
+    let (first, last) = (mean_return(&history[..5]), mean_return(&history[history.len() - 5..]));
+    assert!(last >= 0.75 && last >= 2.0 * first, "training return {first:.3} -> {last:.3}");
+}
+
 #[test]
 fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     let dir = scratch("tennis-run");
@@ -97,8 +117,13 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
             assert!(row["mean_bounces"][player].as_f64().unwrap() >= 1.0, "{kind} {player}");
             assert!(row["random_init_mean_bounces"][player].as_f64().unwrap() >= 1.0, "{kind} {player}");
         }
+        // The range is that of the z curve's mean impact heights.
+        let heights: Vec<f64> =
+            row["z_curve"].as_array().unwrap().iter().filter_map(|p| p["mean_impact"].as_f64()).collect();
+        let spread = heights.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - heights.iter().copied().fold(f64::INFINITY, f64::min);
         let range = row["z_impact_range_m"].as_f64().unwrap();
-        assert!(range >= 0.0, "{kind}: range {range}");
+        assert!((range - spread).abs() < 1e-12, "{kind}: range {range}, the curve spans {spread}");
         if let Some(rho) = row["z_impact_spearman"].as_f64() {
             assert!(rho.abs() <= 1.0, "{kind}: spearman {rho}");
         }

@@ -54,11 +54,13 @@ pub fn files_under(dir: &Path) -> Vec<String> {
     out
 }
 
-/// Files that hold wall-clock times by design: the stage records, the summary and report, the
-/// expert's report, and the PPO checkpoint's sidecar (its training history) and optimiser state
-/// (burnpack lays the tensors' data out in hash order).
+/// Files that hold wall-clock times by design, or whose bytes Burn does not fix: the stage
+/// records, the summary and report, the expert's report, and the PPO checkpoint's sidecar (its
+/// training history, and the parameter ids Burn draws from the OS; drawing them from the seed
+/// instead changes the order in which Burn's lazy parameters are initialised, and so the whole
+/// training) and optimiser state (burnpack lays the tensors' data out in hash order).
 pub fn holds_timings(file: &str) -> bool {
     file.starts_with("records/")
-        || ["summary.json", "report.html", "expert.json", "expert/policy.json", "expert/policy.optim.bpk"]
-            .contains(&file)
+        || (file.starts_with("expert/policy.") && file.ends_with(".optim.bpk"))
+        || ["summary.json", "report.html", "expert.json", "expert/policy.json"].contains(&file)
 }

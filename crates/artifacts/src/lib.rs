@@ -34,10 +34,14 @@ impl ArtifactError {
     pub fn invalid(path: &Path, field: &str, message: impl Display) -> Self {
         Self::Invalid { path: path.to_path_buf(), field: field.to_string(), message: message.to_string() }
     }
+
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Self::Io { path: path.to_path_buf(), source }
+    }
 }
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> ArtifactError + '_ {
-    move |source| ArtifactError::Io { path: path.to_path_buf(), source }
+    move |source| ArtifactError::io(path, source)
 }
 
 /// The temporary sibling process `pid` writes `path` through: `NAME.PID.tmp`.

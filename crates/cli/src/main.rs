@@ -276,13 +276,26 @@ fn main_result() -> Result<()> {
     Ok(())
 }
 
+/// The error in one line: the outermost context first, then the causes, each cause left out when
+/// the message before it already ends with it (errors that print their source, such as a file's
+/// I/O error, would otherwise say it twice).
+fn one_line(error: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in error.chain().map(|c| c.to_string()) {
+        if line.is_empty() {
+            line = cause;
+        } else if !line.ends_with(&cause) {
+            line = format!("{line}: {cause}");
+        }
+    }
+    line
+}
+
 fn main() -> ExitCode {
     match main_result() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the outermost context first, then the causes.
-            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("error: {}", chain.join(": "));
+            eprintln!("error: {}", one_line(&e));
             ExitCode::FAILURE
         }
     }

@@ -59,7 +59,14 @@ fn weights_path(meta_path: &Path) -> PathBuf {
 /// Writes `model`'s weights atomically to `meta_path`'s `.safetensors` sibling; returns that
 /// file's name and content hash, for the caller's metadata.
 pub fn save_weights<M: Module>(model: &M, meta_path: &Path) -> Result<(String, String), ModelError> {
-    let weights = weights_path(meta_path);
+    save_weights_as(model, &weights_path(meta_path))
+}
+
+/// Writes `model`'s weights atomically to `weights` (canonical SafeTensors); returns the file's
+/// name and content hash. For checkpoints that name their data file per save (PPO's), so that a
+/// kill between the data file and the sidecar leaves the old pair whole.
+pub fn save_weights_as<M: Module>(model: &M, weights: &Path) -> Result<(String, String), ModelError> {
+    let weights = weights.to_path_buf();
     let error = |e: &dyn std::fmt::Display| ModelError::Weights { path: weights.clone(), message: e.to_string() };
     let mut store = SafetensorsStore::from_bytes(None);
     model.save_into(&mut store).map_err(|e| error(&e))?;
@@ -129,19 +136,21 @@ fn check_size(meta_path: &Path, architecture: &Architecture) -> Result<(), Artif
         ],
         Architecture::Decoder(shape) => vec![shape.clone()],
     };
+    check_shapes(meta_path, "architecture", &shapes)
+}
+
+/// Refuses networks, described by `field` of the sidecar `meta_path`, with a zero or absurd width
+/// or too many weights in all, before anything is allocated for them.
+pub fn check_shapes(meta_path: &Path, field: &str, shapes: &[MlpShape]) -> Result<(), ArtifactError> {
     let mut weights = 0usize;
-    for shape in &shapes {
+    for shape in shapes {
         if shape.0.len() < 2 || shape.0.iter().any(|&w| w == 0 || w > MAX_WIDTH) {
-            return Err(ArtifactError::invalid(
-                meta_path,
-                "architecture",
-                format!("widths {:?} out of range", shape.0),
-            ));
+            return Err(ArtifactError::invalid(meta_path, field, format!("widths {:?} out of range", shape.0)));
         }
         weights = shape.0.windows(2).fold(weights, |n, w| n.saturating_add(w[0].saturating_mul(w[1])));
     }
     if weights > MAX_WEIGHTS {
-        return Err(ArtifactError::invalid(meta_path, "architecture", format!("{weights} weights is too many")));
+        return Err(ArtifactError::invalid(meta_path, field, format!("{weights} weights is too many")));
     }
     Ok(())
 }

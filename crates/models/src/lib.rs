@@ -30,8 +30,8 @@ mod vae_training;
 
 pub use batch_parts::{BatchPart, batch_gradients};
 pub use checkpoint::{
-    Architecture, CheckpointMeta, Expectation, canonical_safetensors, load_cvae, load_decoder, load_weights,
-    save_checkpoint, save_weights,
+    Architecture, CheckpointMeta, Expectation, canonical_safetensors, check_shapes, load_cvae, load_decoder,
+    load_weights, save_checkpoint, save_weights, save_weights_as,
 };
 pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 pub use dense::DenseMlp;

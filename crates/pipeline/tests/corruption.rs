@@ -1,16 +1,18 @@
 //! Damaged files are refused, never a panic, an abort or an allocation blow-up: thousands of
-//! randomly damaged checkpoint sidecars and weights, datasets and configs, each loaded the way
-//! the pipeline loads it.
+//! randomly damaged checkpoint sidecars and weights, PPO checkpoints (sidecar, weights, Adam's
+//! state), datasets and configs, each loaded the way the pipeline loads it.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use tsl_envs::{Arm, CircleExpert, CircleTask, Dataset};
+use tsl_envs::pendulum::Pendulum;
+use tsl_envs::{Arm, CircleExpert, CircleTask, Dataset, VecEnv};
 use tsl_models::{
-    Architecture, CheckpointMeta, Decoder, DeviceKind, Expectation, MlpShape, load_decoder, save_checkpoint,
+    Architecture, CheckpointMeta, Decoder, DeviceKind, Expectation, MlpShape, Silent, load_decoder, save_checkpoint,
 };
+use tsl_ppo::{Ppo, PpoConfig};
 
 /// The intact files every case starts from.
 struct Fixture {
@@ -46,6 +48,21 @@ fn fixture() -> &'static Fixture {
         let arm = Arm::new("4r", LINKS.to_vec(), None, 0.65, 1.0).unwrap();
         let expert = CircleExpert { trajectories: 3, steps_per_trajectory: 8, ..CircleExpert::default() };
         expert.dataset(&CircleTask::paper(), &arm, 3, "abc").unwrap().save(&dir.join("dataset.json")).unwrap();
+        // Two PPO checkpoints after one update each (the data files named by update).
+        for (name, seed) in [("policy", 1), ("otherpolicy", 2)] {
+            let mut env = Pendulum::new(2);
+            let config = PpoConfig {
+                total_env_steps: 2 * 16,
+                num_steps: 16,
+                num_minibatches: 2,
+                update_epochs: 1,
+                hidden: vec![16, 16],
+                seed,
+                ..Default::default()
+            };
+            let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 2, &device.clone().autodiff());
+            ppo.train(&mut env, Some(&dir.join(format!("{name}.json"))), &mut Silent).unwrap();
+        }
         let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/circle-small.toml");
         std::fs::copy(config, dir.join("config.toml")).unwrap();
         Fixture { dir }
@@ -58,7 +75,36 @@ enum File {
     Weights,
     Dataset,
     Config,
+    PpoSidecar,
+    PpoWeights,
+    PpoOptimizer,
 }
+
+impl File {
+    fn name(self) -> &'static str {
+        match self {
+            File::Sidecar => "model.json",
+            File::Weights => "model.safetensors",
+            File::Dataset => "dataset.json",
+            File::Config => "config.toml",
+            File::PpoSidecar => "policy.json",
+            File::PpoWeights => "policy.u000001.safetensors",
+            File::PpoOptimizer => "policy.u000001.optim.bpk",
+        }
+    }
+
+    /// Data files whose hash the sidecar holds: every change is refused.
+    fn hashed(self) -> bool {
+        matches!(self, File::Weights | File::PpoWeights | File::PpoOptimizer)
+    }
+
+    fn sidecar(self) -> &'static str {
+        if matches!(self, File::PpoSidecar | File::PpoWeights | File::PpoOptimizer) { "policy" } else { "model" }
+    }
+}
+
+const FILES: [File; 7] =
+    [File::Sidecar, File::Weights, File::Dataset, File::Config, File::PpoSidecar, File::PpoWeights, File::PpoOptimizer];
 
 #[derive(Debug, Clone)]
 enum Damage {
@@ -70,7 +116,7 @@ enum Damage {
     Insert(f64, Vec<u8>),
     /// The other model's weights behind this sidecar.
     SwapWeights,
-    /// A width of the sidecar's architecture replaced by this.
+    /// The first hidden width of the sidecar's network replaced by this.
     Width(usize),
 }
 
@@ -85,7 +131,7 @@ fn damage() -> impl Strategy<Value = Damage> {
 }
 
 fn file() -> impl Strategy<Value = File> {
-    prop_oneof![Just(File::Sidecar), Just(File::Weights), Just(File::Dataset), Just(File::Config)]
+    prop::sample::select(FILES.to_vec())
 }
 
 fn at(len: usize, share: f64) -> usize {
@@ -98,16 +144,10 @@ fn damaged(case: &Path, file: File, damage: &Damage) -> bool {
     let src = &fixture().dir;
     let _ = std::fs::remove_dir_all(case);
     std::fs::create_dir_all(case).unwrap();
-    for name in ["model.json", "model.safetensors", "other.safetensors", "dataset.json", "config.toml"] {
+    for name in FILES.map(File::name).into_iter().chain(["other.safetensors", "otherpolicy.u000001.safetensors"]) {
         std::fs::copy(src.join(name), case.join(name)).unwrap();
     }
-    let name = match file {
-        File::Sidecar => "model.json",
-        File::Weights => "model.safetensors",
-        File::Dataset => "dataset.json",
-        File::Config => "config.toml",
-    };
-    let path = case.join(name);
+    let path = case.join(file.name());
     let mut bytes = std::fs::read(&path).unwrap();
     let before = bytes.clone();
     match damage {
@@ -123,13 +163,20 @@ fn damaged(case: &Path, file: File, damage: &Damage) -> bool {
             bytes.splice(i..i, extra.iter().copied());
         }
         Damage::SwapWeights => {
-            std::fs::copy(case.join("other.safetensors"), case.join("model.safetensors")).unwrap();
+            let (this, other) = match file.sidecar() {
+                "policy" => (File::PpoWeights.name(), "otherpolicy.u000001.safetensors"),
+                _ => (File::Weights.name(), "other.safetensors"),
+            };
+            std::fs::copy(case.join(other), case.join(this)).unwrap();
             return true;
         }
         Damage::Width(w) => {
-            let text = std::fs::read_to_string(case.join("model.json")).unwrap();
-            let text = text.replacen("16", &w.to_string(), 1);
-            std::fs::write(case.join("model.json"), text).unwrap();
+            // The first width after the sidecar's first `[` or `"hidden"`: a hidden layer's.
+            let sidecar = case.join(format!("{}.json", file.sidecar()));
+            let text = std::fs::read_to_string(&sidecar).unwrap();
+            let from = text.find("\"hidden\"").unwrap_or(0);
+            let i = from + text[from..].find("16").expect("a width of 16");
+            std::fs::write(&sidecar, format!("{}{w}{}", &text[..i], &text[i + 2..])).unwrap();
             return *w != 16;
         }
     }
@@ -137,9 +184,9 @@ fn damaged(case: &Path, file: File, damage: &Damage) -> bool {
     // The weights are protected by their hash; a JSON file cut before its last non-blank byte is
     // never whole (a TOML file cut in its last comment still is).
     let cut_json = matches!(damage, Damage::Truncate(_))
-        && matches!(file, File::Sidecar | File::Dataset)
+        && matches!(file, File::Sidecar | File::Dataset | File::PpoSidecar)
         && before[bytes.len()..].iter().any(|b| !b.is_ascii_whitespace());
-    bytes != before && (file == File::Weights || cut_json)
+    bytes != before && (file.hashed() || cut_json)
 }
 
 /// Loads every file of `case` as the pipeline does; Err if any is refused.
@@ -149,6 +196,10 @@ fn load(case: &Path) -> Result<(), String> {
     load_decoder(&case.join("model.json"), &expect, &device).map_err(|e| e.to_string())?;
     Dataset::load(&case.join("dataset.json"), "4r", &LINKS).map_err(|e| e.to_string())?;
     tsl_pipeline::AnyConfig::load(&case.join("config.toml")).map_err(|e| e.to_string())?;
+    // As `train-expert` resumes, then acting as the evaluation does.
+    let ppo = Ppo::resume(&case.join("policy.json"), &device.clone().autodiff()).map_err(|e| e.to_string())?;
+    let obs = vec![0.5f32; ppo.policy().obs_dim()];
+    ppo.agent().act(&obs);
     Ok(())
 }
 

@@ -1,14 +1,21 @@
-//! PPO checkpoints: the policy's SafeTensors weights, Adam's state (`NAME.optim.bpk`, burnpack)
-//! and a JSON sidecar holding what is needed to act (normaliser statistics) and to resume (config,
-//! env steps, reward scaler, the policy's parameter ids that key Adam's state). The two data files
-//! are written first and all three atomically; the sidecar names the data files by hash.
+//! PPO checkpoints: the policy's SafeTensors weights, Adam's state (burnpack) and a JSON sidecar
+//! holding what is needed to act (normaliser statistics) and to resume (config, env steps, reward
+//! scaler, the policy's parameter ids that key Adam's state).
+//!
+//! Each save writes its two data files under names of their own, `NAME.uUPDATES.safetensors` and
+//! `NAME.uUPDATES.optim.bpk`, then the sidecar `NAME.json` that names them with their hashes, each
+//! atomically; only then are the previous save's data files removed. A training run is resumed
+//! from this checkpoint, so a kill between two of the writes must leave a whole one: with fixed
+//! data-file names, a SIGKILL after the new optimiser file but before the new sidecar left an
+//! `optimizer_hash` mismatch, and the rerun refused to resume (found by killing a real
+//! `tsl train-expert`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 use tsl_artifacts::{ArtifactError, check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic};
-use tsl_models::{Trainer, load_weights, save_weights, with_param_ids};
+use tsl_models::{MlpShape, Trainer, check_shapes, load_weights, save_weights_as, with_param_ids};
 
 use crate::PpoError;
 use crate::config::PpoConfig;
@@ -66,21 +73,66 @@ pub struct UpdateRecord {
     pub approx_kl: f64,
 }
 
-/// Writes `policy` to `meta_path`'s `.safetensors` sibling and `meta` to `meta_path`.
+/// Writes `policy` to `meta_path`'s data file for `meta.updates`, then `meta` to `meta_path`, then
+/// removes the data files of earlier saves.
 pub fn save_policy(
     policy: &Policy,
     meta_path: &Path,
     mut meta: PpoCheckpointMeta,
 ) -> Result<PpoCheckpointMeta, PpoError> {
-    (meta.weights_file, meta.weights_hash) = save_weights(policy, meta_path)?;
+    (meta.weights_file, meta.weights_hash) = save_weights_as(policy, &data_path(meta_path, meta.updates, WEIGHTS))?;
     write_json_atomic(meta_path, &meta)?;
+    remove_stale_data(meta_path, &meta)?;
     Ok(meta)
+}
+
+const WEIGHTS: &str = "safetensors";
+const OPTIMIZER: &str = "optim.bpk";
+
+/// `NAME.uUPDATES.EXT` beside the sidecar `NAME.json`.
+fn data_path(meta_path: &Path, updates: usize, extension: &str) -> PathBuf {
+    meta_path.with_extension(format!("u{updates:06}.{extension}"))
+}
+
+/// Removes the data files beside `meta_path` of its own kind (`NAME.*.safetensors`,
+/// `NAME.*.optim.bpk`, and the fixed-name `NAME.safetensors` of older checkpoints) that `meta`
+/// does not name: those of earlier saves, and of a save killed before its sidecar.
+fn remove_stale_data(meta_path: &Path, meta: &PpoCheckpointMeta) -> Result<(), PpoError> {
+    let (Some(dir), Some(stem)) = (meta_path.parent(), meta_path.file_stem().and_then(|s| s.to_str())) else {
+        return Ok(());
+    };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let listing = std::fs::read_dir(dir).map_err(|e| ArtifactError::io(dir, e))?;
+    for entry in listing.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = name.strip_prefix(stem).is_some_and(|rest| {
+            rest.starts_with('.') && [WEIGHTS, OPTIMIZER].iter().any(|ext| rest.ends_with(&format!(".{ext}")))
+        });
+        if ours && name != meta.weights_file && name != meta.optimizer_file {
+            std::fs::remove_file(entry.path()).map_err(|e| ArtifactError::io(&entry.path(), e))?;
+        }
+    }
+    Ok(())
 }
 
 /// Reads a checkpoint, checking the weights against the sidecar's hash and the architecture; the
 /// policy gets the saved parameter ids when the sidecar has them.
 pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoCheckpointMeta), PpoError> {
     let meta: PpoCheckpointMeta = read_json(meta_path)?;
+    let (obs, act, hidden) = (meta.obs_dim, meta.action_dim, &meta.config.hidden);
+    let shapes = [MlpShape::new(obs, hidden, act), MlpShape::new(obs, hidden, 1)];
+    check_shapes(meta_path, "obs_dim, action_dim, config.hidden", &shapes)?;
+    if let Some(norm) = &meta.obs_norm
+        && (norm.mean.len() != obs || norm.var.len() != obs)
+    {
+        let (m, v) = (norm.mean.len(), norm.var.len());
+        return Err(ArtifactError::invalid(
+            meta_path,
+            "obs_norm",
+            format!("{m} means, {v} variances for {obs} inputs"),
+        )
+        .into());
+    }
     let policy = Policy::new(meta.obs_dim, meta.action_dim, &meta.config.hidden, meta.config.init_log_std, device);
     let mut policy = load_weights(policy, meta_path, &meta.weights_file, &meta.weights_hash)?;
     if !meta.param_ids.is_empty() {
@@ -91,14 +143,14 @@ pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoChec
     Ok((policy, meta))
 }
 
-fn optimizer_path(meta_path: &Path) -> std::path::PathBuf {
-    meta_path.with_extension("optim.bpk")
-}
-
-/// Writes `optimizer`'s state atomically to `meta_path`'s `.optim.bpk` sibling; returns that
-/// file's name and content hash, for the sidecar.
-pub(crate) fn save_optimizer(optimizer: &Trainer, meta_path: &Path) -> Result<(String, String), PpoError> {
-    let path = optimizer_path(meta_path);
+/// Writes `optimizer`'s state atomically to `meta_path`'s optimiser file for `updates`; returns
+/// that file's name and content hash, for the sidecar.
+pub(crate) fn save_optimizer(
+    optimizer: &Trainer,
+    meta_path: &Path,
+    updates: usize,
+) -> Result<(String, String), PpoError> {
+    let path = data_path(meta_path, updates, OPTIMIZER);
     let bytes = optimizer.state_bytes()?;
     write_atomic(&path, &bytes)?;
     Ok((path.file_name().unwrap_or_default().to_string_lossy().into_owned(), content_hash(&bytes)))

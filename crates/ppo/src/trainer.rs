@@ -159,7 +159,7 @@ impl Ppo {
     /// Writes a checkpoint (weights, Adam's state and metadata, each atomically, metadata last) at
     /// `meta_path`.
     pub fn save(&self, meta_path: &Path) -> Result<PpoCheckpointMeta, PpoError> {
-        let (optimizer_file, optimizer_hash) = save_optimizer(&self.optimizer, meta_path)?;
+        let (optimizer_file, optimizer_hash) = save_optimizer(&self.optimizer, meta_path, self.updates)?;
         let meta = PpoCheckpointMeta {
             label: self.label.clone(),
             config: self.config.clone(),

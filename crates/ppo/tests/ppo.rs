@@ -108,6 +108,47 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A save killed after its data files but before its sidecar leaves the previous checkpoint
+/// whole: each save names its data files by update, and the next complete save removes the
+/// orphans and the files it replaced.
+#[test]
+fn a_save_killed_before_its_sidecar_leaves_the_previous_checkpoint_whole() {
+    let dir = std::env::temp_dir().join(format!("tsl-ppo-kill-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("policy.json");
+    let config = PpoConfig {
+        total_env_steps: 4 * 32 * 2,
+        num_steps: 32,
+        num_minibatches: 2,
+        update_epochs: 1,
+        ..Default::default()
+    };
+    let listing = || {
+        let mut names: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        names
+    };
+    let mut env = Pendulum::new(4);
+    let device = device();
+    let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+    let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device);
+    ppo.train(&mut env, Some(&path), &mut Silent).unwrap();
+    let saved = ["policy.json", "policy.u000002.optim.bpk", "policy.u000002.safetensors"];
+    assert_eq!(listing(), saved, "the first update's files were not removed");
+    // The kill: the next update's data files are on disk (here damaged ones), its sidecar is not.
+    for name in ["policy.u000003.optim.bpk", "policy.u000003.safetensors"] {
+        std::fs::write(dir.join(name), b"half a save").unwrap();
+    }
+    let mut resumed = Ppo::resume(&path, &device).expect("the previous checkpoint resumes");
+    assert_eq!(resumed.updates, 2);
+    resumed.config.total_env_steps = 4 * 32 * 3;
+    resumed.train(&mut env, Some(&path), &mut Silent).unwrap();
+    assert_eq!(listing(), ["policy.json", "policy.u000003.optim.bpk", "policy.u000003.safetensors"]);
+    assert_eq!(Ppo::resume(&path, &device).unwrap().updates, 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// PPO's Pendulum-v1 settings for `steps` env steps.
 fn pendulum_config(steps: usize) -> PpoConfig {
     PpoConfig {
