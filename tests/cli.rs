@@ -37,8 +37,27 @@ fn run_writes_the_contract_and_is_reproducible() {
         s["distance_ratio"]["p50"].as_f64().unwrap() < 0.5 * s["random_init_distance_ratio"]["p50"].as_f64().unwrap()
     );
 
+    // Steering for seconds: the contract, and the steering phase beats an untrained decoder too.
+    let st = &s["steering"];
+    assert_eq!((st["steps"].as_u64(), st["samples"].as_u64()), (Some(30), Some(100)));
+    let share = st["in_region_share"].as_f64().unwrap();
+    assert!(share > 0.0 && share <= 1.0, "in-region share {share}");
+    let p50 = st["distance_ratio_final"]["p50"].as_f64().unwrap();
+    assert!(p50 > 0.0 && p50 < 0.5 * st["random_init_distance_ratio_final"]["p50"].as_f64().unwrap(), "{st}");
+    assert!(st["in_region_distance_ratio_final"]["p99"].as_f64().is_some());
+    for arm in ["teacher", "student"] {
+        let n = st["null_space_share"][arm].as_f64().unwrap();
+        assert!(n > 0.0 && n < 1.0, "null-space share of the {arm}: {n}");
+    }
+    assert_eq!(st["in_region_by_step"]["p50"].as_array().unwrap().len(), 30);
+    let record = read_json(&a.join("records/transfer_4r.json"));
+    assert_eq!(record["steering_phase"], serde_json::json!([20, 5]));
+    assert_eq!(record["loss"].as_array().unwrap().len(), 60 + 20, "both phases' steps are recorded");
+
     let html = std::fs::read_to_string(a.join("report.html")).unwrap();
-    for plot in ["teacher_loss", "teacher_latent", "tsl_loss_4r", "distance_4r", "baselines_4r", "arms_4r"] {
+    for plot in
+        ["teacher_loss", "teacher_latent", "tsl_loss_4r", "distance_4r", "baselines_4r", "arms_4r", "steering_4r"]
+    {
         let svg = a.join(format!("plots/{plot}.svg"));
         assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"), "{}", svg.display());
         assert!(html.contains(&format!("plots/{plot}.svg")), "report shows {plot}");

@@ -60,6 +60,12 @@ impl CircleTask {
         [r * a.cos(), r * a.sin()]
     }
 
+    /// Whether `p` lies in the region (boundary included), for an arm of length `l`.
+    pub fn contains(&self, p: [f64; 2], l: f64) -> bool {
+        let (r, a) = (p[0].hypot(p[1]), p[1].atan2(p[0]));
+        (self.inner_radius * l..=self.outer_radius * l).contains(&r) && (self.angle_min..=self.angle_max).contains(&a)
+    }
+
     /// A start configuration of `arm`: a sampled point reached with the posture term.
     pub fn sample_start(&self, arm: &Arm, rng: &mut Rng) -> Result<Vec<f64>, ArmError> {
         arm.reach(self.sample_point(arm.total_length(), rng))
@@ -212,7 +218,13 @@ mod tests {
         for p in &pts {
             let r = p[0].hypot(p[1]);
             assert!((0.5..=0.8).contains(&r) && p[0] >= 0.0 && p[1] >= 0.0);
+            assert!(task.contains(*p, 1.0));
         }
+        // Outside: too close, too far, below the x axis, beyond the angle; scaled with L.
+        for p in [[0.3, 0.3], [0.7, 0.7], [0.6, -0.05], [-0.05, 0.6]] {
+            assert!(!task.contains(p, 1.0), "{p:?}");
+        }
+        assert!(task.contains([1.3, 0.0], 2.0) && !task.contains([1.3, 0.0], 1.0));
         // Area-uniform: the outer half of the annulus by area holds about half the points.
         let r_mid = ((0.25f64 + 0.64) / 2.0).sqrt();
         let outer = pts.iter().filter(|p| p[0].hypot(p[1]) > r_mid).count();

@@ -86,7 +86,7 @@ pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult
     let student_arm = Arm::new("4r", vec![0.25; 4], None, task.middle_radius(), 1.0)?;
     device.seed(2);
     let teacher = Decoder::new(&MlpShape::new(7, &[64, 64], 5), &ad);
-    let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0 };
+    let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0, steering: None };
     let transfer = CircleTransfer::new(task, teacher_arm, student_arm, pool_cfg);
     let pool = transfer.start_pairs(&DenseMlp::from_mlp(teacher.mlp()), 1, &mut rng)?;
     let tsl_cfg =

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, CircleExpert, CircleTask};
-use tsl_models::{DeviceKind, VaeTrainingConfig};
-use tsl_transfer::{PoolConfig, TransferConfig};
+use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
+use tsl_transfer::{HandConfig, PoolConfig, PoolSteering, TransferConfig};
 
 use crate::settings::{Loaded, RunHeader, RunSettings};
 
@@ -33,6 +33,65 @@ pub struct Config {
     pub students: BTreeMap<String, RobotConfig>,
     #[serde(default)]
     pub direct: DirectConfig,
+    /// Steering for seconds (beyond the paper); absent: not measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering: Option<SteeringEval>,
+    /// A second training phase for steering (beyond the paper); absent: the paper's TSL only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_training: Option<SteeringTraining>,
+}
+
+/// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a moving z, from pairs
+/// that start together on IK postures as the steering evaluation's do (beyond the paper). The
+/// student goes on from the one-step one with a fresh optimiser.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringTraining {
+    pub steps: usize,
+    pub batch: usize,
+    pub horizon: usize,
+    /// Start pairs (each with its own code sequence).
+    pub pool_size: usize,
+    /// Pairs start after up to this many steered steps of the teacher (0: on the IK starts).
+    #[serde(default)]
+    pub max_steps: usize,
+    /// Share of the pool that holds one z over the horizon, made as the first phase's pairs
+    /// (its `burn_in_steps`, no posture noise); the rest are steered.
+    #[serde(default)]
+    pub held_share: f64,
+    #[serde(default)]
+    pub hand: HandConfig,
+    pub optim: OptimConfig,
+}
+
+impl SteeringTraining {
+    /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
+    /// student's widths are the first phase's) and its pool.
+    pub fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
+        let training = TransferConfig {
+            steps: self.steps,
+            batch: self.batch,
+            horizon: self.horizon,
+            optim: self.optim.clone(),
+            ..first.clone()
+        };
+        let steering =
+            PoolSteering { share: 1.0 - self.held_share, max_steps: self.max_steps, hand: self.hand.clone() };
+        // Every pair starts on IK postures, as the evaluations' do.
+        let pool =
+            PoolConfig { size: self.pool_size, posture_noise: 0.0, steering: Some(steering), ..first_pool.clone() };
+        (training, pool)
+    }
+}
+
+/// The steering evaluation: `samples` code sequences of `steps` actions from a simulated hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringEval {
+    pub samples: usize,
+    pub steps: usize,
+    #[serde(default)]
+    pub hand: HandConfig,
 }
 
 /// A Circle run's config.
@@ -110,6 +169,27 @@ impl RunSettings for Config {
         }
         if self.eval.samples == 0 || self.eval.steps == 0 {
             bail!("[eval]: samples and steps must be at least 1");
+        }
+        if let Some(steering) = &self.steering {
+            if steering.samples == 0 || steering.steps == 0 {
+                bail!("[steering]: samples and steps must be at least 1");
+            }
+            steering.hand.validate().map_err(|e| anyhow::anyhow!("[steering.hand]: {e}"))?;
+        }
+        if let Some(t) = &self.steering_training {
+            if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
+                bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");
+            }
+            t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training.hand]: {e}"))?;
+            if !(0.0..=1.0).contains(&t.held_share) {
+                bail!("[steering_training]: held_share must lie in [0, 1]");
+            }
+        }
+        if let Some(s) = &self.pool.steering {
+            if !(0.0..=1.0).contains(&s.share) {
+                bail!("[pool] `steering.share` must lie in [0, 1]");
+            }
+            s.hand.validate().map_err(|e| anyhow::anyhow!("[pool] `steering.hand`: {e}"))?;
         }
         if self.pool.size == 0 {
             bail!("[pool]: size must be at least 1");

@@ -122,6 +122,16 @@ pub fn write_all(
                 "The {name} TSL student against a randomly initialised student and the robot's own directly trained VAE (whose code means something else)."
             ),
         )?;
+        if let Some(steering) = &e.steering {
+            let steps = steering.tsl.distance_ratio.len();
+            save(
+                &format!("steering_{name}"),
+                crate::steering::steering_chart(name, steering, cfg.circle.dt)?,
+                format!(
+                    "Steering for seconds (beyond the paper): distance between teacher and {name} effectors while a simulated hand moves z every step, {steps} actions, in-region paths; TSL student against a random initialisation and the direct VAE."
+                ),
+            )?;
+        }
         let student_arm = cfg.student_arm(name)?;
         save(
             &format!("arms_{name}"),

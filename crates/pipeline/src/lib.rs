@@ -19,6 +19,7 @@ pub mod progress;
 mod report_page;
 pub mod settings;
 pub mod stages;
+pub mod steering;
 pub mod summary;
 pub mod task;
 pub mod tennis_config;

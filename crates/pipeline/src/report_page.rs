@@ -47,6 +47,26 @@ pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()>
             rows.push(row("direct VAE (own latent space)", d));
         }
         page.table(&["decoder", "p50", "p90", "p99", "max"], &rows);
+        if let Some(st) = &s.steering {
+            page.paragraph(&format!(
+                "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} samples; {:.0} % of the paths keep the teacher in the task region. Null-space share of the squared joint speed: teacher {:.3}, student {:.3}.",
+                st.steps,
+                st.steps as f64 * cfg.circle.dt,
+                st.samples,
+                100.0 * st.in_region_share,
+                st.null_space_share.teacher,
+                st.null_space_share.student
+            ));
+            let mut rows = vec![row("TSL student, all paths", &st.distance_ratio_final)];
+            if let Some(p) = &st.in_region_distance_ratio_final {
+                rows.push(row("TSL student, in-region paths", p));
+            }
+            rows.push(row("random init, all paths", &st.random_init_distance_ratio_final));
+            if let Some(d) = &st.direct_vae_distance_ratio_final {
+                rows.push(row("direct VAE, all paths", d));
+            }
+            page.table(&["after the last action", "p50", "p90", "p99", "max"], &rows);
+        }
         if let Some(secs) = s.direct_vae_train_s {
             page.paragraph(&format!(
                 "Direct VAE route (own expert data + VAE training): {secs:.2} s; TSL transfer: {:.2} s.",

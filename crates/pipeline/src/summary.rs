@@ -5,6 +5,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use tsl_report::Percentiles;
 
+use crate::steering::SteeringSummary;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub task: String,
@@ -43,4 +45,7 @@ pub struct StudentSummary {
     pub samples: usize,
     pub steps: usize,
     pub horizon: usize,
+    /// Steering for seconds (beyond the paper); absent when the config has no `[steering]`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub steering: Option<SteeringSummary>,
 }

@@ -17,3 +17,26 @@ fn the_tennis_config_sets_the_tasks_defaults() {
     }
     assert_eq!(from_file, default, "TennisConfig::default() is the setting the expert learned with");
 }
+
+/// A broken steering table is refused in one line naming the table and the field.
+#[test]
+fn broken_steering_tables_are_refused_naming_the_field() {
+    let base =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/circle-small.toml")).unwrap();
+    let dir = std::env::temp_dir().join(format!("tsl-configs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (from, to, expected) in [
+        ("samples = 100\nsteps = 30", "samples = 0\nsteps = 30", "[steering]: samples and steps"),
+        ("steps = 30\n", "steps = 30\nhand = { max_speed = -1.0 }\n", "max_speed"),
+        ("steps = 30\n", "steps = 30\nhand = { speed = 1.0 }\n", "speed"),
+        ("horizon = 5\n", "horizon = 0\n", "[steering_training]"),
+        ("pool_size = 512\n", "pool_size = 512\nheld_share = 2.0\n", "held_share"),
+    ] {
+        assert!(base.contains(from), "circle-small.toml has `{from}`");
+        let path = dir.join("broken.toml");
+        std::fs::write(&path, base.replacen(from, to, 1)).unwrap();
+        let error = format!("{:#}", AnyConfig::load(&path).err().unwrap_or_else(|| panic!("`{to}` was accepted")));
+        assert!(error.contains(expected) && !error.contains('\n'), "`{to}`: {error}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -23,8 +23,9 @@ use tsl_models::{DenseMlp, StepLoss};
 use tsl_rng::Rng;
 
 use crate::TransferError;
+use crate::hand::HandConfig;
 use crate::motion::JointMotion;
-use crate::rollout::{parallel_map, parallel_rollout};
+use crate::rollout::{parallel_map, parallel_rollout, parallel_steered};
 use crate::task::{StartPool, TransferTask};
 use crate::tsl_loss::{effector_distance, tsl_loss};
 
@@ -38,6 +39,23 @@ pub struct PoolConfig {
     pub size: usize,
     pub burn_in_steps: usize,
     pub posture_noise: f64,
+    /// Pairs recorded while z is steered (beyond the paper); absent: every pair holds its z.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering: Option<PoolSteering>,
+}
+
+/// Pairs from teacher rollouts under a moving z: a share of the pool starts at a state the
+/// teacher reached after up to `max_steps` steps of a [`HandConfig`] sequence (drawn among the
+/// steps at which its effector is in the task region), and the pair's codes go on changing over
+/// the horizon as the hand moved them. Their students start on the IK posture (no
+/// `posture_noise`), as in the steering evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoolSteering {
+    pub share: f64,
+    pub max_steps: usize,
+    #[serde(default)]
+    pub hand: HandConfig,
 }
 
 /// The Circle transfer from `teacher` to `student` in `region`.
@@ -57,6 +75,96 @@ impl CircleTransfer {
     /// Both arms' step: joint speeds, q' = q + dt a.
     pub fn motion(&self) -> JointMotion {
         JointMotion::Velocity { dt: self.region.dt }
+    }
+}
+
+/// The teacher's side of a batch of pairs: its states, the codes (`code_steps` per pair), its
+/// effector path over the horizon, and the effector points the students must reach.
+struct TeacherPart {
+    states: Vec<f64>,
+    codes: Vec<f32>,
+    path: Vec<f32>,
+    targets: Vec<[f64; 2]>,
+}
+
+impl TeacherPart {
+    fn extend(&mut self, other: TeacherPart) {
+        self.states.extend(other.states);
+        self.codes.extend(other.codes);
+        self.path.extend(other.path);
+        self.targets.extend(other.targets);
+    }
+
+    /// Records pair `b` of `path` (rollout blocks) taken at `step`, with `codes` for its steps.
+    fn push(&mut self, arm: &Arm, path: &[Vec<f64>], b: usize, step: usize, horizon: usize, codes: &[f32]) {
+        let n = arm.dof();
+        let q = &path[step][b * n..(b + 1) * n];
+        self.states.extend_from_slice(q);
+        self.targets.push(arm.chain.effector(q));
+        for later in &path[step..=step + horizon] {
+            let e = arm.chain.effector(&later[b * n..(b + 1) * n]);
+            self.path.extend([e[0] as f32, e[1] as f32]);
+        }
+        self.codes.extend_from_slice(codes);
+    }
+}
+
+impl CircleTransfer {
+    /// Teacher starts in the region, each decoding one code held for 0..=`burn_in_steps` steps
+    /// and the horizon (the paper's pairs).
+    fn held_pairs(
+        &self,
+        teacher: &DenseMlp,
+        size: usize,
+        horizon: usize,
+        code_steps: usize,
+        rng: &mut Rng,
+    ) -> Result<TeacherPart, TransferError> {
+        let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
+        let nt = arm.dof();
+        let latent = teacher.input_dim() - nt;
+        let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(arm.total_length(), rng)).collect();
+        let starts: Vec<f64> = parallel_map(&points, |_, p| arm.reach(*p))?.concat();
+        let codes = rng.normals_f32(size * latent);
+        let path = parallel_rollout(teacher, &starts, &codes, nt, latent, burn_in + horizon, self.motion());
+        let mut part = TeacherPart { states: vec![], codes: vec![], path: vec![], targets: vec![] };
+        for b in 0..size {
+            let step = rng.below(burn_in + 1);
+            let code = &codes[b * latent..(b + 1) * latent];
+            part.push(arm, &path, b, step, horizon, &code.repeat(code_steps));
+        }
+        Ok(part)
+    }
+
+    /// Teacher starts in the region steered by the hand for up to `max_steps` steps and the
+    /// horizon; each pair starts at a step drawn among those with the effector in the region.
+    fn steered_pairs(
+        &self,
+        teacher: &DenseMlp,
+        steering: &PoolSteering,
+        size: usize,
+        horizon: usize,
+        rng: &mut Rng,
+    ) -> Result<TeacherPart, TransferError> {
+        let arm = &self.teacher;
+        let (nt, length) = (arm.dof(), arm.total_length());
+        let latent = teacher.input_dim() - nt;
+        let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(length, rng)).collect();
+        let starts: Vec<f64> = parallel_map(&points, |_, p| arm.reach(*p))?.concat();
+        let steps = steering.max_steps + horizon;
+        let codes = steering.hand.codes(size, steps, latent, self.region.dt, rng);
+        let path = parallel_steered(teacher, &starts, &codes, nt, latent, self.motion());
+        let mut part = TeacherPart { states: vec![], codes: vec![], path: vec![], targets: vec![] };
+        for b in 0..size {
+            let inside: Vec<usize> = (0..=steering.max_steps)
+                .filter(|&t| self.region.contains(arm.chain.effector(&path[t][b * nt..(b + 1) * nt]), length))
+                .collect();
+            let step = if inside.is_empty() { 0 } else { inside[rng.below(inside.len())] };
+            let pair_codes: Vec<f32> =
+                (step..step + horizon).flat_map(|t| codes[t][b * latent..(b + 1) * latent].iter().copied()).collect();
+            part.push(arm, &path, b, step, horizon, &pair_codes);
+        }
+        Ok(part)
     }
 }
 
@@ -87,29 +195,20 @@ impl TransferTask for CircleTransfer {
         let (config, teacher_arm, student_arm) = (&self.pool, &self.teacher, &self.student);
         let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
         let latent = teacher.input_dim() - nt;
-        let points: Vec<[f64; 2]> =
-            (0..config.size).map(|_| self.region.sample_point(teacher_arm.total_length(), rng)).collect();
-        let starts: Vec<f64> = parallel_map(&points, |_, p| teacher_arm.reach(*p))?.concat();
-        let codes = rng.normals_f32(config.size * latent);
-        let path =
-            parallel_rollout(teacher, &starts, &codes, nt, latent, config.burn_in_steps + horizon, self.motion());
-        let mut teacher_states = Vec::with_capacity(config.size * nt);
-        let mut teacher_path = Vec::with_capacity(config.size * (horizon + 1) * 2);
-        let mut targets = Vec::with_capacity(config.size);
-        for b in 0..config.size {
-            let step = rng.below(config.burn_in_steps + 1);
-            let q = &path[step][b * nt..(b + 1) * nt];
-            teacher_states.extend_from_slice(q);
-            targets.push(teacher_arm.chain.effector(q));
-            for later in &path[step..=step + horizon] {
-                let e = teacher_arm.chain.effector(&later[b * nt..(b + 1) * nt]);
-                teacher_path.extend([e[0] as f32, e[1] as f32]);
-            }
+        let steered = config.steering.as_ref().map_or(0, |s| (s.share * config.size as f64).round() as usize);
+        // With steered pairs every pair carries a code per step (held pairs repeat theirs).
+        let code_steps = if config.steering.is_some() { horizon } else { 1 };
+        let mut part = self.held_pairs(teacher, config.size - steered, horizon, code_steps, rng)?;
+        if let Some(steering) = &config.steering {
+            part.extend(self.steered_pairs(teacher, steering, steered, horizon, rng)?);
         }
+        let TeacherPart { states: teacher_states, codes, path: teacher_path, targets } = part;
         let noise: Vec<f64> = (0..config.size * ns).map(|_| rng.normal() * config.posture_noise).collect();
+        let held = config.size - steered;
         let student_states = parallel_map(&targets, |b, target| -> Result<Vec<f64>, TransferError> {
             let q = student_arm.reach(*target)?;
-            if config.posture_noise == 0.0 {
+            // Steered pairs start on the student's IK posture, as the steering evaluation does.
+            if config.posture_noise == 0.0 || b >= held {
                 return Ok(q);
             }
             let noisy: Vec<f64> = q.iter().zip(&noise[b * ns..(b + 1) * ns]).map(|(a, n)| a + n).collect();
@@ -123,6 +222,7 @@ impl TransferTask for CircleTransfer {
             teacher_state_dim: nt,
             student_state_dim: ns,
             latent_dim: latent,
+            code_steps,
             horizon,
             path_width: 2,
             // IK that does not reach is an error here: the region lies inside both arms' reach.

@@ -41,27 +41,10 @@ pub fn evaluate_drift(
     seed: u64,
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {
+    let (teacher_starts, student_starts, mut rng) = coinciding_starts(task, teacher, student, samples, seed)?;
     let (teacher_arm, student_arm) = (&task.teacher, &task.student);
     let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
     let latent = teacher.input_dim() - nt;
-    if student.input_dim() != latent + ns || student.output_dim() != ns {
-        return Err(TransferError::Config(format!(
-            "the student decoder takes {} inputs and gives {}; robot `{}` needs {} and {}",
-            student.input_dim(),
-            student.output_dim(),
-            student_arm.name,
-            latent + ns,
-            ns
-        )));
-    }
-    let mut rng = Rng::seed_from(seed);
-    let mut teacher_starts = Vec::with_capacity(samples * nt);
-    let mut student_starts = Vec::with_capacity(samples * ns);
-    for _ in 0..samples {
-        let q = task.region.sample_start(teacher_arm, &mut rng)?;
-        student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
-        teacher_starts.extend(q);
-    }
     let codes = rng.normals_f32(samples * latent);
     let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.motion());
     let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.motion());
@@ -87,4 +70,44 @@ pub fn evaluate_drift(
         }
     }
     Ok(report)
+}
+
+/// Refuses a student decoder whose widths do not fit `task.student` and the teacher's code.
+fn check_student(task: &CircleTransfer, teacher: &DenseMlp, student: &DenseMlp) -> Result<(), TransferError> {
+    let ns = task.student.dof();
+    let latent = teacher.input_dim().saturating_sub(task.teacher.dof());
+    if student.input_dim() != latent + ns || student.output_dim() != ns {
+        return Err(TransferError::Config(format!(
+            "the student decoder takes {} inputs and gives {}; robot `{}` needs {} and {}",
+            student.input_dim(),
+            student.output_dim(),
+            task.student.name,
+            latent + ns,
+            ns
+        )));
+    }
+    Ok(())
+}
+
+/// Checks the student's widths, then draws `samples` teacher starts in the task region from
+/// `seed` and the student's IK posture on each one's effector point (row-major `[samples, dof]`
+/// each); returns them with the random stream, which goes on to draw the codes.
+pub(crate) fn coinciding_starts(
+    task: &CircleTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    samples: usize,
+    seed: u64,
+) -> Result<(Vec<f64>, Vec<f64>, Rng), TransferError> {
+    check_student(task, teacher, student)?;
+    let (teacher_arm, student_arm) = (&task.teacher, &task.student);
+    let mut rng = Rng::seed_from(seed);
+    let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
+    let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
+    for _ in 0..samples {
+        let q = task.region.sample_start(teacher_arm, &mut rng)?;
+        student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
+        teacher_starts.extend(q);
+    }
+    Ok((teacher_starts, student_starts, rng))
 }

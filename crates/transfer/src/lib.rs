@@ -12,6 +12,9 @@
 //! - [`train_student`]: the distillation for any task, run in `tsl_models::fit`.
 //! - [`evaluate_drift`]: the Circle Fig. 10 measurement (effector distance after 10 shared
 //!   commands).
+//! - [`evaluate_steering`] (file `steering.rs`, beyond the paper): the same comparison while a
+//!   simulated hand ([`HandConfig`], file `hand.rs`) moves z every step, for seconds, with the
+//!   null-space share of each arm's joint speed.
 //! - [`shadow_games`] and [`own_state_pairs`] (file `own_states.rs`, beyond the paper): Tennis
 //!   pairs at the states the student reaches when the teacher's games are replayed on it, for
 //!   DAgger-style rounds.
@@ -28,25 +31,29 @@ mod circle;
 mod coachgan;
 mod coachgan_isv;
 mod evaluate;
+mod hand;
 mod motion;
 mod own_states;
 mod rollout;
+mod steering;
 mod student;
 mod task;
 mod tennis;
 mod tennis_pairs;
 mod tsl_loss;
 
-pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
+pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig, PoolSteering};
 pub use coachgan::{
     AdversarialPair, CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, GanTraining, IsvData, IsvScale, Proposal, Proposer,
     critic_shape, generator_shape, train_student_generator, train_teacher_pair,
 };
 pub use coachgan_isv::{Interception, IsvSample, crossed, intercept, isv_samples};
 pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
+pub use hand::HandConfig;
 pub use motion::JointMotion;
 pub use own_states::{Shadow, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
-pub use rollout::decode_rollout;
+pub use rollout::{decode_rollout, decode_steered};
+pub use steering::{SteeringReport, evaluate_steering, null_space_share};
 pub use student::{TransferConfig, refine_student, train_student};
 pub use task::{StartPool, TransferTask};
 pub use tennis::{TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
@@ -68,6 +75,8 @@ pub enum TransferError {
 
 #[cfg(test)]
 mod coachgan_tests;
+#[cfg(test)]
+mod steering_tests;
 #[cfg(test)]
 mod tennis_tests;
 #[cfg(test)]

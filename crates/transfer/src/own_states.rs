@@ -148,6 +148,7 @@ pub fn own_state_pairs(
         teacher_state_dim: nt + BALL,
         student_state_dim: ns + BALL,
         latent_dim: games.first().map_or(1, TeacherGame::latent),
+        code_steps: 1,
         horizon,
         path_width: PATH_WIDTH + task.middle_links(),
         unreachable: 0,

@@ -1,5 +1,5 @@
-//! Running a decoder as a controller in plain Rust (the same z for every step), and spreading
-//! the work of building start pairs over the cores.
+//! Running a decoder as a controller in plain Rust (the same z for every step, or a z per step
+//! as a hand on a stick gives it), and spreading the work of building start pairs over the cores.
 
 use tsl_models::DenseMlp;
 
@@ -17,12 +17,36 @@ pub fn decode_rollout(
     steps: usize,
     motion: JointMotion,
 ) -> Vec<Vec<f64>> {
+    decode_with(decoder, starts, dof, steps, motion, |_| codes)
+}
+
+/// [`decode_rollout`] with a code per step: `codes[t]` (`[batch, latent]`) drives step t, so
+/// `codes.len()` steps are taken.
+pub fn decode_steered(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    codes: &[Vec<f32>],
+    dof: usize,
+    motion: JointMotion,
+) -> Vec<Vec<f64>> {
+    decode_with(decoder, starts, dof, codes.len(), motion, |t| &codes[t])
+}
+
+fn decode_with<'a>(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    dof: usize,
+    steps: usize,
+    motion: JointMotion,
+    code_at: impl Fn(usize) -> &'a [f32],
+) -> Vec<Vec<f64>> {
     let batch = starts.len() / dof;
     let latent = decoder.input_dim() - dof;
-    assert_eq!(codes.len(), batch * latent, "one code per start");
     let mut states = vec![starts.to_vec()];
     let mut input = vec![0.0f32; batch * (latent + dof)];
-    for _ in 0..steps {
+    for t in 0..steps {
+        let codes = code_at(t);
+        assert_eq!(codes.len(), batch * latent, "one code per start");
         let current = states.last().expect("starts are there");
         for b in 0..batch {
             let row = &mut input[b * (latent + dof)..(b + 1) * (latent + dof)];
@@ -51,13 +75,40 @@ pub(crate) fn parallel_rollout(
     steps: usize,
     motion: JointMotion,
 ) -> Vec<Vec<f64>> {
+    parallel_rows(starts, dof, steps, |a, b| {
+        decode_rollout(decoder, &starts[a * dof..b * dof], &codes[a * latent..b * latent], dof, steps, motion)
+    })
+}
+
+/// [`decode_steered`] split over the cores by rows.
+pub(crate) fn parallel_steered(
+    decoder: &DenseMlp,
+    starts: &[f64],
+    codes: &[Vec<f32>],
+    dof: usize,
+    latent: usize,
+    motion: JointMotion,
+) -> Vec<Vec<f64>> {
+    parallel_rows(starts, dof, codes.len(), |a, b| {
+        let part: Vec<Vec<f32>> = codes.iter().map(|c| c[a * latent..b * latent].to_vec()).collect();
+        decode_steered(decoder, &starts[a * dof..b * dof], &part, dof, motion)
+    })
+}
+
+/// Runs `rollout(first_row, end_row)` on every core over consecutive rows of `starts` and joins
+/// the `steps + 1` state blocks back in row order.
+fn parallel_rows(
+    starts: &[f64],
+    dof: usize,
+    steps: usize,
+    rollout: impl Fn(usize, usize) -> Vec<Vec<f64>> + Sync,
+) -> Vec<Vec<f64>> {
     let rows: Vec<usize> = (0..starts.len() / dof).collect();
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).max(1);
     let chunk = rows.len().div_ceil(workers).max(1);
     let parts: Vec<&[usize]> = rows.chunks(chunk).collect();
     let pieces = parallel_map(&parts, |_, part| -> Result<Vec<Vec<f64>>, std::convert::Infallible> {
-        let (a, b) = (part[0], part[part.len() - 1] + 1);
-        Ok(decode_rollout(decoder, &starts[a * dof..b * dof], &codes[a * latent..b * latent], dof, steps, motion))
+        Ok(rollout(part[0], part[part.len() - 1] + 1))
     })
     .unwrap_or_else(|never| match never {});
     (0..=steps).map(|t| pieces.iter().flat_map(|p| p[t].iter().copied()).collect()).collect()

@@ -78,14 +78,19 @@ pub fn refine_student<T: TransferTask + Sync>(
     let loss = |student: &Decoder, idx: &Vec<usize>, part: BatchPart| {
         let idx = &idx[part.rows(idx.len())];
         let size = idx.len();
-        let z = rows(&pool.codes, latent, idx);
+        let codes = rows(&pool.codes, latent * pool.code_steps, idx);
+        // Step i's code: the pair's one code, or its i-th when z was being steered.
+        let z_at = |i: usize| match pool.code_steps {
+            1 => codes.clone(),
+            _ => codes.clone().slice([0..size, latent * i..latent * (i + 1)]),
+        };
         let path = rows(&pool.teacher_path, width * (horizon + 1), idx);
         let teacher_path: Vec<Tensor<2>> =
             (0..=horizon).map(|i| path.clone().slice([0..size, width * i..width * (i + 1)])).collect();
         let mut state = rows(&pool.student, ns, idx);
         let mut terms = vec![task.terms(&model, state.clone(), None, teacher_path[0].clone())];
-        for target in &teacher_path[1..] {
-            let action = student.forward(z.clone(), state.clone());
+        for (i, target) in teacher_path[1..].iter().enumerate() {
+            let action = student.forward(z_at(i), state.clone());
             state = task.step(&model, state, action.clone(), target);
             terms.push(task.terms(&model, state.clone(), Some(action), target.clone()));
         }
@@ -98,6 +103,12 @@ pub fn refine_student<T: TransferTask + Sync>(
 
 fn check_pool<T: TransferTask>(task: &T, pool: &StartPool, config: &TransferConfig) -> Result<(), TransferError> {
     let (ns, width, horizon) = (task.student_state_dim(), task.path_width(), config.horizon);
+    if pool.code_steps != 1 && pool.code_steps != horizon {
+        return Err(TransferError::Config(format!(
+            "the start pool holds {} codes per pair; a horizon of {horizon} needs 1 or {horizon}",
+            pool.code_steps
+        )));
+    }
     if pool.student_state_dim != ns || pool.path_width != width || pool.horizon != horizon {
         return Err(TransferError::Config(format!(
             "the start pool was built for student states of {} values, paths of {} per step and horizon {}, \

@@ -163,6 +163,7 @@ pub(crate) fn build_pairs(
         teacher_state_dim: nt + BALL,
         student_state_dim: ns + BALL,
         latent_dim: latent,
+        code_steps: 1,
         horizon,
         path_width: PATH_WIDTH + task.middle_links(),
         unreachable,

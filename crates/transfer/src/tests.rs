@@ -5,11 +5,11 @@ use tsl_rng::Rng;
 
 use super::*;
 
-fn cpu() -> Device {
+pub(crate) fn cpu() -> Device {
     DeviceKind::Ndarray.device().unwrap()
 }
 
-fn arms() -> (CircleTask, Arm, Arm) {
+pub(crate) fn arms() -> (CircleTask, Arm, Arm) {
     let task = CircleTask::paper();
     let teacher = Arm::new("5r", vec![0.2; 5], None, task.middle_radius(), 1.0).unwrap();
     let student = Arm::new("4r", vec![0.25; 4], None, task.middle_radius(), 1.0).unwrap();
@@ -29,7 +29,7 @@ pub(crate) fn device_rng() -> std::sync::MutexGuard<'static, ()> {
     LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-fn random_teacher(seed: u64) -> Decoder {
+pub(crate) fn random_teacher(seed: u64) -> Decoder {
     let device = cpu();
     let _rng = device_rng();
     device.seed(seed);
@@ -44,7 +44,7 @@ fn pool(
     horizon: usize,
     seed: u64,
 ) -> StartPool {
-    circle(PoolConfig { size, burn_in_steps, posture_noise })
+    circle(PoolConfig { size, burn_in_steps, posture_noise, steering: None })
         .start_pairs(teacher, horizon, &mut Rng::seed_from(seed))
         .unwrap()
 }
@@ -79,7 +79,7 @@ fn a_student_identical_to_the_teacher_does_not_drift() {
         region,
         teacher_arm.clone(),
         teacher_arm,
-        PoolConfig { size: 1, burn_in_steps: 0, posture_noise: 0.0 },
+        PoolConfig { size: 1, burn_in_steps: 0, posture_noise: 0.0, steering: None },
     );
     let report = evaluate_drift(&same, &teacher, &teacher, 50, 10, 5, 2).unwrap();
     assert!(report.distance_ratio.iter().all(|d| *d < 1e-5), "{:?}", &report.distance_ratio[..5]);
@@ -102,7 +102,7 @@ pub(crate) fn small_transfer() -> TransferConfig {
 
 #[test]
 fn tsl_training_reduces_the_drift() {
-    let task = circle(PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05 });
+    let task = circle(PoolConfig { size: 512, burn_in_steps: 2, posture_noise: 0.05, steering: None });
     let teacher = DenseMlp::from_mlp(random_teacher(6).mlp());
     let pool = pool(&teacher, 512, 2, 0.05, 2, 7);
     let transfer = small_transfer();
@@ -131,7 +131,7 @@ fn tsl_training_reduces_the_drift() {
 
 #[test]
 fn a_pool_for_another_horizon_is_refused() {
-    let task = circle(PoolConfig { size: 8, burn_in_steps: 0, posture_noise: 0.0 });
+    let task = circle(PoolConfig { size: 8, burn_in_steps: 0, posture_noise: 0.0, steering: None });
     let teacher = DenseMlp::from_mlp(random_teacher(11).mlp());
     let pool = pool(&teacher, 8, 0, 0.0, 1, 12);
     let transfer = TransferConfig {

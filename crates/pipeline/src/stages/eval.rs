@@ -7,11 +7,12 @@ use std::time::Instant;
 use anyhow::{Context as _, Result};
 use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_report::percentiles;
-use tsl_transfer::{DriftReport, evaluate_drift};
+use tsl_transfer::{DriftReport, evaluate_drift, evaluate_steering};
 
 use super::teacher::{ExpertRecord, VaeRecord};
 use super::transfer::{TransferRecord, circle_transfer, load_teacher, require};
 use super::{Context, seconds};
+use crate::steering::{SteeringEvals, SteeringSummary};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
 
 /// The drift of one student and of its baselines, on identical starts and codes.
@@ -20,6 +21,8 @@ pub struct StudentEval {
     pub tsl: DriftReport,
     pub random_init: DriftReport,
     pub direct: Option<DriftReport>,
+    /// The steering evaluation, when the config has `[steering]`.
+    pub steering: Option<SteeringEvals>,
 }
 
 fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEval>> {
@@ -35,21 +38,38 @@ fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEv
         let drift = |student: &DenseMlp, keep: usize| {
             evaluate_drift(&task, &teacher, student, cfg.eval.samples, cfg.eval.steps, eval_seed, keep)
         };
+        let steer = |student: &DenseMlp| {
+            cfg.steering
+                .as_ref()
+                .map(|st| {
+                    let seed = ctx.seed_for("steering");
+                    evaluate_steering(&task, &teacher, student, &st.hand, st.samples, st.steps, seed)
+                })
+                .transpose()
+        };
         let path = ctx.dir.student(name);
         require(&path, &format!("transfer --student {name}"))?;
-        let (student, _) = load_decoder(&path, &expect, &device)?;
-        let tsl = drift(&DenseMlp::from_mlp(student.mlp()), cfg.eval.examples)?;
+        let (decoder, _) = load_decoder(&path, &expect, &device)?;
+        let student = DenseMlp::from_mlp(decoder.mlp());
+        let tsl = drift(&student, cfg.eval.examples)?;
+        let steered = steer(&student)?;
         device.seed(ctx.seed_for(&format!("random init {name}")));
-        let random = Decoder::new(&student.shape(), &device);
-        let random_init = drift(&DenseMlp::from_mlp(random.mlp()), cfg.eval.examples)?;
+        let random = DenseMlp::from_mlp(Decoder::new(&decoder.shape(), &device).mlp());
+        let random_init = drift(&random, cfg.eval.examples)?;
+        let random_steered = steer(&random)?;
         let direct_path = ctx.dir.direct(name);
-        let direct = if direct_path.exists() {
+        let (direct, direct_steered) = if direct_path.exists() {
             let (direct, _) = load_decoder(&direct_path, &expect, &device)?;
-            Some(drift(&DenseMlp::from_mlp(direct.mlp()), 0)?)
+            let direct = DenseMlp::from_mlp(direct.mlp());
+            (Some(drift(&direct, 0)?), steer(&direct)?)
         } else {
-            None
+            (None, None)
         };
-        out.push(StudentEval { name: name.clone(), tsl, random_init, direct });
+        let steering = match (steered, random_steered) {
+            (Some(tsl), Some(random_init)) => Some(SteeringEvals { tsl, random_init, direct: direct_steered }),
+            _ => None,
+        };
+        out.push(StudentEval { name: name.clone(), tsl, random_init, direct, steering });
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -86,6 +106,7 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
                 samples: e.tsl.distance_ratio.len(),
                 steps: ctx.config.config.eval.steps,
                 horizon: record.horizon,
+                steering: e.steering.as_ref().map(SteeringSummary::new).transpose()?,
             },
         );
         transfers.insert(e.name.clone(), record);

@@ -7,7 +7,7 @@ use anyhow::{Result, bail};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
-use tsl_transfer::{CircleTransfer, DISTANCE_RATIO, TransferTask, train_student};
+use tsl_transfer::{CircleTransfer, DISTANCE_RATIO, TransferTask, refine_student, train_student};
 
 use super::{Context, seconds};
 use crate::config::Config;
@@ -20,6 +20,10 @@ pub struct TransferRecord {
     pub pool_seconds: f64,
     pub steps: usize,
     pub horizon: usize,
+    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
+    /// steps follow the first phase's in `loss` and `distance_ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_phase: Option<(usize, usize)>,
     pub final_loss: f64,
     /// Per step: TSL loss and mean effector distance after the horizon / L.
     pub loss: Vec<f64>,
@@ -61,7 +65,7 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
     )?;
     let pool_seconds = seconds(start);
-    let (student, history) = train_student(
+    let (mut student, mut history) = train_student(
         &task,
         &pool,
         &cfg.transfer,
@@ -69,6 +73,24 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         ctx.seed_for(&format!("tsl {name}")),
         &mut ctx.bars.clone(),
     )?;
+    let mut pool_seconds = pool_seconds;
+    if let Some(phase) = &cfg.steering_training {
+        let (training, pool_config) = phase.phase(&cfg.transfer, &cfg.pool);
+        let steered = CircleTransfer { pool: pool_config, ..task.clone() };
+        let pool_start = Instant::now();
+        let teacher = DenseMlp::from_mlp(teacher.mlp());
+        let pool = steered.start_pairs(
+            &teacher,
+            training.horizon,
+            &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}"))),
+        )?;
+        pool_seconds += seconds(pool_start);
+        let seed = ctx.seed_for(&format!("steering tsl {name}"));
+        let (refined, more) =
+            refine_student(&steered, &pool, &training, student, &device, seed, &mut ctx.bars.clone())?;
+        student = refined;
+        history.extend(more);
+    }
     let seconds = seconds(start);
     let meta = CheckpointMeta {
         task: cfg.task.clone(),
@@ -88,6 +110,7 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         pool_seconds,
         steps: cfg.transfer.steps,
         horizon: cfg.transfer.horizon,
+        steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
         final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
         loss: history.iter().map(|r| r.loss).collect(),
         distance_ratio: history.iter().map(|r| r.part(DISTANCE_RATIO)).collect(),
