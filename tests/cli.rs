@@ -75,7 +75,7 @@ fn run_writes_the_contract_and_is_reproducible() {
     let files = common::files_under(&a);
     assert!(files.iter().any(|f| f.ends_with("students/4r/student.safetensors")));
     for f in files.iter().filter(|f| !common::holds_timings(f)) {
-        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs between runs");
+        common::assert_same_file(f, &a, &b);
     }
 }
 

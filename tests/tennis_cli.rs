@@ -43,12 +43,9 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     assert!(o.status.success(), "{}", stderr(&o));
     let files = common::files_under(&out);
     assert!(files.iter().any(|f| f.ends_with("teachers/aim/teacher.safetensors")));
+    assert!(files.iter().any(|f| f.ends_with(".optim.bpk")), "Adam's state is compared too");
     for f in files.iter().filter(|f| !common::holds_timings(f)) {
-        assert_eq!(
-            std::fs::read(out.join(f)).unwrap(),
-            std::fs::read(again.join(f)).unwrap(),
-            "{f} differs between runs"
-        );
+        common::assert_same_file(f, &out, &again);
     }
 
     let report = read_json(&out.join("expert.json"));

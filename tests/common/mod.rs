@@ -54,13 +54,28 @@ pub fn files_under(dir: &Path) -> Vec<String> {
     out
 }
 
-/// Files that hold wall-clock times by design, or whose bytes Burn does not fix: the stage
-/// records, the summary and report, the expert's report, and the PPO checkpoint's sidecar (its
-/// training history, and the parameter ids Burn draws from the OS; drawing them from the seed
-/// instead changes the order in which Burn's lazy parameters are initialised, and so the whole
-/// training) and optimiser state (burnpack lays the tensors' data out in hash order).
+/// Files that hold wall-clock times by design: the stage records, the summary and report, and
+/// the expert's report.
 pub fn holds_timings(file: &str) -> bool {
-    file.starts_with("records/")
-        || (file.starts_with("expert/policy.") && file.ends_with(".optim.bpk"))
-        || ["summary.json", "report.html", "expert.json", "expert/policy.json"].contains(&file)
+    file.starts_with("records/") || ["summary.json", "report.html", "expert.json"].contains(&file)
+}
+
+/// Asserts that the files `file` of two runs of the same config and seed are the same bytes,
+/// the PPO checkpoint's sidecar with its training clock (`train_seconds`, each update's
+/// `seconds`) left out.
+pub fn assert_same_file(file: &str, a: &Path, b: &Path) {
+    let (x, y) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
+    if file == "expert/policy.json" {
+        let clockless = |bytes: &[u8]| {
+            let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+            v.as_object_mut().unwrap().remove("train_seconds").expect("a training clock");
+            for update in v["history"].as_array_mut().unwrap() {
+                update.as_object_mut().unwrap().remove("seconds").expect("an update's clock");
+            }
+            v
+        };
+        assert_eq!(clockless(&x), clockless(&y), "{file} differs between runs beyond its clock");
+    } else {
+        assert!(x == y, "{file} differs between runs");
+    }
 }

@@ -23,6 +23,7 @@ mod device;
 mod error;
 mod grad_clip;
 mod mlp;
+mod optimizer_state;
 mod param_ids;
 mod tensors;
 mod train;

@@ -208,6 +208,19 @@ impl Trainer {
         Ok(bytes.to_vec())
     }
 
+    /// [`state_bytes`](Self::state_bytes) with the parameters named by their place among `ids`
+    /// (the model's [`param_ids`](crate::param_ids), in visit order) and the entries in name
+    /// order: the same state gives the same bytes in every process.
+    pub fn state_bytes_by_place(&self, ids: &[u64]) -> Result<Vec<u8>, ModelError> {
+        crate::optimizer_state::by_place(self.state_bytes()?, ids)
+    }
+
+    /// Loads a state from [`state_bytes_by_place`](Self::state_bytes_by_place) for a model whose
+    /// parameter ids are `ids` (in visit order; a freshly built model's will do).
+    pub fn load_state_by_place(&mut self, bytes: Vec<u8>, ids: &[u64]) -> Result<(), ModelError> {
+        self.load_state(crate::optimizer_state::by_id(bytes, ids)?)
+    }
+
     /// Replaces Adam's state by one from [`state_bytes`](Self::state_bytes). It applies to the
     /// parameters with the saved ids, so give the model its saved ids first
     /// ([`with_param_ids`](crate::with_param_ids)); the settings (weight decay, clipping) stay this

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 use tsl_artifacts::{ArtifactError, check_field, content_hash, read_bytes, read_json, write_atomic, write_json_atomic};
-use tsl_models::{MlpShape, Trainer, check_shapes, load_weights, save_weights_as, with_param_ids};
+use tsl_models::{MlpShape, Trainer, check_shapes, load_weights, param_ids, save_weights_as, with_param_ids};
 
 use crate::PpoError;
 use crate::config::PpoConfig;
@@ -43,10 +43,15 @@ pub struct PpoCheckpointMeta {
     /// One entry per update so far.
     #[serde(default)]
     pub history: Vec<UpdateRecord>,
-    /// Ids of the policy's parameters in visit order: Adam's state is keyed by them, so a resumed
-    /// policy takes them back. Empty in checkpoints older than the saved optimiser state.
+    /// Ids of the policy's parameters in visit order, in checkpoints whose Adam state is keyed
+    /// by them (written before `optimizer_by_place`): a resumed policy takes them back. Empty
+    /// otherwise.
     #[serde(default)]
     pub param_ids: Vec<u64>,
+    /// Adam's state names the parameters by their place in visit order (not by Burn's ids, which
+    /// Burn draws from the OS), so the file is the same bytes run after run.
+    #[serde(default)]
+    pub optimizer_by_place: bool,
     /// Adam's state beside the sidecar and its content hash; empty when the checkpoint has none
     /// (older checkpoints), and a resume then starts Adam afresh.
     #[serde(default)]
@@ -147,24 +152,32 @@ pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoChec
 /// that file's name and content hash, for the sidecar.
 pub(crate) fn save_optimizer(
     optimizer: &Trainer,
+    policy: &Policy,
     meta_path: &Path,
     updates: usize,
 ) -> Result<(String, String), PpoError> {
     let path = data_path(meta_path, updates, OPTIMIZER);
-    let bytes = optimizer.state_bytes()?;
+    let bytes = optimizer.state_bytes_by_place(&param_ids(policy))?;
     write_atomic(&path, &bytes)?;
     Ok((path.file_name().unwrap_or_default().to_string_lossy().into_owned(), content_hash(&bytes)))
 }
 
-/// Loads the optimiser state `meta` names into `optimizer`, checking it against `optimizer_hash`;
-/// does nothing for a checkpoint without one. The policy must carry `meta.param_ids`
-/// ([`load_policy`] gives them back).
+/// Loads the optimiser state `meta` names into `optimizer` for `policy` (from [`load_policy`]),
+/// checking it against `optimizer_hash`; does nothing for a checkpoint without one.
 pub(crate) fn load_optimizer(
     optimizer: &mut Trainer,
+    policy: &Policy,
     meta_path: &Path,
     meta: &PpoCheckpointMeta,
 ) -> Result<(), PpoError> {
     if meta.optimizer_file.is_empty() {
+        return Ok(());
+    }
+    let bytes = read_bytes(&meta_path.with_file_name(&meta.optimizer_file))?;
+    check_field(meta_path, "optimizer_hash", &content_hash(&bytes).as_str(), &meta.optimizer_hash.as_str())?;
+    let invalid = |e| ArtifactError::invalid(meta_path, "optimizer_file", e);
+    if meta.optimizer_by_place {
+        optimizer.load_state_by_place(bytes, &param_ids(policy)).map_err(invalid)?;
         return Ok(());
     }
     if meta.param_ids.is_empty() {
@@ -172,8 +185,6 @@ pub(crate) fn load_optimizer(
             ArtifactError::invalid(meta_path, "param_ids", "empty, but the optimiser state is keyed by them").into()
         );
     }
-    let bytes = read_bytes(&meta_path.with_file_name(&meta.optimizer_file))?;
-    check_field(meta_path, "optimizer_hash", &content_hash(&bytes).as_str(), &meta.optimizer_hash.as_str())?;
-    optimizer.load_state(bytes).map_err(|e| ArtifactError::invalid(meta_path, "optimizer_file", e))?;
+    optimizer.load_state(bytes).map_err(invalid)?;
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_models::{
-    BatchPart, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix, param_ids,
+    BatchPart, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
 };
 use tsl_rng::Rng;
 
@@ -124,15 +124,15 @@ impl Ppo {
     }
 
     /// Continues from a checkpoint: policy, statistics, step counts and Adam's state (both moments
-    /// and step count per parameter, checked against the sidecar's `optimizer_hash`; the policy
-    /// takes back its saved parameter ids, which key that state), so Adam goes on from its moments
+    /// and step count per parameter, checked against the sidecar's `optimizer_hash`; keyed by the
+    /// parameters' places, or in older checkpoints by saved ids the policy takes back), so Adam goes on from its moments
     /// instead of from zero (the games are still reset and the random stream re-forked from
     /// `env_steps`). A checkpoint without `optimizer_file` (written before the optimiser state was
     /// saved) resumes with Adam afresh.
     pub fn resume(meta_path: &Path, device: &Device) -> Result<Self, PpoError> {
         let (policy, meta) = load_policy(meta_path, device)?;
         let mut optimizer = Trainer::new(&optim_config(&meta.config));
-        load_optimizer(&mut optimizer, meta_path, &meta)?;
+        load_optimizer(&mut optimizer, &policy, meta_path, &meta)?;
         Ok(Self {
             optimizer,
             config: meta.config,
@@ -159,7 +159,7 @@ impl Ppo {
     /// Writes a checkpoint (weights, Adam's state and metadata, each atomically, metadata last) at
     /// `meta_path`.
     pub fn save(&self, meta_path: &Path) -> Result<PpoCheckpointMeta, PpoError> {
-        let (optimizer_file, optimizer_hash) = save_optimizer(&self.optimizer, meta_path, self.updates)?;
+        let (optimizer_file, optimizer_hash) = save_optimizer(&self.optimizer, &self.policy, meta_path, self.updates)?;
         let meta = PpoCheckpointMeta {
             label: self.label.clone(),
             config: self.config.clone(),
@@ -173,7 +173,8 @@ impl Ppo {
             weights_hash: String::new(),
             train_seconds: self.train_seconds,
             history: self.history.clone(),
-            param_ids: param_ids(&self.policy),
+            param_ids: Vec::new(),
+            optimizer_by_place: true,
             optimizer_file,
             optimizer_hash,
         };

@@ -94,12 +94,17 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     // Adam's state sits beside the policy, and a damaged one is refused by its hash.
     let meta: PpoCheckpointMeta = tsl_artifacts::read_json(&path).unwrap();
     assert!(!meta.optimizer_file.is_empty() && !meta.optimizer_hash.is_empty());
-    assert_eq!(meta.param_ids.len(), 2 * 3 * 2 + 1, "two MLPs of 3 layers (weight, bias), the log-std");
+    assert!(meta.optimizer_by_place && meta.param_ids.is_empty());
     let optimizer_file = dir.join(&meta.optimizer_file);
     let mut bytes = std::fs::read(&optimizer_file).expect("the optimiser state file exists");
-    // Its entries are named by parameter id: the ids the sidecar gives the resumed policy.
+    // Its entries are named by the parameters' places: two MLPs of 3 layers (weight, bias) and
+    // the log-std, 13 in all; none by one of Burn's ids.
     let text = String::from_utf8_lossy(&bytes);
-    assert!(meta.param_ids.iter().all(|id| text.contains(&format!("{id}."))), "state not keyed by the saved ids");
+    assert!((0..13).all(|k| text.contains(&format!("{k}.momentum"))), "state not keyed by place");
+    assert!(!text.contains("13.momentum"));
+    for id in tsl_models::param_ids(ppo.policy()) {
+        assert!(!text.contains(&id.to_string()), "{id} in {text}");
+    }
     let middle = bytes.len() / 2;
     bytes[middle] ^= 0x5a;
     std::fs::write(&optimizer_file, bytes).unwrap();
