@@ -19,7 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 TSL = ROOT / "target" / "release" / "tsl"
-PHASE = "\n[steering_training]\n"
+PHASE = "\n[steering_training]"
 
 
 def without_phase(text):
@@ -29,7 +29,7 @@ def without_phase(text):
 
 def phase(steps, batch, horizon, lr="1e-3"):
     return (
-        f"{PHASE}steps = {steps}\nbatch = {batch}\nhorizon = {horizon}\npool_size = 16384\n"
+        f"{PHASE}\nsteps = {steps}\nbatch = {batch}\nhorizon = {horizon}\npool_size = 16384\n"
         f"optim = {{ lr = {lr}, weight_decay = 0.0, lr_final_ratio = 0.05, threads = 2 }}\n"
     )
 
