@@ -1,6 +1,7 @@
 //! PPO checkpoints: the policy's SafeTensors weights, Adam's state (burnpack) and a JSON sidecar
 //! holding what is needed to act (normaliser statistics) and to resume (config, env steps, reward
-//! scaler, the policy's parameter ids that key Adam's state).
+//! scaler). Adam's state names the parameters by their place in the policy; checkpoints written
+//! before that list the parameter ids that key it.
 //!
 //! Each save writes its two data files under names of their own, `NAME.uUPDATES.safetensors` and
 //! `NAME.uUPDATES.optim.bpk`, then the sidecar `NAME.json` that names them with their hashes, each

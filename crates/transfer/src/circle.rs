@@ -80,6 +80,7 @@ impl CircleTransfer {
 
 /// The teacher's side of a batch of pairs: its states, the codes (`code_steps` per pair), its
 /// effector path over the horizon, and the effector points the students must reach.
+#[derive(Default)]
 struct TeacherPart {
     states: Vec<f64>,
     codes: Vec<f32>,
@@ -110,6 +111,13 @@ impl TeacherPart {
 }
 
 impl CircleTransfer {
+    /// `size` teacher starts: points drawn in the region, reached by the teacher's IK.
+    fn teacher_starts(&self, size: usize, rng: &mut Rng) -> Result<Vec<f64>, TransferError> {
+        let arm = &self.teacher;
+        let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(arm.total_length(), rng)).collect();
+        Ok(parallel_map(&points, |_, p| arm.reach(*p))?.concat())
+    }
+
     /// Teacher starts in the region, each decoding one code held for 0..=`burn_in_steps` steps
     /// and the horizon (the paper's pairs).
     fn held_pairs(
@@ -123,11 +131,10 @@ impl CircleTransfer {
         let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
         let nt = arm.dof();
         let latent = teacher.input_dim() - nt;
-        let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(arm.total_length(), rng)).collect();
-        let starts: Vec<f64> = parallel_map(&points, |_, p| arm.reach(*p))?.concat();
+        let starts = self.teacher_starts(size, rng)?;
         let codes = rng.normals_f32(size * latent);
         let path = parallel_rollout(teacher, &starts, &codes, nt, latent, burn_in + horizon, self.motion());
-        let mut part = TeacherPart { states: vec![], codes: vec![], path: vec![], targets: vec![] };
+        let mut part = TeacherPart::default();
         for b in 0..size {
             let step = rng.below(burn_in + 1);
             let code = &codes[b * latent..(b + 1) * latent];
@@ -149,12 +156,11 @@ impl CircleTransfer {
         let arm = &self.teacher;
         let (nt, length) = (arm.dof(), arm.total_length());
         let latent = teacher.input_dim() - nt;
-        let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(length, rng)).collect();
-        let starts: Vec<f64> = parallel_map(&points, |_, p| arm.reach(*p))?.concat();
+        let starts = self.teacher_starts(size, rng)?;
         let steps = steering.max_steps + horizon;
         let codes = steering.hand.codes(size, steps, latent, self.region.dt, rng);
         let path = parallel_steered(teacher, &starts, &codes, nt, latent, self.motion());
-        let mut part = TeacherPart { states: vec![], codes: vec![], path: vec![], targets: vec![] };
+        let mut part = TeacherPart::default();
         for b in 0..size {
             let inside: Vec<usize> = (0..=steering.max_steps)
                 .filter(|&t| self.region.contains(arm.chain.effector(&path[t][b * nt..(b + 1) * nt]), length))
@@ -196,15 +202,15 @@ impl TransferTask for CircleTransfer {
         let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
         let latent = teacher.input_dim() - nt;
         let steered = config.steering.as_ref().map_or(0, |s| (s.share * config.size as f64).round() as usize);
+        let held = config.size - steered;
         // With steered pairs every pair carries a code per step (held pairs repeat theirs).
         let code_steps = if config.steering.is_some() { horizon } else { 1 };
-        let mut part = self.held_pairs(teacher, config.size - steered, horizon, code_steps, rng)?;
+        let mut part = self.held_pairs(teacher, held, horizon, code_steps, rng)?;
         if let Some(steering) = &config.steering {
             part.extend(self.steered_pairs(teacher, steering, steered, horizon, rng)?);
         }
         let TeacherPart { states: teacher_states, codes, path: teacher_path, targets } = part;
         let noise: Vec<f64> = (0..config.size * ns).map(|_| rng.normal() * config.posture_noise).collect();
-        let held = config.size - steered;
         let student_states = parallel_map(&targets, |b, target| -> Result<Vec<f64>, TransferError> {
             let q = student_arm.reach(*target)?;
             // Steered pairs start on the student's IK posture, as the steering evaluation does.

@@ -58,13 +58,13 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
     let task = circle_transfer(cfg, name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
-    let teacher = load_teacher(ctx, &device)?;
+    let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
     let pool = task.start_pairs(
-        &DenseMlp::from_mlp(teacher.mlp()),
+        &teacher,
         cfg.transfer.horizon,
         &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
     )?;
-    let pool_seconds = seconds(start);
+    let mut pool_seconds = seconds(start);
     let (mut student, mut history) = train_student(
         &task,
         &pool,
@@ -73,12 +73,10 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         ctx.seed_for(&format!("tsl {name}")),
         &mut ctx.bars.clone(),
     )?;
-    let mut pool_seconds = pool_seconds;
     if let Some(phase) = &cfg.steering_training {
         let (training, pool_config) = phase.phase(&cfg.transfer, &cfg.pool);
         let steered = CircleTransfer { pool: pool_config, ..task.clone() };
         let pool_start = Instant::now();
-        let teacher = DenseMlp::from_mlp(teacher.mlp());
         let pool = steered.start_pairs(
             &teacher,
             training.horizon,
