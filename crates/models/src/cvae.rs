@@ -10,7 +10,8 @@ use burn::nn::{Initializer, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
-use crate::mlp::{Mlp, MlpShape, tanh};
+use crate::activation::tanh;
+use crate::mlp::{Mlp, MlpShape};
 
 /// Sizes of a conditional VAE: state, action and code widths and the hidden widths.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

@@ -5,6 +5,7 @@
 //! dispatch); this forward allocates one buffer
 //! per layer per call, keeps its accumulators in registers, and matches Burn's to 1e-5 (tested).
 
+use crate::activation::fast_tanh;
 use crate::mlp::Mlp;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -98,26 +99,6 @@ fn accumulate_blocks<const B: usize>(input: &[f32], weight: &[f32], out: &mut [f
     start
 }
 
-/// tanh as a clamped rational function (the odd 13/6 fit Eigen uses for f32): plain arithmetic
-/// that vectorises, accurate to a few ulp, where libm's tanhf costs tens of nanoseconds.
-#[inline]
-fn fast_tanh(x: f32) -> f32 {
-    const CLAMP: f32 = 7.905_311;
-    let x = x.clamp(-CLAMP, CLAMP);
-    let x2 = x * x;
-    let mut p = x2 * -2.760_768_5e-16 + 2.000_188e-13;
-    p = x2 * p + -8.604_672e-11;
-    p = x2 * p + 5.122_297e-8;
-    p = x2 * p + 1.485_722_4e-5;
-    p = x2 * p + 6.372_619_3e-4;
-    p = x2 * p + 4.893_524_6e-3;
-    p *= x;
-    let mut q = x2 * 1.198_258_4e-6 + 1.185_347_1e-4;
-    q = x2 * q + 2.268_434_6e-3;
-    q = x2 * q + 4.893_525e-3;
-    p / q
-}
-
 #[cfg(test)]
 mod tests {
     /// Every block path (16, 4 and single outputs) against the textbook triple loop.
@@ -136,15 +117,5 @@ mod tests {
             super::row_times_matrix(&input, &weight, &mut out);
             assert_eq!(out, expected, "{inputs} x {width}");
         }
-    }
-
-    #[test]
-    fn fast_tanh_matches_tanh() {
-        let mut worst = 0.0f32;
-        for i in -20_000..=20_000 {
-            let x = i as f32 * 1e-3;
-            worst = worst.max((super::fast_tanh(x) - x.tanh()).abs());
-        }
-        assert!(worst < 2e-6, "worst error {worst}");
     }
 }

@@ -1,7 +1,8 @@
 //! Neural networks of `tsl` and the loop that trains them, on Burn 0.22.
 //!
 //! - [`Mlp`]: the tanh feed-forward block everything is built from; [`DenseMlp`] is its
-//!   plain-Rust forward for fast rollouts.
+//!   plain-Rust forward for fast rollouts. [`tanh`] (file `activation.rs`) is a Burn backend
+//!   extension: one fused pass forward and one backward on the CPU backends, Burn ops elsewhere.
 //! - [`ConditionalVae`] and its [`Decoder`] (the assistive controller), with [`vae_loss`]
 //!   (Eq. 1-4 of the paper).
 //! - [`fit`]: the one training loop (Adam, schedule, NaN stop, progress); [`train_vae`] runs
@@ -13,8 +14,10 @@
 //!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
 //! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features).
 //!
-//! Depends on burn and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
+//! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh) and the
+//! project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
 
+mod activation;
 mod batch_parts;
 mod checkpoint;
 mod cvae;
@@ -29,6 +32,7 @@ mod tensors;
 mod train;
 mod vae_training;
 
+pub use activation::{tanh, tanh_composite};
 pub use batch_parts::{BatchPart, batch_gradients};
 pub use checkpoint::{
     Architecture, CheckpointMeta, Expectation, canonical_safetensors, check_shapes, load_cvae, load_decoder,

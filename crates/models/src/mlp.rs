@@ -6,6 +6,8 @@ use burn::nn::{Initializer, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+use crate::activation::tanh;
+
 /// Layer widths from input to output, e.g. `[7, 64, 64, 5]`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct MlpShape(pub Vec<usize>);
@@ -76,11 +78,4 @@ impl Mlp {
             })
             .collect()
     }
-}
-
-/// tanh(x) = 1 - 2 / (exp(2x) + 1), written with exp: Burn 0.22's CPU `tanh` runs a scalar libm
-/// call per element (6-7 ms for 4096 x 64 here) while this composite costs about 1.5 ms forward
-/// and stays exact (overflow of exp gives the right limits +-1); its autodiff backward is exact too.
-pub fn tanh<const D: usize>(x: Tensor<D>) -> Tensor<D> {
-    x.mul_scalar(2.0).exp().add_scalar(1.0).recip().mul_scalar(-2.0).add_scalar(1.0)
 }
