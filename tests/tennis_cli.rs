@@ -161,6 +161,40 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!((0.0..=0.1).contains(&gap), "{kind}: the replayed student stays within max_gap, {gap} L");
     }
     assert!(html.contains("The TSL students") && html.contains("student aim/3r"), "report.html lists the students");
+
+    // Boost (`[boost]` enabled, so `tsl run` did it): two seeds of each kind, their curves from
+    // update 0 on the same serves, the summary's contract computed from them.
+    let b = &summary["boost"]["3r"];
+    assert_eq!(b["seeds"].as_u64(), Some(2), "{b}");
+    assert_eq!(b["budget_env_steps"].as_u64(), Some(1024));
+    let boost = read_json(&out.join("records/boost_3r.json"));
+    let runs = boost["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    for (i, run) in runs.iter().enumerate() {
+        let mode = if i % 2 == 0 { "boost" } else { "scratch" };
+        assert_eq!(run["mode"].as_str(), Some(mode));
+        let curve = run["curve"].as_array().unwrap();
+        let updates: Vec<u64> = curve.iter().map(|p| p["updates"].as_u64().unwrap()).collect();
+        assert_eq!(updates, [0, 2, 4], "{mode}: a point every 2 updates and at the end");
+        // The boost run's calibration (8 steps of 8 games) counts in its env steps.
+        let first = if mode == "boost" { 64 } else { 0 };
+        assert_eq!(curve[0]["env_steps"].as_u64(), Some(first), "{mode}");
+        let steps_to_10 = &b["steps_to_10"][mode][i / 2];
+        let reached =
+            curve.iter().find(|p| p["mean_bounces"].as_f64().unwrap() >= 10.0).map(|p| p["env_steps"].clone());
+        assert_eq!(steps_to_10, &reached.unwrap_or(serde_json::Value::Null), "{mode} seed {}", i / 2);
+        assert!(out.join(format!("boost/3r/{mode}-{}/policy.json", i / 2)).exists());
+    }
+    assert_eq!(runs[0]["seed"], runs[1]["seed"], "boost and scratch share each seed");
+    assert_ne!(runs[0]["seed"], runs[2]["seed"]);
+    let finals: Vec<f64> =
+        [&runs[1], &runs[3]].iter().map(|r| r["curve"][2]["mean_bounces"].as_f64().unwrap()).collect();
+    assert!((b["final_mean_bounces"]["scratch"].as_f64().unwrap() - (finals[0] + finals[1]) / 2.0).abs() < 1e-12);
+    assert!(html.contains("Boost: PPO from the transferred students") && html.contains("plots/boost_curves.svg"));
+    // A finished boost resumes from its checkpoints and changes nothing.
+    let o = tsl(&["boost", "--student", "3r", "--config", &small_config(), "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_json(&out.join("records/boost_3r.json"))["runs"][0]["curve"], runs[0]["curve"]);
     let teacher = read_json(&out.join("teachers/aim/teacher.json"));
     assert_eq!((teacher["task"].as_str(), teacher["latent_dim"].as_u64()), (Some("tennis"), Some(1)));
 
@@ -234,6 +268,14 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let no_noise = edited_config(&dir, &cfg, "code_std = 0.1", "");
     let err = stderr(&tsl(&["train-teacher", "--config", &no_noise, "--out", out_s]));
     assert!(err.contains("edited.toml") && err.contains("[teachers.aim] `code_std`"), "{err}");
+
+    // Boost needs an aim teacher, the expert's evaluation and the student's decoder.
+    let paper = edited_config(&dir, &cfg, "teacher = \"aim\"", "teacher = \"paper\"");
+    let err = stderr(&tsl(&["boost", "--student", "3r", "--config", &paper, "--out", out_s]));
+    assert!(err.contains("edited.toml") && err.contains("[boost] `teacher`: `paper` is not an aim teacher"), "{err}");
+    let err = stderr(&tsl(&["boost", "--student", "3r", "--config", &cfg, "--out", out_s]));
+    assert!(err.contains("expert.json") && err.contains("tsl eval --expert"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
 
     // A transfer needs its teacher, and a student the config names.
     let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &cfg, "--out", out_s]));

@@ -65,7 +65,7 @@ pub fn holds_timings(file: &str) -> bool {
 /// `seconds`) left out.
 pub fn assert_same_file(file: &str, a: &Path, b: &Path) {
     let (x, y) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
-    if file == "expert/policy.json" {
+    if file.ends_with("policy.json") {
         let clockless = |bytes: &[u8]| {
             let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
             v.as_object_mut().unwrap().remove("train_seconds").expect("a training clock");

@@ -76,6 +76,15 @@ enum Command {
         #[arg(long)]
         student: String,
     },
+    /// PPO on a Tennis student robot from its TSL decoder (boost) against PPO from scratch, with
+    /// the expert's settings and several seeds ([boost]); resumes a stopped run.
+    Boost {
+        #[command(flatten)]
+        common: Common,
+        /// The student's name in the config's [students] tables, e.g. 3r.
+        #[arg(long)]
+        student: String,
+    },
     /// Evaluate and write summary.json, figures, report.html (Circle: the students, all of the
     /// config's by default; Tennis: the teachers in the assistive games with scripted players);
     /// with --expert (Tennis), evaluate the RL expert and write expert.json and its figures.
@@ -248,6 +257,10 @@ fn main_result() -> Result<()> {
         Command::Coachgan { common, student } => {
             let (run, _lock) = open_writer(&common)?;
             eprintln!("{}", run.coachgan(&student)?);
+        }
+        Command::Boost { common, student } => {
+            let (run, _lock) = open_writer(&common)?;
+            eprintln!("{}", run.boost(&student)?);
         }
         Command::Eval { common, student, expert } => {
             let (run, _lock) = open_writer(&common)?;

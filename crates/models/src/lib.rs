@@ -43,7 +43,7 @@ pub use dense::DenseMlp;
 pub use device::DeviceKind;
 pub use error::ModelError;
 pub use grad_clip::{clip_global_norm, global_grad_norm};
-pub use mlp::{Mlp, MlpShape};
+pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, StepValues, Trainer, fit};

@@ -1,12 +1,15 @@
 //! The one feed-forward network every model here is built from: Linear layers with tanh between
 //! them and a linear output, Xavier-initialised (Sect. 5.2 of the paper).
 
-use burn::module::Module;
+use burn::module::{Module, Param};
 use burn::nn::{Initializer, Linear, LinearConfig};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
 use crate::activation::tanh;
+
+/// One layer's weight (`[in, out]` row-major) and bias, as [`Mlp::export`] gives them.
+pub type LayerWeights = (Vec<f32>, Vec<f32>);
 
 /// Layer widths from input to output, e.g. `[7, 64, 64, 5]`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -46,6 +49,32 @@ impl Mlp {
         Self { layers }
     }
 
+    /// An MLP with these weights and biases, each layer's weight `[in, out]` row-major as
+    /// [`Mlp::export`] gives them; widths that do not chain are an error naming the layer.
+    pub fn from_layers(layers: &[LayerWeights], device: &Device) -> Result<Self, String> {
+        if layers.is_empty() {
+            return Err("an MLP needs at least one layer".into());
+        }
+        let mut previous: Option<usize> = None;
+        let mut built = Vec::with_capacity(layers.len());
+        for (i, (weight, bias)) in layers.iter().enumerate() {
+            let out = bias.len();
+            if out == 0 || weight.len() % out != 0 {
+                return Err(format!("layer {i}: {} weights do not fit {out} outputs", weight.len()));
+            }
+            let input = weight.len() / out;
+            if previous.is_some_and(|p| p != input) {
+                return Err(format!("layer {i} takes {input} inputs, the layer before gives {}", previous.unwrap()));
+            }
+            previous = Some(out);
+            built.push(Linear {
+                weight: Param::from_tensor(Tensor::from_data(TensorData::new(weight.clone(), [input, out]), device)),
+                bias: Some(Param::from_tensor(Tensor::from_data(TensorData::new(bias.clone(), [out]), device))),
+            });
+        }
+        Ok(Self { layers: built })
+    }
+
     pub fn forward(&self, mut x: Tensor<2>) -> Tensor<2> {
         let last = self.layers.len() - 1;
         for (i, layer) in self.layers.iter().enumerate() {
@@ -65,7 +94,7 @@ impl Mlp {
 
     /// Weights and biases of every layer as plain row-major f32 (`[in, out]`), for the
     /// plain-Rust forward in [`crate::DenseMlp`] and for checkpoints.
-    pub fn export(&self) -> Vec<(Vec<f32>, Vec<f32>)> {
+    pub fn export(&self) -> Vec<LayerWeights> {
         self.layers
             .iter()
             .map(|l| {
@@ -78,4 +107,46 @@ impl Mlp {
             })
             .collect()
     }
+}
+
+/// The layers of an MLP `f` (as [`Mlp::export`] gives them) rewritten as `g(x) = f(A x + c)`,
+/// where `A` is `[f's inputs][x_dim]` row-major and `c` has f's input width: only the first
+/// layer changes (its weight becomes `A^T W`, its bias `b + c W`), so `g` is exact, not fitted.
+/// This is how a controller whose input is a fixed affine function of another input (a code made
+/// from an observation, a normalised observation) becomes a network on that input.
+pub fn compose_affine_input(
+    layers: &[LayerWeights],
+    a: &[f64],
+    c: &[f64],
+    x_dim: usize,
+) -> Result<Vec<LayerWeights>, String> {
+    let Some((weight, bias)) = layers.first() else { return Err("an MLP needs at least one layer".into()) };
+    let (u_dim, out) = (c.len(), bias.len());
+    if weight.len() != u_dim * out || a.len() != u_dim * x_dim {
+        return Err(format!(
+            "the first layer has {} weights for {out} outputs; A has {} entries and c {u_dim} for {x_dim} inputs",
+            weight.len(),
+            a.len()
+        ));
+    }
+    let mut new_weight = vec![0.0f64; x_dim * out];
+    let mut new_bias: Vec<f64> = bias.iter().map(|&b| f64::from(b)).collect();
+    for u in 0..u_dim {
+        let row = &weight[u * out..(u + 1) * out];
+        for (nb, &w) in new_bias.iter_mut().zip(row) {
+            *nb += c[u] * f64::from(w);
+        }
+        for x in 0..x_dim {
+            let coef = a[u * x_dim + x];
+            if coef != 0.0 {
+                for (nw, &w) in new_weight[x * out..(x + 1) * out].iter_mut().zip(row) {
+                    *nw += coef * f64::from(w);
+                }
+            }
+        }
+    }
+    let mut composed =
+        vec![(new_weight.into_iter().map(|v| v as f32).collect(), new_bias.into_iter().map(|v| v as f32).collect())];
+    composed.extend_from_slice(&layers[1..]);
+    Ok(composed)
 }

@@ -25,6 +25,36 @@ fn dense_forward_matches_burn() {
     }
 }
 
+/// `compose_affine_input` rebuilds the first layer so that g(x) = f(A x + c) exactly, and
+/// `Mlp::from_layers` builds the network back from exported layers.
+#[test]
+fn an_affine_input_folds_into_the_first_layer() {
+    let device = cpu();
+    device.seed(3);
+    let f = Mlp::new(&MlpShape::new(4, &[16, 8], 3), &device);
+    let (x_dim, rows) = (5, 11);
+    let a: Vec<f64> = lcg_values(4 * x_dim, 4).iter().map(|&v| f64::from(v)).collect();
+    let c: Vec<f64> = lcg_values(4, 5).iter().map(|&v| f64::from(v) * 2.0).collect();
+    let g = Mlp::from_layers(&compose_affine_input(&f.export(), &a, &c, x_dim).unwrap(), &device).unwrap();
+    assert_eq!(g.shape(), MlpShape(vec![5, 16, 8, 3]));
+    let x = lcg_values(rows * x_dim, 6);
+    let u: Vec<f32> = x
+        .chunks_exact(x_dim)
+        .flat_map(|row| {
+            (0..4).map(|i| (c[i] + (0..x_dim).map(|j| a[i * x_dim + j] * f64::from(row[j])).sum::<f64>()) as f32)
+        })
+        .collect();
+    let want = DenseMlp::from_mlp(&f).forward(&u);
+    let got = to_vec(g.forward(matrix(x, rows, x_dim, &device)));
+    for (w, v) in want.iter().zip(&got) {
+        assert!((w - v).abs() < 1e-5, "{w} vs {v}");
+    }
+    assert!(compose_affine_input(&f.export(), &a[1..], &c, x_dim).is_err());
+    let mut broken = f.export();
+    broken[1].0.pop();
+    assert!(Mlp::from_layers(&broken, &device).is_err());
+}
+
 #[test]
 fn vae_loss_matches_hand_computed_values() {
     let device = cpu();

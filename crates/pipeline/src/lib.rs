@@ -2,7 +2,9 @@
 //!
 //! Circle: expert -> dataset -> teacher -> transfer -> student -> evaluation -> report; Tennis:
 //! PPO expert -> its evaluation (`expert.json`, Fig. 11) -> its balanced datasets -> the teacher
-//! VAEs -> the assistive games with scripted players (Fig. 12, 13) -> report. The stages live in
+//! VAEs -> the students -> (beyond the paper) PPO boosted from the students against PPO from scratch
+//! (`stages::boost`, summarised by `boost_summary`) -> the assistive games with scripted players
+//! (Fig. 12, 13) -> report. The stages live in
 //! [`stages`]; [`TaskRun`] is the one place a task is picked (it holds the subcommands);
 //! [`AnyConfig`] tells the tasks' TOML configs apart ([`LoadedConfig`] for Circle, [`TennisRun`]
 //! for Tennis) and [`settings`] reads and checks them; [`bench`] times the hot loops; [`play`] builds
@@ -10,6 +12,7 @@
 //! arguments and calls in here.
 
 pub mod bench;
+mod boost_summary;
 pub mod config;
 pub mod figures;
 pub mod layout;

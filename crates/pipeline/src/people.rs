@@ -62,7 +62,7 @@ pub fn save_games(ctx: &Context<TennisRun>, player: &str, games: &[LiveGame], dr
     file.games.extend(games.iter().map(|g| PersonGame {
         game: g.clone(),
         driver: driver.to_string(),
-        config_hash: ctx.config.hash.clone(),
+        config_hash: models_hash(ctx),
     }));
     tsl_artifacts::write_json_atomic(&path, &file)?;
     Ok(path)
@@ -106,11 +106,12 @@ pub fn counted(
     file: &PersonFile,
     agents: &[String],
 ) -> (BTreeMap<String, Vec<usize>>, PersonRow) {
+    let hash = models_hash(ctx);
     let mut bounces: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     let mut drivers = Vec::new();
     let mut not_counted = 0;
     for g in &file.games {
-        if g.config_hash != ctx.config.hash || !agents.contains(&g.game.agent) {
+        if g.config_hash != hash || !agents.contains(&g.game.agent) {
             not_counted += 1;
             continue;
         }
@@ -129,4 +130,13 @@ pub fn counted(
         not_counted,
     };
     (bounces, row)
+}
+
+/// The hash a person's games are counted under: the config's, with `[boost]` left out (it uses the
+/// agents people play, it does not make them), so adding or tuning it keeps the games counted. A
+/// config without `[boost]` hashes as it did before the table existed.
+pub(crate) fn models_hash(ctx: &Context<TennisRun>) -> String {
+    let config = TennisRun { boost: None, ..ctx.config.config.clone() };
+    let json = serde_json::to_string(&config).expect("a Tennis config serialises");
+    tsl_artifacts::content_hash(json.as_bytes())
 }

@@ -158,6 +158,38 @@ impl TaskRun {
         ))
     }
 
+    /// `tsl boost --student NAME` (Tennis): PPO from the TSL student against PPO from scratch;
+    /// returns a line per run and the speedup.
+    pub fn boost(&self, student: &str) -> Result<String> {
+        let r = stages::boost(self.tennis("boost")?, student)?;
+        let mut lines: Vec<String> = r
+            .runs
+            .iter()
+            .map(|run| {
+                let at = |s: Option<usize>| s.map_or("not reached".to_string(), |s| format!("{s} env steps"));
+                let last = run.curve.last().map_or(f64::NAN, |p| p.mean_bounces);
+                format!(
+                    "boost {student} {} (seed {}): 10 contacts at {}, the expert's {:.1} at {}; {last:.2} contacts at the end, {:.1} s",
+                    run.mode,
+                    run.seed,
+                    at(run.steps_to_10),
+                    r.expert_mean_bounces,
+                    at(run.steps_to_expert),
+                    run.train_s
+                )
+            })
+            .collect();
+        let row = crate::boost_summary::row(&r);
+        lines.push(match (row.speedup_to_10, row.speedup_to_10_at_least) {
+            (Some(s), _) => format!("boost {student}: speedup to 10 contacts {s:.2}x"),
+            (None, Some(s)) => {
+                format!("boost {student}: speedup to 10 contacts more than {s:.2}x (scratch's median not reached)")
+            }
+            _ => format!("boost {student}: boost's median did not reach 10 contacts"),
+        });
+        Ok(lines.join("\n"))
+    }
+
     /// `tsl eval`: summary.json, the figures and report.html (Circle: of `student` or all).
     pub fn eval(&self, student: Option<&str>) -> Result<Value> {
         Ok(match self {

@@ -52,6 +52,38 @@ pub struct TennisRun {
     /// `[coachgan]`: the CoachGAN baseline of `tsl coachgan` (the paper's Sect. 3).
     #[serde(default)]
     pub coachgan: Option<tsl_transfer::CoachGanConfig>,
+    /// `[boost]` (beyond the paper): PPO on the students from their TSL decoders, against PPO
+    /// from scratch (`tsl boost`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boost: Option<BoostConfig>,
+}
+
+/// `[boost]`: PPO fine-tuning of the transferred students against PPO from scratch, with the
+/// expert's PPO settings (`[expert_training]`) for both.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoostConfig {
+    /// `tsl run` boosts `students` after the transfers.
+    pub enabled: bool,
+    /// The students `tsl run` boosts (each needs `[students.NAME]`).
+    pub students: Vec<String>,
+    /// The aim teacher whose students start the boost runs and whose z mapping turns the target
+    /// into the student's z.
+    pub teacher: String,
+    /// Runs of each kind per student, each with its own seed (the same for boost and scratch).
+    pub seeds: usize,
+    /// Env steps of every run, the boost run's calibration included.
+    pub env_steps: usize,
+    /// Updates between two points of the learning curves.
+    pub eval_every: usize,
+    /// Whole games (30 s) of each curve point, the same serves at every point.
+    pub eval_games: usize,
+    /// Steps of every game the decoder plays before PPO, to set the observation statistics.
+    pub calibration_steps: usize,
+    /// Updates at the start of a boost run that train the critic alone.
+    pub critic_warmup_updates: usize,
+    /// The boost actor's initial log-std (the expert's `init_log_std` is for a random actor).
+    pub init_log_std: f64,
 }
 
 /// Where a Tennis teacher's code z comes from.
@@ -199,6 +231,9 @@ impl RunSettings for TennisRun {
         if let Some(c) = &self.coachgan {
             c.validate().map_err(|e| anyhow::anyhow!("[coachgan]: {e}"))?;
         }
+        if let Some(b) = &self.boost {
+            self.validate_boost(b)?;
+        }
         let t = &self.expert_training;
         if t.num_envs == 0 || t.episode_steps == 0 {
             bail!("[expert_training]: num_envs and episode_steps must be at least 1");
@@ -238,6 +273,23 @@ impl RunSettings for TennisRun {
 }
 
 impl TennisRun {
+    fn validate_boost(&self, b: &BoostConfig) -> Result<()> {
+        if b.seeds == 0 || b.env_steps == 0 || b.eval_every == 0 || b.eval_games == 0 {
+            bail!("[boost]: seeds, env_steps, eval_every and eval_games must be at least 1");
+        }
+        if !b.init_log_std.is_finite() {
+            bail!("[boost] `init_log_std`: expected a number, got {}", b.init_log_std);
+        }
+        if let Some(s) = b.students.iter().find(|s| !self.students.contains_key(*s)) {
+            bail!("[boost] `students`: no [students.{s}] table");
+        }
+        match self.teachers.get(&b.teacher) {
+            Some(k) if k.latent == LatentSource::Aim => Ok(()),
+            Some(_) => bail!("[boost] `teacher`: `{}` is not an aim teacher (its z is not a target height)", b.teacher),
+            None => bail!("[boost] `teacher`: no [teachers.{}] table", b.teacher),
+        }
+    }
+
     fn validate_teachers(&self) -> Result<()> {
         let t = &self.teacher_training;
         if t.latent_dim != 1 || t.epochs == 0 || t.batch == 0 {

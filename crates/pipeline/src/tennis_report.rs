@@ -221,6 +221,8 @@ pub fn write(
         page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
     }
     coachgan_table(&mut page, summary);
+    let boost_figures = crate::boost_summary::write_figures(ctx, &crate::boost_summary::records(ctx)?)?;
+    crate::boost_summary::section(&mut page, &summary.boost, &boost_figures);
     page.heading("What z does")
         .table(&["teacher", "Spearman(z, impact)", "impact range (m)", "reconstruction", "KL"], &z_rows);
     page.heading("Figures");

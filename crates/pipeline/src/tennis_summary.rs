@@ -22,6 +22,10 @@ pub struct TennisSummary {
     /// `tsl coachgan --student NAME` results by student, beside the TSL's on the same serves.
     #[serde(default)]
     pub coachgan: BTreeMap<String, CoachGanRow>,
+    /// `tsl boost --student NAME` results by student: PPO from the TSL student against PPO from
+    /// scratch.
+    #[serde(default)]
+    pub boost: BTreeMap<String, crate::boost_summary::BoostRow>,
 }
 
 /// CoachGAN (the paper's Sect. 3) for one student, and the TSL students on the same serves.

@@ -126,8 +126,8 @@ fn remove_stale_data(meta_path: &Path, meta: &PpoCheckpointMeta) -> Result<(), P
 pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoCheckpointMeta), PpoError> {
     let meta: PpoCheckpointMeta = read_json(meta_path)?;
     let (obs, act, hidden) = (meta.obs_dim, meta.action_dim, &meta.config.hidden);
-    let shapes = [MlpShape::new(obs, hidden, act), MlpShape::new(obs, hidden, 1)];
-    check_shapes(meta_path, "obs_dim, action_dim, config.hidden", &shapes)?;
+    let shapes = [MlpShape::new(obs, meta.config.actor_widths(), act), MlpShape::new(obs, hidden, 1)];
+    check_shapes(meta_path, "obs_dim, action_dim, config.hidden, config.actor_hidden", &shapes)?;
     if let Some(norm) = &meta.obs_norm
         && (norm.mean.len() != obs || norm.var.len() != obs)
     {
@@ -139,7 +139,8 @@ pub fn load_policy(meta_path: &Path, device: &Device) -> Result<(Policy, PpoChec
         )
         .into());
     }
-    let policy = Policy::new(meta.obs_dim, meta.action_dim, &meta.config.hidden, meta.config.init_log_std, device);
+    let c = &meta.config;
+    let policy = Policy::new(obs, act, c.actor_widths(), hidden, c.init_log_std, device);
     let mut policy = load_weights(policy, meta_path, &meta.weights_file, &meta.weights_hash)?;
     if !meta.param_ids.is_empty() {
         // `with_param_ids` refuses a count that does not fit the policy; name the file and field.

@@ -56,10 +56,28 @@ pub struct PpoConfig {
     /// so that configs and checkpoints written before the setting existed read and compare the same.
     #[serde(skip_serializing_if = "is_one")]
     pub threads: usize,
+    /// The first this many updates train the critic alone (the actor and its log-std get no
+    /// gradient): a policy that starts from a copied controller (`tsl boost`) keeps its
+    /// behaviour while the value function learns to judge it. 0 (left out of the JSON): 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub critic_warmup_updates: usize,
+    /// Keep the observation statistics as they start (normalise, never update): an actor
+    /// copied from a controller has those statistics folded into its first layer, and updating
+    /// them changes its function outside PPO's clipped steps. false (left out of the JSON): false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub freeze_obs_norm: bool,
+    /// Hidden widths of the actor where they differ from `hidden` (the critic's): an actor
+    /// copied from a controller of another shape. None (left out of the JSON): `hidden`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actor_hidden: Option<Vec<usize>>,
 }
 
 fn is_one(threads: &usize) -> bool {
     *threads == 1
+}
+
+fn is_zero(updates: &usize) -> bool {
+    *updates == 0
 }
 
 impl Default for PpoConfig {
@@ -89,11 +107,19 @@ impl Default for PpoConfig {
             seed: 1,
             checkpoint_every: 10,
             threads: 1,
+            critic_warmup_updates: 0,
+            freeze_obs_norm: false,
+            actor_hidden: None,
         }
     }
 }
 
 impl PpoConfig {
+    /// The actor's hidden widths: `actor_hidden`, else `hidden`.
+    pub fn actor_widths(&self) -> &[usize] {
+        self.actor_hidden.as_deref().unwrap_or(&self.hidden)
+    }
+
     /// Rollout size for `num_envs` games.
     pub fn batch_size(&self, num_envs: usize) -> usize {
         self.num_steps * num_envs

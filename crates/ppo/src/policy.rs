@@ -20,12 +20,31 @@ pub struct Policy {
 }
 
 impl Policy {
-    /// Fresh networks (Xavier, from the device's random stream) with every log-std `init_log_std`.
-    pub fn new(obs_dim: usize, action_dim: usize, hidden: &[usize], init_log_std: f64, device: &Device) -> Self {
+    /// Fresh networks (Xavier, from the device's random stream) of `actor_hidden` and
+    /// `critic_hidden` widths, with every log-std `init_log_std`.
+    pub fn new(
+        obs_dim: usize,
+        action_dim: usize,
+        actor_hidden: &[usize],
+        critic_hidden: &[usize],
+        init_log_std: f64,
+        device: &Device,
+    ) -> Self {
         Self {
-            actor: Mlp::new(&MlpShape::new(obs_dim, hidden, action_dim), device),
-            critic: Mlp::new(&MlpShape::new(obs_dim, hidden, 1), device),
+            actor: Mlp::new(&MlpShape::new(obs_dim, actor_hidden, action_dim), device),
+            critic: Mlp::new(&MlpShape::new(obs_dim, critic_hidden, 1), device),
             log_std: Param::from_tensor(Tensor::full([action_dim], init_log_std as f32, device)),
+        }
+    }
+
+    /// A policy whose actor is `actor` (e.g. a controller copied into an actor's shape), with a
+    /// fresh critic of `critic_hidden` widths and every log-std `init_log_std`.
+    pub fn from_actor(actor: Mlp, critic_hidden: &[usize], init_log_std: f64, device: &Device) -> Self {
+        let (obs_dim, action_dim) = (actor.shape().input(), actor.shape().output());
+        Self {
+            critic: Mlp::new(&MlpShape::new(obs_dim, critic_hidden, 1), device),
+            log_std: Param::from_tensor(Tensor::full([action_dim], init_log_std as f32, device)),
+            actor,
         }
     }
 
@@ -175,7 +194,7 @@ mod tests {
     fn dense_policy_matches_the_module_and_samples_around_the_mean() {
         let device = tsl_models::DeviceKind::Ndarray.device().unwrap();
         device.seed(4);
-        let policy = Policy::new(3, 2, &[8, 8], -0.5, &device);
+        let policy = Policy::new(3, 2, &[8, 8], &[8, 8], -0.5, &device);
         let dense = policy.dense();
         let obs = vec![0.1, -0.2, 0.3, 1.0, 0.5, -1.5];
         let burn_mean = to_vec(policy.mean(matrix(obs.clone(), 2, 3, &device)));

@@ -107,7 +107,8 @@ impl Ppo {
     /// A fresh learner for games of `obs_dim` / `action_dim`; `device` must have autodiff.
     pub fn new(config: PpoConfig, obs_dim: usize, action_dim: usize, num_envs: usize, device: &Device) -> Self {
         device.seed(config.seed);
-        let policy = Policy::new(obs_dim, action_dim, &config.hidden, config.init_log_std, device);
+        let policy =
+            Policy::new(obs_dim, action_dim, config.actor_widths(), &config.hidden, config.init_log_std, device);
         Self {
             optimizer: Trainer::new(&optim_config(&config)),
             obs_norm: config.normalize_obs.then(|| RunningNorm::new(obs_dim)),
@@ -181,11 +182,42 @@ impl Ppo {
         save_policy(&self.policy, meta_path, meta)
     }
 
+    /// A fresh learner around `policy` (e.g. an actor copied from another controller) and
+    /// observation statistics gathered beforehand; `device` must have autodiff.
+    pub fn from_policy(
+        config: PpoConfig,
+        policy: Policy,
+        obs_norm: Option<RunningNorm>,
+        num_envs: usize,
+        device: &Device,
+    ) -> Self {
+        let mut ppo = Self::new(config, policy.obs_dim(), policy.action_dim(), num_envs, device);
+        ppo.policy = policy;
+        if ppo.config.normalize_obs {
+            ppo.obs_norm = obs_norm.or(ppo.obs_norm);
+        }
+        ppo
+    }
+
     /// Trains until `config.total_env_steps`, checkpointing to `checkpoint` every
     /// `checkpoint_every` updates and at the end.
     pub fn train<E: VecEnv>(
         &mut self,
         env: &mut E,
+        checkpoint: Option<&Path>,
+        progress: &mut dyn Progress,
+    ) -> Result<TrainSummary, PpoError> {
+        self.train_until(env, usize::MAX, checkpoint, progress)
+    }
+
+    /// Trains until update `stop_update` (or the run's last, if sooner), with the learning-rate
+    /// schedule of the whole run, checkpointing as [`Ppo::train`] does and when it stops. Each
+    /// call starts new games (the random stream forked from `env_steps`, as a resume does), so a
+    /// run cut into calls at the same updates gives the same numbers.
+    pub fn train_until<E: VecEnv>(
+        &mut self,
+        env: &mut E,
+        stop_update: usize,
         checkpoint: Option<&Path>,
         progress: &mut dyn Progress,
     ) -> Result<TrainSummary, PpoError> {
@@ -204,6 +236,7 @@ impl Ppo {
             return Err(PpoError::Mismatch(format!("{n} games, the reward scaler has {}", s.returns.len())));
         }
         let total_updates = c.num_updates(n);
+        let stop = total_updates.min(stop_update);
         let mb_size = c.minibatch_size(n);
         let weights = LossWeights {
             clip: c.clip_coef,
@@ -229,7 +262,7 @@ impl Ppo {
         let first_steps = self.env_steps;
         let seconds_before = self.train_seconds;
         progress.begin(&self.label, total_updates);
-        while self.updates < total_updates {
+        while self.updates < stop {
             let rollout_start = Instant::now();
             let dense = self.policy.dense();
             for t in 0..c.num_steps {
@@ -283,11 +316,12 @@ impl Ppo {
             rollout_seconds += rollout_start.elapsed().as_secs_f64();
             let update_start = Instant::now();
             let lr = c.lr_at(self.updates, total_updates);
+            let critic_only = self.updates < c.critic_warmup_updates;
             let mut last = MinibatchStats::default();
             'epochs: for _ in 0..c.update_epochs {
                 rng.shuffle(&mut order);
                 for mb in order.chunks_exact(mb_size) {
-                    last = self.minibatch_step(&buffer, mb, &weights, lr)?;
+                    last = self.minibatch_step(&buffer, mb, &weights, lr, critic_only)?;
                     if c.target_kl.is_some_and(|k| f64::from(last.approx_kl) > k) {
                         break 'epochs;
                     }
@@ -316,7 +350,7 @@ impl Ppo {
             ));
             progress.step(self.updates - 1, f64::from(last.total));
             if let Some(path) = checkpoint
-                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == total_updates)
+                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == stop)
             {
                 self.save(path)?;
             }
@@ -334,21 +368,25 @@ impl Ppo {
         })
     }
 
-    /// Updates the observation statistics with raw `obs` and normalises it in place.
+    /// Updates the observation statistics with raw `obs` (unless frozen) and normalises it in place.
     fn observe(&mut self, obs: &mut [f32]) {
         if let Some(norm) = &mut self.obs_norm {
-            norm.update(obs);
+            if !self.config.freeze_obs_norm {
+                norm.update(obs);
+            }
             norm.normalize(obs, self.config.obs_clip);
         }
     }
 
-    /// One Adam step on the rows `mb` of the rollout; returns the loss's statistics.
+    /// One Adam step on the rows `mb` of the rollout; returns the loss's statistics. With
+    /// `critic_only` the step's loss is the value term alone, so the actor gets no gradient.
     fn minibatch_step(
         &mut self,
         buffer: &RolloutBuffer,
         mb: &[usize],
         weights: &LossWeights,
         lr: f64,
+        critic_only: bool,
     ) -> Result<MinibatchStats, PpoError> {
         let d = &self.device;
         let pick = |v: &[f32]| mb.iter().map(|&i| v[i]).collect::<Vec<f32>>();
@@ -382,7 +420,7 @@ impl Ppo {
             let values = policy.value(obs);
             let l = ppo_loss(log_probs, values, entropy, targets, weights);
             StepLoss {
-                total: l.total,
+                total: if critic_only { l.value.clone().mul_scalar(weights.value_coef) } else { l.total },
                 parts: vec![
                     ("policy", l.policy),
                     ("value", l.value),

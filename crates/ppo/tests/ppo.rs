@@ -7,7 +7,7 @@ use tsl_envs::VecEnv;
 use tsl_envs::pendulum::Pendulum;
 use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_models::{DeviceKind, Silent};
-use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, evaluate};
+use tsl_ppo::{Policy, Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, evaluate};
 
 fn device() -> burn::tensor::Device {
     DeviceKind::Flex.device().unwrap().autodiff()
@@ -44,6 +44,64 @@ fn two_threads_train_the_policy_as_one_up_to_rounding() {
     for (a, b) in v1.iter().zip(&v2) {
         assert!((a - b).abs() < 1e-4 * a.abs().max(1e-3), "value loss {a} vs {b}");
     }
+}
+
+/// The critic's warm-up updates leave the actor and its log-std as they were (only the value
+/// function learns), and the updates after them move the actor; `train_until` stops at the
+/// update it is given.
+#[test]
+fn critic_warmup_updates_leave_the_actor_alone() {
+    let config = PpoConfig {
+        total_env_steps: 4 * 32 * 6,
+        num_steps: 32,
+        num_minibatches: 2,
+        update_epochs: 2,
+        normalize_obs: false,
+        critic_warmup_updates: 3,
+        ..Default::default()
+    };
+    let mut env = Pendulum::new(4);
+    let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+    let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device());
+    let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+    let before = ppo.agent();
+    ppo.train_until(&mut env, 3, None, &mut Silent).unwrap();
+    assert_eq!(ppo.updates, 3);
+    let warmed = ppo.agent();
+    assert_eq!(warmed.policy.mean(&obs), before.policy.mean(&obs), "the actor moved during the warm-up");
+    assert_eq!(warmed.policy.log_std, before.policy.log_std);
+    assert_ne!(warmed.policy.values(&obs), before.policy.values(&obs), "the critic did not learn");
+    ppo.train(&mut env, None, &mut Silent).unwrap();
+    assert_eq!(ppo.updates, 6);
+    assert_ne!(ppo.agent().policy.mean(&obs), before.policy.mean(&obs), "the actor never learned");
+}
+
+/// Frozen observation statistics normalise but never move; unfrozen ones follow the games.
+#[test]
+fn frozen_observation_statistics_stay_as_given() {
+    let train = |freeze: bool| {
+        let config = PpoConfig {
+            total_env_steps: 4 * 32 * 2,
+            num_steps: 32,
+            num_minibatches: 2,
+            update_epochs: 1,
+            freeze_obs_norm: freeze,
+            ..Default::default()
+        };
+        let mut env = Pendulum::new(4);
+        let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+        let device = device();
+        let given = RunningNorm { mean: vec![0.5, -0.5, 1.0], var: vec![2.0, 3.0, 4.0], count: 10.0 };
+        let policy = Policy::new(env.obs_dim(), env.action_dim(), &[16], &[16], -0.5, &device);
+        let mut ppo = Ppo::from_policy(config, policy, Some(given.clone()), 4, &device);
+        ppo.train(&mut env, None, &mut Silent).unwrap();
+        (ppo.agent().obs_norm.unwrap(), given)
+    };
+    let (frozen, given) = train(true);
+    assert_eq!(frozen, given);
+    let (moved, given) = train(false);
+    assert_ne!(moved.mean, given.mean);
+    assert!(moved.count > given.count);
 }
 
 #[test]

@@ -25,6 +25,34 @@ pub use histogram::{HistogramSeries, bin_counts, histogram};
 mod tennis;
 pub use tennis::{ImpactSet, impact_distribution};
 
+/// Charts of this module placed side by side in one SVG document (each keeps its own size; the
+/// document is as wide as their sum and as high as the highest). Anything but this module's
+/// charts (an `<svg width=.. height=..>` root) is [`ReportError::Empty`].
+pub fn side_by_side(panels: &[String]) -> Result<String, ReportError> {
+    let size = |svg: &str, key: &str| -> Option<u32> {
+        let head = &svg[..svg.find('>')?];
+        let at = head.find(&format!(" {key}=\""))? + key.len() + 3;
+        head[at..].split('"').next()?.parse().ok()
+    };
+    let mut body = String::new();
+    let (mut width, mut height) = (0u32, 0u32);
+    for panel in panels {
+        let (Some(w), Some(h)) = (size(panel, "width"), size(panel, "height")) else {
+            return Err(ReportError::Empty("side-by-side figure: a panel is not an <svg> chart".into()));
+        };
+        body.push_str(&panel.trim().replacen("<svg ", &format!("<svg x=\"{width}\" "), 1));
+        body.push('\n');
+        width += w;
+        height = height.max(h);
+    }
+    if panels.is_empty() {
+        return Err(ReportError::Empty("side-by-side figure: no panel".into()));
+    }
+    Ok(format!(
+        "<svg width=\"{width}\" height=\"{height}\" viewBox=\"0 0 {width} {height}\" xmlns=\"http://www.w3.org/2000/svg\">\n{body}</svg>\n"
+    ))
+}
+
 /// One named line of a [`line_chart`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Series {
@@ -185,6 +213,20 @@ mod tests {
         save_example("scatter.svg", &svg);
         assert!(scatter("t", "x", "y", &[]).is_err());
         assert!(scatter("t", "x", "y", &[(f64::NAN, 1.0)]).is_err());
+    }
+
+    #[test]
+    fn side_by_side_places_each_chart_after_the_last() {
+        let one = bar_chart("Left", "y", &[("a".into(), 1.0, None)]).unwrap();
+        let two = bar_chart("Right", "y", &[("b".into(), 2.0, None)]).unwrap();
+        let both = side_by_side(&[one, two]).unwrap();
+        assert!(both.starts_with("<svg width=\"1280\" height=\"420\""), "{}", &both[..80]);
+        assert!(both.contains("<svg x=\"0\" width=\"640\"") && both.contains("<svg x=\"640\" width=\"640\""));
+        assert_eq!(both.matches("<svg").count(), 3);
+        assert_eq!(both.matches("</svg>").count(), 3);
+        assert_svg_with(&both, &["Left", "Right"]);
+        assert!(side_by_side(&[]).is_err());
+        assert!(side_by_side(&["<g></g>".to_string()]).is_err());
     }
 
     #[test]

@@ -30,7 +30,7 @@ pub use arms::{Arc, ArmDrawing, ArmPanel, arm_grid, arm_grid_with_arcs};
 pub use error::ReportError;
 pub use figures::{
     Band, BoxGroup, HeatGrid, HistogramSeries, ImpactSet, Overlay, Series, bar_chart, bin_counts, curves_with_bands,
-    grouped_box_plot, heat_map, histogram, impact_distribution, line_chart, scatter,
+    grouped_box_plot, heat_map, histogram, impact_distribution, line_chart, scatter, side_by_side,
 };
 pub use html::{Report, escape_html};
 pub use stats::{Percentiles, mean, median, percentiles, quantile, spearman};

@@ -3,6 +3,7 @@
 //! Each reads what the stage before it wrote in the run folder and writes its own files and a
 //! record of what it measured.
 
+mod boost;
 mod coachgan;
 mod eval;
 mod expert_eval;
@@ -21,6 +22,7 @@ use anyhow::{Context as _, Result};
 use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
 
+pub use boost::{BoostRecord, BoostRun, CurvePoint, boost};
 pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use eval::{StudentEval, eval};
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};

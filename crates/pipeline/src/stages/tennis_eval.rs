@@ -279,6 +279,10 @@ pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
         summarise(ctx, &record, &teachers, &transfer_records(ctx)?, expert_meta.train_seconds, eval_seconds)?;
     summary.people = people;
     summary.coachgan = coachgan_rows(ctx, &summary.timings_s.transfer)?;
+    summary.boost = crate::boost_summary::records(ctx)?
+        .iter()
+        .map(|(name, r)| (name.clone(), crate::boost_summary::row(r)))
+        .collect();
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     crate::tennis_report::write(ctx, &summary, &record, &teachers)?;
     Ok(summary)
@@ -404,6 +408,7 @@ fn summarise(
         games: cfg.eval.games,
         people: BTreeMap::new(),
         coachgan: BTreeMap::new(),
+        boost: BTreeMap::new(),
     })
 }
 
@@ -475,7 +480,7 @@ fn student_rows(
 }
 
 /// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
-/// teachers, play the assistive games.
+/// teachers, transfer the students, boost them if `[boost]` is enabled, play the assistive games.
 pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     super::train_expert(ctx, false)?;
     super::eval_expert(ctx)?;
@@ -483,6 +488,11 @@ pub fn run_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
     super::train_tennis_teachers(ctx)?;
     for name in ctx.config.config.students.keys() {
         super::transfer_tennis(ctx, name)?;
+    }
+    if let Some(b) = ctx.config.config.boost.as_ref().filter(|b| b.enabled) {
+        for name in &b.students {
+            super::boost(ctx, name)?;
+        }
     }
     eval_tennis(ctx)
 }
