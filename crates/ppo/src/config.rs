@@ -115,6 +115,13 @@ impl Default for PpoConfig {
 }
 
 impl PpoConfig {
+    /// The settings that shape a trained policy, for labels that tell checkpoints apart: the budget,
+    /// the checkpoint interval and the threads of a minibatch step (they change only the order of
+    /// sums) set to fixed values, so changing them keeps a checkpoint usable.
+    pub fn policy_shaping(&self) -> Self {
+        Self { total_env_steps: 0, checkpoint_every: 0, threads: 1, ..self.clone() }
+    }
+
     /// The actor's hidden widths: `actor_hidden`, else `hidden`.
     pub fn actor_widths(&self) -> &[usize] {
         self.actor_hidden.as_deref().unwrap_or(&self.hidden)

@@ -9,7 +9,7 @@
 //! - [`ppo_loss`] and its parts: clipped surrogate, clipped value loss, entropy.
 //! - [`Ppo`]: the loop (rollouts, minibatch epochs with a persistent Adam, lr annealing,
 //!   progress, checkpoints, resume); [`Agent`] acts with a trained policy, [`evaluate`] scores it.
-//!   [`Ppo::from_policy`] starts from a given actor (a copied controller, `tsl boost`), with
+//!   [`Ppo::from_actor`] starts from a given actor (a copied controller, `tsl boost`), with
 //!   critic-only warm-up updates and frozen observation statistics ([`PpoConfig`]);
 //!   [`Ppo::train_until`] stops at an update, for learning curves measured along the way.
 //!

@@ -44,12 +44,17 @@ impl RunningNorm {
         self.count = total;
     }
 
+    /// The divisor of each feature, `sqrt(var + 1e-8)`.
+    pub fn scales(&self) -> Vec<f64> {
+        self.var.iter().map(|v| (v + EPS).sqrt()).collect()
+    }
+
     /// `(x - mean) / sqrt(var + 1e-8)`, clipped to +-`clip`, written over `rows`.
     pub fn normalize(&self, rows: &mut [f32], clip: f64) {
-        let dim = self.dim();
-        for row in rows.chunks_exact_mut(dim) {
+        let scales = self.scales();
+        for row in rows.chunks_exact_mut(self.dim()) {
             for (j, x) in row.iter_mut().enumerate() {
-                *x = ((f64::from(*x) - self.mean[j]) / (self.var[j] + EPS).sqrt()).clamp(-clip, clip) as f32;
+                *x = ((f64::from(*x) - self.mean[j]) / scales[j]).clamp(-clip, clip) as f32;
             }
         }
     }

@@ -9,7 +9,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_models::{
-    BatchPart, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
+    BatchPart, Mlp, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
 };
 use tsl_rng::Rng;
 
@@ -109,6 +109,32 @@ impl Ppo {
         device.seed(config.seed);
         let policy =
             Policy::new(obs_dim, action_dim, config.actor_widths(), &config.hidden, config.init_log_std, device);
+        Self::around(config, policy, num_envs, device)
+    }
+
+    /// A fresh learner whose actor is `actor` (e.g. a controller copied into an actor's shape),
+    /// with a fresh critic of `config.hidden` drawn from the stream of `config.seed`, and
+    /// observation statistics gathered beforehand (kept when `config.normalize_obs`); `device`
+    /// must have autodiff.
+    pub fn from_actor(
+        config: PpoConfig,
+        actor: Mlp,
+        obs_norm: Option<RunningNorm>,
+        num_envs: usize,
+        device: &Device,
+    ) -> Self {
+        device.seed(config.seed);
+        let policy = Policy::from_actor(actor, &config.hidden, config.init_log_std, device);
+        let mut ppo = Self::around(config, policy, num_envs, device);
+        if ppo.config.normalize_obs {
+            ppo.obs_norm = obs_norm.or(ppo.obs_norm);
+        }
+        ppo
+    }
+
+    /// A learner at update 0 around `policy`, with a fresh optimiser and statistics.
+    fn around(config: PpoConfig, policy: Policy, num_envs: usize, device: &Device) -> Self {
+        let obs_dim = policy.obs_dim();
         Self {
             optimizer: Trainer::new(&optim_config(&config)),
             obs_norm: config.normalize_obs.then(|| RunningNorm::new(obs_dim)),
@@ -180,23 +206,6 @@ impl Ppo {
             optimizer_hash,
         };
         save_policy(&self.policy, meta_path, meta)
-    }
-
-    /// A fresh learner around `policy` (e.g. an actor copied from another controller) and
-    /// observation statistics gathered beforehand; `device` must have autodiff.
-    pub fn from_policy(
-        config: PpoConfig,
-        policy: Policy,
-        obs_norm: Option<RunningNorm>,
-        num_envs: usize,
-        device: &Device,
-    ) -> Self {
-        let mut ppo = Self::new(config, policy.obs_dim(), policy.action_dim(), num_envs, device);
-        ppo.policy = policy;
-        if ppo.config.normalize_obs {
-            ppo.obs_norm = obs_norm.or(ppo.obs_norm);
-        }
-        ppo
     }
 
     /// Trains until `config.total_env_steps`, checkpointing to `checkpoint` every

@@ -6,8 +6,8 @@ use std::time::Instant;
 use tsl_envs::VecEnv;
 use tsl_envs::pendulum::Pendulum;
 use tsl_envs::tennis::{TennisConfig, TennisEnv};
-use tsl_models::{DeviceKind, Silent};
-use tsl_ppo::{Policy, Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, evaluate};
+use tsl_models::{DeviceKind, Mlp, MlpShape, Silent};
+use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, evaluate};
 
 fn device() -> burn::tensor::Device {
     DeviceKind::Flex.device().unwrap().autodiff()
@@ -92,8 +92,8 @@ fn frozen_observation_statistics_stay_as_given() {
         let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
         let device = device();
         let given = RunningNorm { mean: vec![0.5, -0.5, 1.0], var: vec![2.0, 3.0, 4.0], count: 10.0 };
-        let policy = Policy::new(env.obs_dim(), env.action_dim(), &[16], &[16], -0.5, &device);
-        let mut ppo = Ppo::from_policy(config, policy, Some(given.clone()), 4, &device);
+        let actor = Mlp::new(&MlpShape::new(env.obs_dim(), &[16], env.action_dim()), &device);
+        let mut ppo = Ppo::from_actor(config, actor, Some(given.clone()), 4, &device);
         ppo.train(&mut env, None, &mut Silent).unwrap();
         (ppo.agent().obs_norm.unwrap(), given)
     };

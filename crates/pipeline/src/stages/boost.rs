@@ -25,7 +25,7 @@ use std::path::PathBuf;
 use tsl_envs::VecEnv;
 use tsl_envs::tennis::play_games;
 use tsl_models::{DenseMlp, LayerWeights, Mlp, compose_affine_input};
-use tsl_ppo::{Agent, Policy, Ppo, RunningNorm};
+use tsl_ppo::{Agent, Ppo, RunningNorm};
 
 use super::tennis_eval::load_agent;
 use super::{Context, ExpertReport};
@@ -153,7 +153,7 @@ impl Controller {
     /// exactly (within the normaliser's clip).
     fn actor(&self, norm: &RunningNorm, device: &burn::tensor::Device) -> Result<Mlp> {
         let od = norm.dim();
-        let scale: Vec<f64> = norm.var.iter().map(|v| (v + 1e-8).sqrt()).collect();
+        let scale = norm.scales();
         // Decoder input u = A x_n + c, x_n the normalised observation.
         let (mut a, mut c) = (vec![0.0; od * od], vec![0.0; od]);
         a[od - 1] = scale[od - 1] / self.aim_std;
@@ -217,8 +217,7 @@ fn run_one(
                 let widths = actor.shape().0;
                 let hidden = widths[1..widths.len() - 1].to_vec();
                 config.actor_hidden = (hidden != config.hidden).then_some(hidden);
-                let policy = Policy::from_actor(actor, &config.hidden, config.init_log_std, &device);
-                let mut ppo = Ppo::from_policy(config, policy, Some(norm), n, &device);
+                let mut ppo = Ppo::from_actor(config, actor, Some(norm), n, &device);
                 ppo.env_steps = calibration;
                 ppo
             }
@@ -268,10 +267,7 @@ fn run_label(
     from: Option<&Controller>,
 ) -> Result<String> {
     let cfg = &ctx.config.config;
-    let mut ppo = cfg.expert_training.ppo.clone();
-    ppo.total_env_steps = 0;
-    ppo.checkpoint_every = 0;
-    ppo.threads = 1;
+    let ppo = cfg.expert_training.ppo.policy_shaping();
     let robot = &cfg.students[student];
     let boost = from.map(|c| (&c.identity, &b.teacher, b.calibration_steps, b.critic_warmup_updates, b.init_log_std));
     let what = serde_json::to_string(&(
@@ -304,12 +300,13 @@ fn calibrate<E: VecEnv>(controller: &Controller, env: &mut E, steps: usize, seed
 /// The policy's means on whole games of the same serves.
 fn curve_point(agent: &Agent, env: &mut tsl_envs::tennis::TennisEnv, seed: u64, ppo: &Ppo) -> CurvePoint {
     let played = play_games(env, seed, &[], |obs| agent.act(obs));
-    let games = played.scores.len().max(1) as f64;
+    let of =
+        |f: fn(&tsl_envs::tennis::GameScore) -> f64| tsl_report::mean(&played.scores.iter().map(f).collect::<Vec<_>>());
     CurvePoint {
         updates: ppo.updates,
         env_steps: ppo.env_steps,
-        mean_bounces: played.scores.iter().map(|s| s.bounces as f64).sum::<f64>() / games,
-        mean_reward: played.scores.iter().map(|s| s.paper_return).sum::<f64>() / games,
+        mean_bounces: of(|s| s.bounces as f64),
+        mean_reward: of(|s| s.paper_return),
     }
 }
 

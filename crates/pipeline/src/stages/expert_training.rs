@@ -35,9 +35,7 @@ pub struct ExpertTrainingRecord {
 pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
     let c = &ctx.config.config;
     let mut training = c.expert_training.clone();
-    training.ppo.total_env_steps = 0;
-    training.ppo.checkpoint_every = 0;
-    training.ppo.threads = 1;
+    training.ppo = training.ppo.policy_shaping();
     let what = serde_json::to_string(&(&c.tennis, &c.teacher, &training, ctx.seed))?;
     Ok(format!("tennis/{}/{}", c.teacher.robot, tsl_artifacts::content_hash(what.as_bytes())))
 }
