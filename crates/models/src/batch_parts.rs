@@ -1,19 +1,29 @@
-//! One training step over the parts of its batch, each on its own thread and autodiff graph.
+//! One training step over parts of its batch or of its loss, each on its own thread and
+//! autodiff graph.
 //!
 //! Burn 0.22's CPU backends run every elementwise operation of a 4096-row batch on one core (only
-//! the matrix products use both), so a step leaves the second core mostly idle. Here each part of
-//! the batch is lost and back-propagated on a fork of the model (`Module::fork`: a copy with the
-//! same parameter ids and a fresh graph) in its own thread, and the gradients are summed before
-//! one optimiser step. Each part's loss is divided by the number of parts, so for equal parts of
-//! a mean loss the summed gradient is the whole batch's. The sums run in another order than one
-//! whole-batch pass, so the numbers differ from `threads = 1` in the last bits; the same
-//! `threads` gives the same numbers run after run.
+//! the matrix products use both), so a step leaves the second core mostly idle. Here each part is
+//! lost and back-propagated on a fork of the model (`Module::fork`: a copy with the same
+//! parameter ids and a fresh graph) on its own thread, and the gradients are summed before one
+//! optimiser step. Two ways to part a step:
+//! - [`batch_gradients`]: parts of the batch. Each part's loss is divided by the number of parts,
+//!   so for equal parts of a mean loss the summed gradient is the whole batch's. The sums run in
+//!   another order than one whole-batch pass, so the numbers differ from one part in the last
+//!   bits; the same count gives the same numbers run after run.
+//! - [`term_gradients`]: terms of the loss (PPO's actor and critic terms). Where no parameter is
+//!   in two terms, the gradients are one graph's bit for bit.
+//!
+//! The parts run on rayon's pool, whose threads outlive a step: with a new thread per part and
+//! step, each thread's allocator heap started empty and faulted fresh zeroed pages in (8.6 % of a
+//! PPO run in the kernel's `clear_page`), and `tsl bench --threads 2` took 7.0 / 3.1 / 38 ms per
+//! cVAE / TSL / PPO-update step against 5.0 / 2.2 / 35 ms on the pool.
 
 use std::ops::Range;
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::Tensor;
+use rayon::prelude::*;
 
 use crate::ModelError;
 use crate::train::{StepLoss, StepValues};
@@ -57,30 +67,84 @@ where
         let values = StepValues::read(&whole)?;
         return Ok((values, GradientsParams::from_grads(whole.total.backward(), model)));
     }
-    let device = model.devices().into_iter().next().expect("a model with parameters has a device");
-    let results: Vec<Result<(StepValues, GradientsParams), ModelError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..count)
-            .map(|index| {
-                let device = device.clone();
-                scope.spawn(move || {
-                    let forked = model.clone().fork(&device);
-                    let part = loss(&forked, batch, BatchPart { index, count });
-                    let values = StepValues::read(&part)?;
-                    let grads = GradientsParams::from_grads(part.total.div_scalar(count as f64).backward(), &forked);
-                    Ok((values, grads))
-                })
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().expect("a training thread panicked")).collect()
+    let share = 1.0 / count as f64;
+    let results = on_forks(model, count, Some(count as f64), &|forked: &M, index| {
+        loss(forked, batch, BatchPart { index, count })
     });
+    merge(model, results, |sum, values| sum.plus(&values.scaled(share)), |first| first.scaled(share))
+}
+
+/// The loss values and gradients of one step whose loss is the sum of `terms`, each lost and
+/// back-propagated on its own thread and fork of `model`: the totals and gradients are summed,
+/// the parts listed in the terms' order.
+///
+/// When no parameter takes gradient from two terms (PPO's actor and critic terms), each
+/// parameter's gradient is made by one thread's backward with the operations of one graph of the
+/// summed loss, so it is that graph's gradient bit for bit (tested in `tsl-ppo`); only the
+/// reported total is summed in another order.
+pub fn term_gradients<M>(
+    model: &M,
+    terms: &[&(dyn Fn(&M) -> StepLoss + Sync)],
+) -> Result<(StepValues, GradientsParams), ModelError>
+where
+    M: Module + Sync,
+{
+    let results = on_forks(model, terms.len(), None, &|forked: &M, index| terms[index](forked));
+    merge(
+        model,
+        results,
+        |sum, values| StepValues {
+            total: sum.total + values.total,
+            parts: sum.parts.iter().chain(&values.parts).cloned().collect(),
+        },
+        StepValues::clone,
+    )
+}
+
+/// Runs `job(fork, index)` for `index` in `0..count`, each on its own thread and fork of `model`,
+/// and back-propagates each job's total (divided by `divisor`, if any) on its fork.
+fn on_forks<M, J>(
+    model: &M,
+    count: usize,
+    divisor: Option<f64>,
+    job: &J,
+) -> Vec<Result<(StepValues, GradientsParams), ModelError>>
+where
+    M: Module + Sync,
+    J: Fn(&M, usize) -> StepLoss + Sync,
+{
+    let device = model.devices().into_iter().next().expect("a model with parameters has a device");
+    (0..count)
+        .into_par_iter()
+        .map(|index| {
+            let forked = model.clone().fork(&device);
+            let part = job(&forked, index);
+            let values = StepValues::read(&part)?;
+            let total = match divisor {
+                Some(d) => part.total.div_scalar(d),
+                None => part.total,
+            };
+            Ok((values, GradientsParams::from_grads(total.backward(), &forked)))
+        })
+        .collect()
+}
+
+/// Sums the gradients of `results` in order, and folds their values: `first` maps the first
+/// one's, `add` each later one's into the running value.
+fn merge<M: Module>(
+    model: &M,
+    results: Vec<Result<(StepValues, GradientsParams), ModelError>>,
+    add: impl Fn(&StepValues, &StepValues) -> StepValues,
+    first: impl Fn(&StepValues) -> StepValues,
+) -> Result<(StepValues, GradientsParams), ModelError> {
     let mut merged: Option<(StepValues, GradientsParams)> = None;
     for result in results {
         let (values, mut grads) = result?;
         merged = Some(match merged {
-            None => (values.scaled(1.0 / count as f64), grads),
+            None => (first(&values), grads),
             Some((sum, mut into)) => {
                 model.visit(&mut AddGradients { into: &mut into, from: &mut grads });
-                (sum.plus(&values.scaled(1.0 / count as f64)), into)
+                (add(&sum, &values), into)
             }
         });
     }

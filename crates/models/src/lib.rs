@@ -7,15 +7,16 @@
 //!   (Eq. 1-4 of the paper).
 //! - [`fit`]: the one training loop (Adam, schedule, NaN stop, progress); [`train_vae`] runs
 //!   a VAE in it. [`batch_gradients`] (file `batch_parts.rs`) is its step's backward, on one
-//!   thread or on several forked graphs over parts of the batch (`OptimConfig::threads`). [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's
-//!   `clip_grad_norm_`).
+//!   thread or on several forked graphs over parts of the batch (`OptimConfig::threads`);
+//!   [`term_gradients`] the same over terms of a loss (PPO's actor and critic).
+//!   [`clip_global_norm`]: gradient clipping over all parameters (PyTorch's `clip_grad_norm_`).
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
 //!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
 //!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
 //! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features).
 //!
-//! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh) and the
-//! project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
+//! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh), rayon
+//! (the pool of a step's parts) and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
 
 mod activation;
 mod batch_parts;
@@ -33,7 +34,7 @@ mod train;
 mod vae_training;
 
 pub use activation::{tanh, tanh_composite};
-pub use batch_parts::{BatchPart, batch_gradients};
+pub use batch_parts::{BatchPart, batch_gradients, term_gradients};
 pub use checkpoint::{
     Architecture, CheckpointMeta, Expectation, canonical_safetensors, check_shapes, load_cvae, load_decoder,
     load_weights, save_checkpoint, save_weights, save_weights_as,

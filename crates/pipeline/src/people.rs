@@ -13,6 +13,7 @@ use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_assist::LiveGame;
 
+use crate::settings::RunSettings;
 use crate::stages::Context;
 use crate::tennis_config::TennisRun;
 
@@ -137,6 +138,5 @@ pub fn counted(
 /// config without `[boost]` hashes as it did before the table existed.
 pub(crate) fn models_hash(ctx: &Context<TennisRun>) -> String {
     let config = TennisRun { boost: None, ..ctx.config.config.clone() };
-    let json = serde_json::to_string(&config).expect("a Tennis config serialises");
-    tsl_artifacts::content_hash(json.as_bytes())
+    tsl_artifacts::content_hash(config.fingerprint().as_bytes())
 }

@@ -14,6 +14,11 @@ pub trait RunSettings: Serialize + DeserializeOwned {
     fn validate(&self) -> Result<()>;
     /// The keys every run config starts with.
     fn header(&self) -> RunHeader<'_>;
+    /// The text the config's hash is taken of: its JSON, with settings that change only the speed
+    /// (never a number) at fixed values, so that changing them keeps every model and game.
+    fn fingerprint(&self) -> String {
+        serde_json::to_string(self).expect("a run config serialises")
+    }
 }
 
 /// The run-wide keys of a config: output folder, seed and backend.
@@ -40,7 +45,7 @@ impl<T: RunSettings> Loaded<T> {
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
         let config: T = parse_toml(text, path)?;
         config.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let hash = tsl_artifacts::content_hash(serde_json::to_string(&config)?.as_bytes());
+        let hash = tsl_artifacts::content_hash(config.fingerprint().as_bytes());
         Ok(Self { config, path: path.to_path_buf(), hash })
     }
 }

@@ -222,6 +222,13 @@ pub struct TennisDatasetConfig {
 }
 
 impl RunSettings for TennisRun {
+    /// PPO's minibatch threads are a speed setting (the same weights bit for bit).
+    fn fingerprint(&self) -> String {
+        let mut config = self.clone();
+        config.expert_training.ppo.threads = 1;
+        serde_json::to_string(&config).expect("a Tennis config serialises")
+    }
+
     fn validate(&self) -> Result<()> {
         if self.task != "tennis" {
             bail!("field `task`: `{}` is not a Tennis config (expected task = \"tennis\")", self.task);

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use tsl_envs::tennis::TennisConfig;
-use tsl_pipeline::AnyConfig;
+use tsl_pipeline::{AnyConfig, Loaded, TennisRun};
 
 #[test]
 fn the_tennis_config_sets_the_tasks_defaults() {
@@ -39,4 +39,20 @@ fn broken_steering_tables_are_refused_naming_the_field() {
         assert!(error.contains(expected) && !error.contains('\n'), "`{to}`: {error}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// PPO's minibatch threads change only the speed, so the Tennis config's hash (under which its
+/// models and people's games are kept) does not see them; a setting that moves numbers does.
+#[test]
+fn the_tennis_hash_ignores_ppo_threads_only() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tennis.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let hash_of = |text: &str| Loaded::<TennisRun>::parse(text, &path).unwrap().hash;
+    let threads = "\nthreads = 2 ";
+    assert!(text.contains(threads), "configs/tennis.toml sets PPO's threads");
+    let one_thread = text.replacen(threads, "\nthreads = 1 ", 1);
+    assert_eq!(hash_of(&text), hash_of(&one_thread));
+    let other_lr = text.replacen("\nlr = 3e-4", "\nlr = 4e-4", 1);
+    assert_ne!(other_lr, text);
+    assert_ne!(hash_of(&text), hash_of(&other_lr));
 }

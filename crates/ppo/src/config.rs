@@ -51,9 +51,10 @@ pub struct PpoConfig {
     pub seed: u64,
     /// Write a checkpoint every this many updates (when a checkpoint path is given): 10.
     pub checkpoint_every: usize,
-    /// Threads of one minibatch step: the minibatch in that many parts on forked graphs
-    /// (`tsl_models::batch_gradients`); 1, bit for bit one pass: 1. Left out of the JSON when 1,
-    /// so that configs and checkpoints written before the setting existed read and compare the same.
+    /// Threads of one minibatch step: 1 is one graph of the whole objective; 2 or more puts the
+    /// actor's terms and the critic's on two threads (`tsl_models::term_gradients`), which gives
+    /// the same gradients bit for bit, so this is a speed setting only: 1. Left out of the JSON
+    /// when 1, so that configs and checkpoints written before the setting existed read the same.
     #[serde(skip_serializing_if = "is_one")]
     pub threads: usize,
     /// The first this many updates train the critic alone (the actor and its log-std get no
@@ -116,8 +117,8 @@ impl Default for PpoConfig {
 
 impl PpoConfig {
     /// The settings that shape a trained policy, for labels that tell checkpoints apart: the budget,
-    /// the checkpoint interval and the threads of a minibatch step (they change only the order of
-    /// sums) set to fixed values, so changing them keeps a checkpoint usable.
+    /// the checkpoint interval and the threads of a minibatch step (a speed setting) set to fixed
+    /// values, so changing them keeps a checkpoint usable.
     pub fn policy_shaping(&self) -> Self {
         Self { total_env_steps: 0, checkpoint_every: 0, threads: 1, ..self.clone() }
     }

@@ -68,15 +68,40 @@ pub fn ppo_loss(
     targets: LossTargets,
     weights: &LossWeights,
 ) -> PpoLoss {
-    let log_ratio = new_log_probs - targets.old_log_probs;
+    let actor = actor_terms(new_log_probs, targets.old_log_probs, targets.advantages, weights);
+    let value = value_loss(values, targets.old_values, targets.returns, weights.clip_value.then_some(weights.clip));
+    let total = actor.policy.clone() + value.clone().mul_scalar(weights.value_coef)
+        - entropy.clone().mul_scalar(weights.entropy_coef);
+    PpoLoss {
+        total,
+        policy: actor.policy,
+        value,
+        entropy,
+        approx_kl: actor.approx_kl,
+        clip_fraction: actor.clip_fraction,
+    }
+}
+
+/// The terms of the objective that only the actor's parameters enter: the negated clipped
+/// surrogate and the statistics of the ratio.
+pub struct ActorTerms {
+    pub policy: Tensor<1>,
+    pub approx_kl: Tensor<1>,
+    pub clip_fraction: Tensor<1>,
+}
+
+/// The actor's terms of [`ppo_loss`] from the new and old log-probabilities.
+pub fn actor_terms(
+    new_log_probs: Tensor<1>,
+    old_log_probs: Tensor<1>,
+    advantages: Tensor<1>,
+    weights: &LossWeights,
+) -> ActorTerms {
+    let log_ratio = new_log_probs - old_log_probs;
     let ratio = log_ratio.clone().exp();
     let approx_kl = ((ratio.clone() - 1.0) - log_ratio).mean().detach();
     let clip_fraction = (ratio.clone() - 1.0).abs().greater_elem(weights.clip).float().mean().detach();
-    let policy = clipped_surrogate(ratio, targets.advantages, weights.clip);
-    let value = value_loss(values, targets.old_values, targets.returns, weights.clip_value.then_some(weights.clip));
-    let total = policy.clone() + value.clone().mul_scalar(weights.value_coef)
-        - entropy.clone().mul_scalar(weights.entropy_coef);
-    PpoLoss { total, policy, value, entropy, approx_kl, clip_fraction }
+    ActorTerms { policy: clipped_surrogate(ratio, advantages, weights.clip), approx_kl, clip_fraction }
 }
 
 #[cfg(test)]

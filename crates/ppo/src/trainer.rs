@@ -10,6 +10,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_models::{
     BatchPart, Mlp, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
+    term_gradients,
 };
 use tsl_rng::Rng;
 
@@ -17,7 +18,7 @@ use crate::PpoError;
 use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{LossTargets, LossWeights, normalize_advantages, ppo_loss};
+use crate::loss::{ActorTerms, LossWeights, actor_terms, normalize_advantages, value_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 
@@ -413,33 +414,46 @@ impl Ppo {
             values: pick(&buffer.values),
         };
         let (obs_dim, action_dim) = (buffer.obs_dim, buffer.action_dim);
-        let loss = |policy: &Policy, rows: &Minibatch, part: BatchPart| {
-            let range = part.rows(rows.advantages.len());
-            let n = range.len();
-            let take = |v: &[f32], width: usize| v[range.start * width..range.end * width].to_vec();
-            let obs = matrix(take(&rows.obs, obs_dim), n, obs_dim, d);
-            let actions = matrix(take(&rows.actions, action_dim), n, action_dim, d);
-            let targets = LossTargets {
-                old_log_probs: vector(take(&rows.log_probs, 1), d),
-                advantages: vector(take(&rows.advantages, 1), d),
-                returns: vector(take(&rows.returns, 1), d),
-                old_values: vector(take(&rows.values, 1), d),
-            };
-            let (log_probs, entropy) = policy.evaluate(obs.clone(), actions);
-            let values = policy.value(obs);
-            let l = ppo_loss(log_probs, values, entropy, targets, weights);
-            StepLoss {
-                total: if critic_only { l.value.clone().mul_scalar(weights.value_coef) } else { l.total },
-                parts: vec![
-                    ("policy", l.policy),
-                    ("value", l.value),
-                    ("entropy", l.entropy),
-                    ("approx_kl", l.approx_kl),
-                    ("clip_fraction", l.clip_fraction),
-                ],
-            }
+        let n = rows.advantages.len();
+        let obs = || matrix(rows.obs.clone(), n, obs_dim, d);
+        let values_of = |policy: &Policy| policy.value(obs());
+        let value_term = |values| {
+            let (old_values, returns) = (vector(rows.values.clone(), d), vector(rows.returns.clone(), d));
+            value_loss(values, old_values, returns, weights.clip_value.then_some(weights.clip))
         };
-        let (values, grads) = batch_gradients(&self.policy, &rows, &loss, self.config.threads)?;
+        let actor_terms_of = |policy: &Policy| {
+            let (log_probs, entropy) = policy.evaluate(obs(), matrix(rows.actions.clone(), n, action_dim, d));
+            let old_log_probs = vector(rows.log_probs.clone(), d);
+            (actor_terms(log_probs, old_log_probs, vector(rows.advantages.clone(), d), weights), entropy)
+        };
+        let (values, grads) = if self.config.threads <= 1 || critic_only {
+            // One graph of the whole objective, as `ppo_loss` writes it.
+            let whole = |policy: &Policy, _: &(), _: BatchPart| {
+                let (actor, entropy) = actor_terms_of(policy);
+                let value = value_term(values_of(policy));
+                let total = if critic_only {
+                    value.clone().mul_scalar(weights.value_coef)
+                } else {
+                    actor.policy.clone() + value.clone().mul_scalar(weights.value_coef)
+                        - entropy.clone().mul_scalar(weights.entropy_coef)
+                };
+                StepLoss { total, parts: loss_parts(actor, Some(value), entropy) }
+            };
+            batch_gradients(&self.policy, &(), &whole, 1)?
+        } else {
+            // The actor's terms and the critic's on two threads: no parameter is in both, so
+            // the gradients are the one graph's bit for bit.
+            let actor = |policy: &Policy| {
+                let (actor, entropy) = actor_terms_of(policy);
+                let total = actor.policy.clone() - entropy.clone().mul_scalar(weights.entropy_coef);
+                StepLoss { total, parts: loss_parts(actor, None, entropy) }
+            };
+            let critic = |policy: &Policy| {
+                let value = value_term(values_of(policy));
+                StepLoss { total: value.clone().mul_scalar(weights.value_coef), parts: vec![("value", value)] }
+            };
+            term_gradients(&self.policy, &[&actor, &critic])?
+        };
         let stats = MinibatchStats::from_values(&values);
         if let Some((what, _)) = stats.named().into_iter().find(|(_, v)| !v.is_finite()) {
             return Err(PpoError::NonFinite { update: self.updates, what });
@@ -448,6 +462,14 @@ impl Ppo {
         self.policy = self.optimizer.step_gradients(policy, grads, lr);
         Ok(stats)
     }
+}
+
+/// The named parts of a minibatch's loss that [`MinibatchStats`] reads.
+fn loss_parts(actor: ActorTerms, value: Option<Tensor<1>>, entropy: Tensor<1>) -> Vec<(&'static str, Tensor<1>)> {
+    let mut parts = vec![("policy", actor.policy)];
+    parts.extend(value.map(|v| ("value", v)));
+    parts.extend([("entropy", entropy), ("approx_kl", actor.approx_kl), ("clip_fraction", actor.clip_fraction)]);
+    parts
 }
 
 /// The rows of one minibatch, gathered from the rollout (row-major, advantages normalised).

@@ -16,13 +16,13 @@ fn device() -> burn::tensor::Device {
 /// Burn's device seed is process-wide: tests that seed it and draw weights hold this.
 static SEEDING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// Minibatch steps on two threads (two halves on forked graphs) train the policy as one pass
-/// does, up to the order of the sums, and the same way every time.
+/// Minibatch steps on two threads (the actor's terms and the critic's on forked graphs) train
+/// the policy exactly as one graph does: the same actions and value losses, bit for bit.
 #[test]
-fn two_threads_train_the_policy_as_one_up_to_rounding() {
+fn two_threads_train_the_policy_as_one_bit_for_bit() {
     let train = |threads: usize| {
         let config = PpoConfig {
-            total_env_steps: 4 * 32 * 2,
+            total_env_steps: 4 * 32 * 3,
             num_steps: 32,
             num_minibatches: 2,
             update_epochs: 2,
@@ -35,15 +35,12 @@ fn two_threads_train_the_policy_as_one_up_to_rounding() {
         let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device());
         ppo.train(&mut env, None, &mut Silent).unwrap();
         let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
-        (ppo.agent().act(&obs), ppo.history.iter().map(|r| r.value_loss).collect::<Vec<_>>())
+        let losses = |r: &tsl_ppo::UpdateRecord| [r.policy_loss, r.value_loss, r.entropy, r.approx_kl];
+        (ppo.agent().act(&obs), ppo.history.iter().map(losses).collect::<Vec<_>>())
     };
-    let ((one, v1), (two, v2), (again, _)) = (train(1), train(2), train(2));
-    assert_eq!(two, again, "two threads give the same policy run after run");
-    let worst = one.iter().zip(&two).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-    assert!(worst < 1e-4, "actions apart by {worst}");
-    for (a, b) in v1.iter().zip(&v2) {
-        assert!((a - b).abs() < 1e-4 * a.abs().max(1e-3), "value loss {a} vs {b}");
-    }
+    let (one, two) = (train(1), train(2));
+    assert!(one.1.iter().flatten().all(|v| v.is_finite()) && one.1[0] != one.1[2], "training moved: {:?}", one.1);
+    assert_eq!(one, two, "two threads train as one graph");
 }
 
 /// The critic's warm-up updates leave the actor and its log-std as they were (only the value
