@@ -18,7 +18,7 @@ use crate::PpoError;
 use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{ActorTerms, LossWeights, actor_terms, normalize_advantages, value_loss};
+use crate::loss::{ActorTerms, LossTargets, LossWeights, actor_terms, normalize_advantages, ppo_loss, value_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 
@@ -416,40 +416,43 @@ impl Ppo {
         let (obs_dim, action_dim) = (buffer.obs_dim, buffer.action_dim);
         let n = rows.advantages.len();
         let obs = || matrix(rows.obs.clone(), n, obs_dim, d);
-        let values_of = |policy: &Policy| policy.value(obs());
         let value_term = |values| {
             let (old_values, returns) = (vector(rows.values.clone(), d), vector(rows.returns.clone(), d));
             value_loss(values, old_values, returns, weights.clip_value.then_some(weights.clip))
         };
-        let actor_terms_of = |policy: &Policy| {
-            let (log_probs, entropy) = policy.evaluate(obs(), matrix(rows.actions.clone(), n, action_dim, d));
+        let actor_terms_of = |policy: &Policy, obs| {
+            let (log_probs, entropy) = policy.evaluate(obs, matrix(rows.actions.clone(), n, action_dim, d));
             let old_log_probs = vector(rows.log_probs.clone(), d);
             (actor_terms(log_probs, old_log_probs, vector(rows.advantages.clone(), d), weights), entropy)
         };
         let (values, grads) = if self.config.threads <= 1 || critic_only {
             // One graph of the whole objective, as `ppo_loss` writes it.
             let whole = |policy: &Policy, _: &(), _: BatchPart| {
-                let (actor, entropy) = actor_terms_of(policy);
-                let value = value_term(values_of(policy));
-                let total = if critic_only {
-                    value.clone().mul_scalar(weights.value_coef)
-                } else {
-                    actor.policy.clone() + value.clone().mul_scalar(weights.value_coef)
-                        - entropy.clone().mul_scalar(weights.entropy_coef)
+                let obs = obs();
+                let (log_probs, entropy) = policy.evaluate(obs.clone(), matrix(rows.actions.clone(), n, action_dim, d));
+                let values = policy.value(obs);
+                let targets = LossTargets {
+                    old_log_probs: vector(rows.log_probs.clone(), d),
+                    advantages: vector(rows.advantages.clone(), d),
+                    returns: vector(rows.returns.clone(), d),
+                    old_values: vector(rows.values.clone(), d),
                 };
-                StepLoss { total, parts: loss_parts(actor, Some(value), entropy) }
+                let l = ppo_loss(log_probs, values, entropy, targets, weights);
+                let total = if critic_only { l.value.clone().mul_scalar(weights.value_coef) } else { l.total };
+                let actor = ActorTerms { policy: l.policy, approx_kl: l.approx_kl, clip_fraction: l.clip_fraction };
+                StepLoss { total, parts: loss_parts(actor, Some(l.value), l.entropy) }
             };
             batch_gradients(&self.policy, &(), &whole, 1)?
         } else {
             // The actor's terms and the critic's on two threads: no parameter is in both, so
             // the gradients are the one graph's bit for bit.
             let actor = |policy: &Policy| {
-                let (actor, entropy) = actor_terms_of(policy);
+                let (actor, entropy) = actor_terms_of(policy, obs());
                 let total = actor.policy.clone() - entropy.clone().mul_scalar(weights.entropy_coef);
                 StepLoss { total, parts: loss_parts(actor, None, entropy) }
             };
             let critic = |policy: &Policy| {
-                let value = value_term(values_of(policy));
+                let value = value_term(policy.value(obs()));
                 StepLoss { total: value.clone().mul_scalar(weights.value_coef), parts: vec![("value", value)] }
             };
             term_gradients(&self.policy, &[&actor, &critic])?
