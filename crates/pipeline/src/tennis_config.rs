@@ -222,10 +222,10 @@ pub struct TennisDatasetConfig {
 }
 
 impl RunSettings for TennisRun {
-    /// PPO's minibatch threads are a speed setting (the same weights bit for bit).
+    /// Without PPO's speed settings (the same weights bit for bit).
     fn fingerprint(&self) -> String {
         let mut config = self.clone();
-        config.expert_training.ppo.threads = 1;
+        config.expert_training.ppo = config.expert_training.ppo.speed_neutral();
         serde_json::to_string(&config).expect("a Tennis config serialises")
     }
 

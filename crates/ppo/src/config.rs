@@ -120,7 +120,13 @@ impl PpoConfig {
     /// the checkpoint interval and the threads of a minibatch step (a speed setting) set to fixed
     /// values, so changing them keeps a checkpoint usable.
     pub fn policy_shaping(&self) -> Self {
-        Self { total_env_steps: 0, checkpoint_every: 0, threads: 1, ..self.clone() }
+        Self { total_env_steps: 0, checkpoint_every: 0, ..self.speed_neutral() }
+    }
+
+    /// These settings with the ones that change only the speed, never a number (the threads of
+    /// a minibatch step), at fixed values.
+    pub fn speed_neutral(&self) -> Self {
+        Self { threads: 1, ..self.clone() }
     }
 
     /// The actor's hidden widths: `actor_hidden`, else `hidden`.

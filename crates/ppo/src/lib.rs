@@ -28,8 +28,8 @@ pub use buffer::{RolloutBuffer, compute_gae};
 pub use checkpoint::{PpoCheckpointMeta, UpdateRecord, load_policy, save_policy};
 pub use config::PpoConfig;
 pub use loss::{
-    ActorTerms, LossTargets, LossWeights, PpoLoss, actor_terms, clipped_surrogate, normalize_advantages, ppo_loss,
-    value_loss,
+    ActorTerms, LossTargets, LossWeights, PpoLoss, actor_terms, clipped_surrogate, normalize_advantages, objective,
+    ppo_loss, value_loss,
 };
 pub use normalizer::{RewardScaler, RunningNorm};
 pub use policy::{DensePolicy, Policy, entropy, log_prob, log_prob_plain};

@@ -70,8 +70,7 @@ pub fn ppo_loss(
 ) -> PpoLoss {
     let actor = actor_terms(new_log_probs, targets.old_log_probs, targets.advantages, weights);
     let value = value_loss(values, targets.old_values, targets.returns, weights.clip_value.then_some(weights.clip));
-    let total = actor.policy.clone() + value.clone().mul_scalar(weights.value_coef)
-        - entropy.clone().mul_scalar(weights.entropy_coef);
+    let total = objective(actor.policy.clone(), value.clone(), entropy.clone(), weights);
     PpoLoss {
         total,
         policy: actor.policy,
@@ -80,6 +79,11 @@ pub fn ppo_loss(
         approx_kl: actor.approx_kl,
         clip_fraction: actor.clip_fraction,
     }
+}
+
+/// The minimised objective from its terms: policy + value_coef value - entropy_coef entropy.
+pub fn objective(policy: Tensor<1>, value: Tensor<1>, entropy: Tensor<1>, weights: &LossWeights) -> Tensor<1> {
+    policy + value.mul_scalar(weights.value_coef) - entropy.mul_scalar(weights.entropy_coef)
 }
 
 /// The terms of the objective that only the actor's parameters enter: the negated clipped

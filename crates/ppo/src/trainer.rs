@@ -18,7 +18,7 @@ use crate::PpoError;
 use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{ActorTerms, LossTargets, LossWeights, actor_terms, normalize_advantages, ppo_loss, value_loss};
+use crate::loss::{ActorTerms, LossWeights, actor_terms, normalize_advantages, objective, value_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 
@@ -426,21 +426,17 @@ impl Ppo {
             (actor_terms(log_probs, old_log_probs, vector(rows.advantages.clone(), d), weights), entropy)
         };
         let (values, grads) = if self.config.threads <= 1 || critic_only {
-            // One graph of the whole objective, as `ppo_loss` writes it.
+            // One graph of the whole objective.
             let whole = |policy: &Policy, _: &(), _: BatchPart| {
                 let obs = obs();
-                let (log_probs, entropy) = policy.evaluate(obs.clone(), matrix(rows.actions.clone(), n, action_dim, d));
-                let values = policy.value(obs);
-                let targets = LossTargets {
-                    old_log_probs: vector(rows.log_probs.clone(), d),
-                    advantages: vector(rows.advantages.clone(), d),
-                    returns: vector(rows.returns.clone(), d),
-                    old_values: vector(rows.values.clone(), d),
+                let (actor, entropy) = actor_terms_of(policy, obs.clone());
+                let value = value_term(policy.value(obs));
+                let total = if critic_only {
+                    value.clone().mul_scalar(weights.value_coef)
+                } else {
+                    objective(actor.policy.clone(), value.clone(), entropy.clone(), weights)
                 };
-                let l = ppo_loss(log_probs, values, entropy, targets, weights);
-                let total = if critic_only { l.value.clone().mul_scalar(weights.value_coef) } else { l.total };
-                let actor = ActorTerms { policy: l.policy, approx_kl: l.approx_kl, clip_fraction: l.clip_fraction };
-                StepLoss { total, parts: loss_parts(actor, Some(l.value), l.entropy) }
+                StepLoss { total, parts: loss_parts(actor, Some(value), entropy) }
             };
             batch_gradients(&self.policy, &(), &whole, 1)?
         } else {

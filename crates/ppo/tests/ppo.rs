@@ -16,25 +16,34 @@ fn device() -> burn::tensor::Device {
 /// Burn's device seed is process-wide: tests that seed it and draw weights hold this.
 static SEEDING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
+/// A quick Pendulum run over 4 games: `updates` rollouts of 32 steps, 2 minibatches, 2 epochs.
+fn quick(updates: usize) -> PpoConfig {
+    PpoConfig {
+        total_env_steps: 4 * 32 * updates,
+        num_steps: 32,
+        num_minibatches: 2,
+        update_epochs: 2,
+        ..Default::default()
+    }
+}
+
+/// Four Pendulum observations to compare policies on.
+fn probe() -> Vec<f32> {
+    (0..12).map(|i| (i as f32 * 0.7).sin()).collect()
+}
+
 /// Minibatch steps on two threads (the actor's terms and the critic's on forked graphs) train
 /// the policy exactly as one graph does: the same actions and value losses, bit for bit.
 #[test]
 fn two_threads_train_the_policy_as_one_bit_for_bit() {
     let train = |threads: usize| {
-        let config = PpoConfig {
-            total_env_steps: 4 * 32 * 3,
-            num_steps: 32,
-            num_minibatches: 2,
-            update_epochs: 2,
-            threads,
-            ..Default::default()
-        };
+        let config = PpoConfig { threads, ..quick(3) };
         let mut env = Pendulum::new(4);
         // Training draws from the device's random stream too: hold the lock throughout.
         let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
         let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device());
         ppo.train(&mut env, None, &mut Silent).unwrap();
-        let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+        let obs = probe();
         let losses = |r: &tsl_ppo::UpdateRecord| [r.policy_loss, r.value_loss, r.entropy, r.approx_kl];
         (ppo.agent().act(&obs), ppo.history.iter().map(losses).collect::<Vec<_>>())
     };
@@ -48,19 +57,11 @@ fn two_threads_train_the_policy_as_one_bit_for_bit() {
 /// update it is given.
 #[test]
 fn critic_warmup_updates_leave_the_actor_alone() {
-    let config = PpoConfig {
-        total_env_steps: 4 * 32 * 6,
-        num_steps: 32,
-        num_minibatches: 2,
-        update_epochs: 2,
-        normalize_obs: false,
-        critic_warmup_updates: 3,
-        ..Default::default()
-    };
+    let config = PpoConfig { normalize_obs: false, critic_warmup_updates: 3, ..quick(6) };
     let mut env = Pendulum::new(4);
     let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 4, &device());
-    let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+    let obs = probe();
     let before = ppo.agent();
     ppo.train_until(&mut env, 3, None, &mut Silent).unwrap();
     assert_eq!(ppo.updates, 3);
@@ -77,14 +78,7 @@ fn critic_warmup_updates_leave_the_actor_alone() {
 #[test]
 fn frozen_observation_statistics_stay_as_given() {
     let train = |freeze: bool| {
-        let config = PpoConfig {
-            total_env_steps: 4 * 32 * 2,
-            num_steps: 32,
-            num_minibatches: 2,
-            update_epochs: 1,
-            freeze_obs_norm: freeze,
-            ..Default::default()
-        };
+        let config = PpoConfig { update_epochs: 1, freeze_obs_norm: freeze, ..quick(2) };
         let mut env = Pendulum::new(4);
         let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
         let device = device();
@@ -106,13 +100,7 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     let dir = std::env::temp_dir().join(format!("tsl-ppo-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("policy.json");
-    let config = PpoConfig {
-        total_env_steps: 4 * 32 * 2,
-        num_steps: 32,
-        num_minibatches: 4,
-        update_epochs: 2,
-        ..Default::default()
-    };
+    let config = PpoConfig { num_minibatches: 4, ..quick(2) };
     let mut env = Pendulum::new(4);
     let device = device();
     let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
@@ -121,7 +109,7 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     let summary = ppo.train(&mut env, Some(&path), &mut Silent).unwrap();
     assert_eq!((summary.env_steps, summary.updates), (256, 2));
     let after = ppo.agent();
-    let obs: Vec<f32> = (0..12).map(|i| (i as f32 * 0.7).sin()).collect();
+    let obs = probe();
     assert_ne!(before.act(&obs), after.act(&obs), "training changed nothing");
 
     let resumed = Ppo::resume(&path, &device).unwrap();
@@ -176,13 +164,7 @@ fn a_save_killed_before_its_sidecar_leaves_the_previous_checkpoint_whole() {
     let dir = std::env::temp_dir().join(format!("tsl-ppo-kill-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("policy.json");
-    let config = PpoConfig {
-        total_env_steps: 4 * 32 * 2,
-        num_steps: 32,
-        num_minibatches: 2,
-        update_epochs: 1,
-        ..Default::default()
-    };
+    let config = PpoConfig { update_epochs: 1, ..quick(2) };
     let listing = || {
         let mut names: Vec<String> =
             std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
