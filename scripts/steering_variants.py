@@ -22,23 +22,33 @@ TSL = ROOT / "target" / "release" / "tsl"
 PHASE = "\n[steering_training]"
 
 
+ONE_STEP_BATCH = "batch = 2048 "
+
+
 def without_phase(text):
-    """configs/circle.toml without its [steering_training] table (the paper's one-step TSL)."""
-    return text.split(PHASE)[0].rstrip() + "\n"
+    """configs/circle.toml without its [steering_training] table and with the first phase's
+    batches of 4096: the paper's one-step TSL."""
+    assert ONE_STEP_BATCH in text, "configs/circle.toml's [transfer] batch moved; update this script"
+    return text.split(PHASE)[0].rstrip().replace(ONE_STEP_BATCH, "batch = 4096 ") + "\n"
 
 
-def phase(steps, batch, horizon, lr="1e-3"):
+def phase(steps, batch, horizon, lr="1e-3", hand=""):
+    """A [steering_training] table; `hand` is the inside of its hand table (empty: the default hand)."""
     return (
         f"{PHASE}\nsteps = {steps}\nbatch = {batch}\nhorizon = {horizon}\npool_size = 16384\n"
-        f"optim = {{ lr = {lr}, weight_decay = 0.0, lr_final_ratio = 0.05, threads = 2 }}\n"
+        + (f"hand = {{ {hand} }}\n" if hand else "")
+        + f"optim = {{ lr = {lr}, weight_decay = 0.0, lr_final_ratio = 0.05, threads = 2 }}\n"
     )
+
+
+WIDE_HAND = "z_limit = 3.5"
 
 
 def from_scratch(steps, batch, horizon):
     """Only the unrolled loss over steered codes, from a fresh student."""
     return lambda t: without_phase(t).replace(
         "posture_noise = 0.1 ", "posture_noise = 0.0\nsteering = { share = 1.0, max_steps = 0 } "
-    ).replace("steps = 4000\nbatch = 4096\nhorizon = 1 ", f"steps = {steps}\nbatch = {batch}\nhorizon = {horizon} ")
+    ).replace("steps = 4000\nbatch = 4096 ", f"steps = {steps}\nbatch = {batch} ").replace("horizon = 1 ", f"horizon = {horizon} ")
 
 
 VARIANTS = {
@@ -57,7 +67,15 @@ VARIANTS = {
     "phase-h30-1500": ("one-step TSL, then 30 actions, 1500 steps of 1024", lambda t: without_phase(t) + phase(1500, 1024, 30)),
     "phase-h20-3000": ("one-step TSL, then 20 actions, 3000 steps of 1024", lambda t: without_phase(t) + phase(3000, 1024, 20)),
     "phase-h20-4000x1024": ("one-step TSL, then 20 actions, 4000 steps of 1024", lambda t: without_phase(t) + phase(4000, 1024, 20)),
-    "default": ("configs/circle.toml as it is: one-step TSL, then 20 actions, 4000 steps of 512", lambda t: t),
+    "phase-h20-4000x512": ("one-step TSL, then 20 actions, 4000 steps of 512 (the default until 2026-12-15)", lambda t: without_phase(t) + phase(4000, 512, 20)),
+    "phase-h20-3000x256": (
+        "one-step TSL, then 20 actions, 3000 steps of 256, lr 2e-3, codes up to 3.5",
+        lambda t: without_phase(t) + phase(3000, 256, 20, "2e-3", WIDE_HAND),
+    ),
+    "default": (
+        "configs/circle.toml as it is: one-step TSL in batches of 2048, then 20 actions, 3000 steps of 256, codes ~ N(0, 1.3^2 I)",
+        lambda t: t,
+    ),
 }
 
 

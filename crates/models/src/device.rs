@@ -56,3 +56,14 @@ impl std::fmt::Display for DeviceKind {
         f.write_str(self.name())
     }
 }
+
+/// Burn's random stream is one per process, so weights drawn by `init` after `device.seed(seed)`
+/// are the seed's only while no other thread draws in between. `seeded` holds a process-wide
+/// lock over both, so models made on several threads at once (the students of `tsl run`) get
+/// the same weights as when made one after another.
+pub fn seeded<T>(device: &Device, seed: u64, init: impl FnOnce() -> T) -> T {
+    static DRAWS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _draws = DRAWS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    device.seed(seed);
+    init()
+}

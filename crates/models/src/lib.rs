@@ -13,7 +13,8 @@
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
 //!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
 //!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
-//! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features).
+//! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features);
+//!   [`seeded`]: a model's weights drawn from a seed even while other threads draw too.
 //!
 //! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh), rayon
 //! (the pool of a step's parts) and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.
@@ -41,7 +42,7 @@ pub use checkpoint::{
 };
 pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 pub use dense::DenseMlp;
-pub use device::DeviceKind;
+pub use device::{DeviceKind, seeded};
 pub use error::ModelError;
 pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};

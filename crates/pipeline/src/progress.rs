@@ -2,12 +2,15 @@
 
 use std::io::IsTerminal;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tsl_models::Progress;
 
-/// An indicatif bar per training run: step, loss, rate and time left.
+/// An indicatif bar per training run: step, loss, rate and time left. Clones share one
+/// [`MultiProgress`], so runs on several threads at once (the students of `tsl run`) draw one
+/// line each.
 #[derive(Clone)]
 pub struct Bars {
+    lines: MultiProgress,
     bar: Option<ProgressBar>,
     visible: bool,
     /// The loop reports its own status line (PPO's return), so the bar stops showing the loss.
@@ -22,16 +25,23 @@ const STATUS_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
 impl Bars {
     /// Bars that draw only when stderr is a terminal (quiet in CI logs and pipes).
     pub fn new() -> Self {
-        Self { bar: None, visible: std::io::stderr().is_terminal(), has_status: false, last_status: None }
+        let visible = std::io::stderr().is_terminal();
+        let target = if visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
+        Self {
+            lines: MultiProgress::with_draw_target(target),
+            bar: None,
+            visible,
+            has_status: false,
+            last_status: None,
+        }
     }
 
     /// A message for the person running the command (a resumed checkpoint, a figure left out):
     /// the one way library code speaks to the terminal, printed above any bar, never behind a
     /// bar's or the `tsl play` UI's back.
     pub fn note(&self, message: &str) {
-        match &self.bar {
-            Some(bar) if self.visible => bar.println(message),
-            _ => eprintln!("{message}"),
+        if !self.visible || self.lines.println(message).is_err() {
+            eprintln!("{message}");
         }
     }
 
@@ -42,8 +52,7 @@ impl Bars {
 
     /// A bar labelled `label`; `extra` goes between the counts and the rate.
     fn make(&self, label: &str, total: u64, extra: &str) -> ProgressBar {
-        let target = if self.visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-        let bar = ProgressBar::with_draw_target(Some(total), target);
+        let bar = self.lines.add(ProgressBar::new(total));
         let template = format!("{{prefix:>16}} [{{bar:30}}] {{pos}}/{{len}} {extra}{{per_sec}} eta {{eta}}");
         bar.set_style(ProgressStyle::with_template(&template).expect("valid template").progress_chars("=> "));
         bar.set_prefix(label.to_string());

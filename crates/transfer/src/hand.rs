@@ -28,11 +28,21 @@ pub struct HandConfig {
     pub hold_steps: [usize; 2],
     /// Bound on every coordinate of z.
     pub z_limit: f64,
+    /// Standard deviation of the codes the hand starts from and moves to. Training may widen it
+    /// to reach the rare large codes a person can still hold (1: the teacher's prior N(0, I)).
+    #[serde(skip_serializing_if = "is_prior")]
+    pub code_std: f64,
+}
+
+/// Left out of the serialised config at its default, so configs from before the field keep
+/// their hash.
+fn is_prior(code_std: &f64) -> bool {
+    *code_std == 1.0
 }
 
 impl Default for HandConfig {
     fn default() -> Self {
-        Self { max_speed: 2.0, smoothing_s: 0.25, held_share: 0.5, hold_steps: [5, 20], z_limit: 2.5 }
+        Self { max_speed: 2.0, smoothing_s: 0.25, held_share: 0.5, hold_steps: [5, 20], z_limit: 2.5, code_std: 1.0 }
     }
 }
 
@@ -55,6 +65,9 @@ impl HandConfig {
         if !(self.z_limit > 0.0 && self.z_limit.is_finite()) {
             return Err("z_limit must be positive".into());
         }
+        if !(self.code_std > 0.0 && self.code_std.is_finite()) {
+            return Err("code_std must be positive".into());
+        }
         Ok(())
     }
 
@@ -73,7 +86,7 @@ impl HandConfig {
     }
 
     fn start(&self, latent: usize, rng: &mut Rng) -> Vec<f64> {
-        (0..latent).map(|_| rng.normal().clamp(-self.z_limit, self.z_limit)).collect()
+        (0..latent).map(|_| (self.code_std * rng.normal()).clamp(-self.z_limit, self.z_limit)).collect()
     }
 
     /// Moves `z` by `v dt`, stopping each coordinate at the limit (and its velocity with it).
@@ -180,5 +193,20 @@ mod tests {
         let a = hand.codes(10, 30, 2, 0.05, &mut Rng::seed_from(3));
         assert_eq!(a, hand.codes(10, 30, 2, 0.05, &mut Rng::seed_from(3)));
         assert_ne!(a, hand.codes(10, 30, 2, 0.05, &mut Rng::seed_from(4)));
+    }
+
+    #[test]
+    fn code_std_scales_the_codes_held_and_the_config_omits_its_default() {
+        let std_of_first = |code_std: f64| {
+            let hand = HandConfig { held_share: 1.0, z_limit: 10.0, code_std, ..HandConfig::default() };
+            let first = &hand.codes(4000, 1, 2, 0.05, &mut Rng::seed_from(5))[0];
+            (first.iter().map(|&z| f64::from(z).powi(2)).sum::<f64>() / first.len() as f64).sqrt()
+        };
+        let (prior, wide) = (std_of_first(1.0), std_of_first(1.3));
+        assert!((prior - 1.0).abs() < 0.03 && (wide - 1.3).abs() < 0.04, "std {prior} and {wide}");
+        let text = |hand: &HandConfig| serde_json::to_string(hand).unwrap();
+        assert!(!text(&HandConfig::default()).contains("code_std"));
+        assert!(text(&HandConfig { code_std: 1.3, ..HandConfig::default() }).contains("code_std"));
+        assert!(HandConfig { code_std: 0.0, ..HandConfig::default() }.validate().unwrap_err().contains("code_std"));
     }
 }

@@ -3,7 +3,7 @@
 
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
-use tsl_models::{BatchPart, Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix};
+use tsl_models::{BatchPart, Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix, seeded};
 use tsl_rng::Rng;
 
 use crate::TransferError;
@@ -47,8 +47,8 @@ pub fn train_student<T: TransferTask + Sync>(
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
     let (latent, ns) = (pool.latent_dim, task.student_state_dim());
-    device.seed(seed);
-    let student = Decoder::new(&MlpShape::new(latent + ns, &config.hidden, task.student_action_dim()), device);
+    let shape = MlpShape::new(latent + ns, &config.hidden, task.student_action_dim());
+    let student = seeded(device, seed, || Decoder::new(&shape, device));
     refine_student(task, pool, config, student, device, seed, progress)
 }
 

@@ -87,17 +87,31 @@ pub(crate) fn seconds(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
 }
 
-/// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
-/// enabled), then the evaluation, which writes summary.json, the figures and report.html.
+/// Every stage: expert, teacher, then each student's transfer (and its direct VAE when enabled),
+/// the students side by side on threads of their own, then the evaluation, which writes
+/// summary.json, the figures and report.html.
+///
+/// The students run at once because one transfer's small steps leave cores idle: on 2 cores the
+/// two Circle students, each on one thread, took 33.8 s side by side against 52.2 s one after
+/// the other on two threads each. A student's numbers do not depend on it: its weights are drawn
+/// under [`tsl_models::seeded`] and nothing else it does draws from Burn's random stream.
 pub fn run(ctx: &Context) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
     let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
-    for name in &students {
+    let student = |name: &str| -> Result<()> {
         transfer(ctx, name)?;
         if ctx.config.config.direct.enabled {
             direct_vae(ctx, name)?;
         }
-    }
+        Ok(())
+    };
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = students.iter().map(|name| scope.spawn(|| student(name))).collect();
+        // Every student finishes (its files are written whole) before the first error is returned.
+        let results: Vec<Result<()>> =
+            runs.into_iter().map(|run| run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect();
+        results.into_iter().collect::<Result<()>>()
+    })?;
     eval(ctx, &students)
 }
