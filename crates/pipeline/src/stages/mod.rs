@@ -92,8 +92,8 @@ pub(crate) fn seconds(start: Instant) -> f64 {
 /// summary.json, the figures and report.html.
 ///
 /// The students run at once because one transfer's small steps leave cores idle: on 2 cores the
-/// two Circle students, each on one thread, took 33.8 s side by side against 52.2 s one after
-/// the other on two threads each. A student's numbers do not depend on it: its weights are drawn
+/// two transfers of `configs/circle.toml`, each on one thread, took 32.0 and 31.3 s side by side
+/// against 49.4 and 45.0 s one after the other on two threads each (two rounds). A student's numbers do not depend on it: its weights are drawn
 /// under [`tsl_models::seeded`] and nothing else it does draws from Burn's random stream.
 pub fn run(ctx: &Context) -> Result<Summary> {
     gen_expert(ctx)?;
