@@ -62,8 +62,15 @@ impl std::fmt::Display for DeviceKind {
 /// lock over both, so models made on several threads at once (the students of `tsl run`) get
 /// the same weights as when made one after another.
 pub fn seeded<T>(device: &Device, seed: u64, init: impl FnOnce() -> T) -> T {
-    static DRAWS: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    let _draws = DRAWS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _draws = burn_draws();
     device.seed(seed);
     init()
+}
+
+/// The lock of [`seeded`], for code that draws from Burn's stream without needing a seed (a
+/// checkpoint's placeholder weights before the saved ones replace them): holding it keeps those
+/// draws out of another thread's seeded init.
+pub(crate) fn burn_draws() -> std::sync::MutexGuard<'static, ()> {
+    static DRAWS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    DRAWS.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }

@@ -93,8 +93,10 @@ pub(crate) fn seconds(start: Instant) -> f64 {
 ///
 /// The students run at once because one transfer's small steps leave cores idle: on 2 cores the
 /// two transfers of `configs/circle.toml`, each on one thread, took 32.0 and 31.3 s side by side
-/// against 49.4 and 45.0 s one after the other on two threads each (two rounds). A student's numbers do not depend on it: its weights are drawn
-/// under [`tsl_models::seeded`] and nothing else it does draws from Burn's random stream.
+/// against 49.4 and 45.0 s one after the other on two threads each (two rounds). A student's
+/// numbers do not depend on it: its weights are drawn under [`tsl_models::seeded`], and the only
+/// other draws from Burn's random stream (a loaded checkpoint's placeholder weights) take the
+/// same lock.
 pub fn run(ctx: &Context) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
