@@ -10,15 +10,6 @@ use std::time::{Duration, Instant};
 
 use common::{files_under, read_json, root, scratch, stderr, tsl};
 
-/// The kills are timed against a reference run, so the tests of this file must not share the
-/// cores with each other (a reference slowed by a neighbour let a later, faster run finish before
-/// its signal): each holds this lock for its whole length.
-static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn alone() -> std::sync::MutexGuard<'static, ()> {
-    ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
 /// `base` with each `(from, to)` replaced once, written as `dir/NAME`.
 fn config(dir: &Path, base: &str, name: &str, edits: &[(&str, &str)]) -> String {
     let mut text = std::fs::read_to_string(root().join(base)).unwrap();
@@ -73,7 +64,6 @@ fn interrupt_then_finish(command: &[&str], out: &str, reference: Duration) {
 
 #[test]
 fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
-    let _alone = alone();
     let dir = scratch("faults-circle");
     // Stages long enough (a few seconds) to be killed part way.
     let cfg = config(
@@ -109,7 +99,6 @@ fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
 
 #[test]
 fn a_killed_expert_training_resumes_to_its_total() {
-    let _alone = alone();
     let dir = scratch("faults-ppo");
     let cfg = config(
         &dir,
@@ -170,7 +159,6 @@ impl Drop for Tmpfs {
 /// artefacts as they were, with no temporary behind.
 #[test]
 fn a_full_disk_stops_a_stage_and_leaves_the_previous_files_whole() {
-    let _alone = alone();
     let dir = scratch("faults-disk");
     let cfg = "configs/circle-small.toml";
     let done = dir.join("done");
