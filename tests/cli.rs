@@ -80,36 +80,6 @@ fn run_writes_the_contract_and_is_reproducible() {
 }
 
 #[test]
-fn students_trained_side_by_side_match_those_trained_alone() {
-    // `tsl run` trains the students on threads of their own at once; each must come out as
-    // `tsl transfer` makes it alone, byte for byte.
-    let dir = scratch("side-by-side");
-    let cfg = edited_config(
-        &dir,
-        &small_config(),
-        "[students.4r]",
-        "[students.3r]\nlinks = [0.4, 0.35, 0.25]\n\n[students.4r]",
-    );
-    let (both, alone) = (dir.join("both"), dir.join("alone"));
-    let o = tsl(&["run", "--config", &cfg, "--out", both.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for args in [
-        ["gen-expert", "", ""],
-        ["train-teacher", "", ""],
-        ["transfer", "--student", "3r"],
-        ["transfer", "--student", "4r"],
-    ] {
-        let mut full: Vec<&str> = args.iter().copied().filter(|a| !a.is_empty()).collect();
-        full.extend(["--config", &cfg, "--out", alone.to_str().unwrap()]);
-        let o = tsl(&full);
-        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-    }
-    for name in ["3r", "4r"] {
-        common::assert_same_file(&format!("students/{name}/student.safetensors"), &both, &alone);
-    }
-}
-
-#[test]
 fn stages_run_one_by_one_and_refuse_wrong_inputs() {
     let dir = scratch("stages");
     let out = dir.join("run");

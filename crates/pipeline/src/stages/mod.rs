@@ -87,33 +87,21 @@ pub(crate) fn seconds(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
 }
 
-/// Every stage: expert, teacher, then each student's transfer (and its direct VAE when enabled),
-/// the students side by side on threads of their own, then the evaluation, which writes
-/// summary.json, the figures and report.html.
+/// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
+/// enabled), then the evaluation, which writes summary.json, the figures and report.html.
 ///
-/// The students run at once because one transfer's small steps leave cores idle: on 2 cores the
-/// two transfers of `configs/circle.toml`, each on one thread, took 32.0 and 31.3 s side by side
-/// against 49.4 and 45.0 s one after the other on two threads each (two rounds). A student's
-/// numbers do not depend on it: its weights are drawn under [`tsl_models::seeded`], and the only
-/// other draws from Burn's random stream (a loaded checkpoint's placeholder weights) take the
-/// same lock.
+/// The students run one after the other: trained side by side on two threads (32 s against
+/// 45-49 s for the two Circle transfers) their weights were not reproducible, because other
+/// draws from Burn's process-wide random stream interleaved with their seeded inits.
 pub fn run(ctx: &Context) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
     let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
-    let student = |name: &str| -> Result<()> {
+    for name in &students {
         transfer(ctx, name)?;
         if ctx.config.config.direct.enabled {
             direct_vae(ctx, name)?;
         }
-        Ok(())
-    };
-    std::thread::scope(|scope| {
-        let runs: Vec<_> = students.iter().map(|name| scope.spawn(|| student(name))).collect();
-        // Every student finishes (its files are written whole) before the first error is returned.
-        let results: Vec<Result<()>> =
-            runs.into_iter().map(|run| run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect();
-        results.into_iter().collect::<Result<()>>()
-    })?;
+    }
     eval(ctx, &students)
 }
