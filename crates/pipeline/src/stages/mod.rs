@@ -90,8 +90,9 @@ pub(crate) fn seconds(start: Instant) -> f64 {
 /// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
 /// enabled), then the evaluation, which writes summary.json, the figures and report.html.
 ///
-/// The students run one after the other: trained side by side on two threads (32 s against
-/// 45-49 s for the two Circle transfers) their weights were not reproducible, because other
+/// The students run one after the other: trained side by side, one thread each (32 s against
+/// 45-49 s one after the other on two threads for the two Circle transfers), their weights were
+/// not reproducible, because other
 /// draws from Burn's process-wide random stream interleaved with their seeded inits.
 pub fn run(ctx: &Context) -> Result<Summary> {
     gen_expert(ctx)?;
