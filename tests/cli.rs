@@ -79,6 +79,92 @@ fn run_writes_the_contract_and_is_reproducible() {
     }
 }
 
+/// The children of process `parent` (from each process's `/proc/PID/stat`).
+fn children_of(parent: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else { continue };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
+        // Field 4 (the parent), counted from after the command name in parentheses.
+        let ppid = stat.rfind(')').and_then(|i| stat[i + 2..].split_whitespace().nth(1)?.parse::<u32>().ok());
+        if ppid == Some(parent) {
+            out.push(pid);
+        }
+    }
+    out
+}
+
+/// Whether process `pid` still runs (not gone, not a zombie waiting to be reaped).
+fn running(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .is_ok_and(|stat| stat.rfind(')').is_some_and(|i| !stat[i + 2..].starts_with('Z')))
+}
+
+#[test]
+fn students_trained_side_by_side_match_those_trained_alone_and_end_with_their_run() {
+    // `tsl run` trains the students at once, each in a child `tsl transfer`: each must come out
+    // as `tsl transfer` makes it alone, byte for byte, and none may train on after its run is
+    // killed.
+    let dir = scratch("side-by-side");
+    let base = std::fs::read_to_string(small_config()).unwrap();
+    let long_transfer = "[transfer]                  # the TSL (Eq. 5-10, 12)\nsteps = 60\n";
+    assert!(base.contains(long_transfer));
+    let text = base.replacen(long_transfer, &long_transfer.replace("60", "300"), 1).replacen(
+        "[students.4r]",
+        "[students.3r]\nlinks = [0.4, 0.35, 0.25]\n\n[students.4r]",
+        1,
+    );
+    let cfg = dir.join("two-students.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let cfg = cfg.to_str().unwrap();
+    let (both, alone) = (dir.join("both"), dir.join("alone"));
+    let both_s = both.to_str().unwrap();
+
+    let mut run = std::process::Command::new(env!("CARGO_BIN_EXE_tsl"))
+        .args(["run", "--config", cfg, "--out", both_s, "--jobs", "2"])
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let students = loop {
+        let children = children_of(run.id());
+        if children.len() == 2 {
+            break children;
+        }
+        assert!(start.elapsed().as_secs() < 120 && run.try_wait().unwrap().is_none(), "no two students started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    run.kill().unwrap();
+    run.wait().unwrap();
+    assert!(!both.join("students/3r/student.safetensors").exists(), "killed before the students ended");
+    let start = std::time::Instant::now();
+    while students.iter().any(|&pid| running(pid)) {
+        assert!(start.elapsed().as_secs() < 10, "a student trains on after its run was killed");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+
+    let o = tsl(&["run", "--config", cfg, "--out", both_s, "--jobs", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("[3r] transfer 3r: final TSL loss"), "the students' lines are relayed");
+    for args in [
+        ["gen-expert", "", ""],
+        ["train-teacher", "", ""],
+        ["transfer", "--student", "3r"],
+        ["transfer", "--student", "4r"],
+    ] {
+        let mut full: Vec<&str> = args.iter().copied().filter(|a| !a.is_empty()).collect();
+        full.extend(["--config", cfg, "--out", alone.to_str().unwrap()]);
+        let o = tsl(&full);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    }
+    for name in ["3r", "4r"] {
+        common::assert_same_file(&format!("students/{name}/student.safetensors"), &both, &alone);
+    }
+    assert!(!both.join(".tsl.lock").exists());
+}
+
 #[test]
 fn stages_run_one_by_one_and_refuse_wrong_inputs() {
     let dir = scratch("stages");

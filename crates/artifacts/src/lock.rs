@@ -5,6 +5,10 @@
 //! `create_new`, so of two processes that start together exactly one gets it; it is removed when
 //! the [`FolderLock`] is dropped (return, error, panic); a lock whose process is gone (killed,
 //! crashed) is taken over, and the temporaries a killed writer left behind are removed.
+//!
+//! A holder can lend its lock to its own child processes ([`FolderLock::lend`]): a child that
+//! finds the lock held by its parent, and the lent holder line in [`LENT_LOCK_ENV`], writes under
+//! it without taking it over or releasing it (`tsl run` trains its students so).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -14,19 +18,28 @@ use crate::{ArtifactError, temporary_owner};
 /// The name of the lock file inside a run folder.
 pub const LOCK_FILE: &str = ".tsl.lock";
 
+/// The environment variable through which a holder lends its lock to its children (the lock
+/// file's line; see [`FolderLock::lend`]).
+pub const LENT_LOCK_ENV: &str = "TSL_LENT_LOCK";
+
 /// Held while a command writes into a run folder.
 #[derive(Debug)]
 pub struct FolderLock {
     path: PathBuf,
     mine: String,
+    /// Lent by the parent process: used, never released.
+    lent: bool,
 }
 
 /// This process's start time in clock ticks since boot (field 22 of `/proc/PID/stat`); `None`
-/// where there is no `/proc` or no such process.
+/// where there is no `/proc`, no such process, or only its zombie (ended, not yet reaped).
 fn start_time(pid: u32) -> Option<String> {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
     // The command name (field 2) is in parentheses and may hold spaces: count from after it.
     let after = &stat[stat.rfind(')')? + 2..];
+    if after.starts_with('Z') {
+        return None;
+    }
     after.split_whitespace().nth(19).map(str::to_string)
 }
 
@@ -48,6 +61,19 @@ impl FolderLock {
     pub fn acquire(folder: &Path, command: &str) -> Result<Self, ArtifactError> {
         std::fs::create_dir_all(folder).map_err(|source| ArtifactError::Io { path: folder.to_path_buf(), source })?;
         let path = folder.join(LOCK_FILE);
+        if std::env::var_os(LENT_LOCK_ENV).is_some() {
+            // A child of a lending run never takes a lock of its own: once the run has ended,
+            // its lock is stale, and taking it over would let the child write on alone.
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            if lent_to_this_process(&holder) {
+                return Ok(Self { path, mine: holder, lent: true });
+            }
+            return Err(ArtifactError::invalid(
+                folder,
+                LOCK_FILE,
+                format!("{LENT_LOCK_ENV} is set, but the process that lent its lock no longer holds it"),
+            ));
+        }
         let pid = std::process::id();
         let mine = format!("{pid} {} {command}", start_time(pid).unwrap_or_else(|| "0".into()));
         for _ in 0..2 {
@@ -56,7 +82,7 @@ impl FolderLock {
                     file.write_all(mine.as_bytes())
                         .map_err(|source| ArtifactError::Io { path: path.clone(), source })?;
                     sweep_temporaries(folder);
-                    return Ok(Self { path, mine });
+                    return Ok(Self { path, mine, lent: false });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                     let holder = std::fs::read_to_string(&path).unwrap_or_default();
@@ -82,6 +108,20 @@ impl FolderLock {
         }
         Err(ArtifactError::invalid(folder, LOCK_FILE, "the folder is busy: another process took the lock just now"))
     }
+
+    /// The environment entry that lets this process's children write into the folder under
+    /// this lock: set it on a child and the child's [`acquire`](Self::acquire) shares the lock.
+    pub fn lend(&self) -> (&'static str, String) {
+        (LENT_LOCK_ENV, self.mine.clone())
+    }
+}
+
+/// Whether `holder` is this process's parent, alive, and lent its lock to it through
+/// [`LENT_LOCK_ENV`]. All three are needed, so no unrelated process shares a lock.
+fn lent_to_this_process(holder: &str) -> bool {
+    let lent = std::env::var(LENT_LOCK_ENV).is_ok_and(|line| line == holder);
+    let parent = holder.split_whitespace().next().and_then(|p| p.parse::<u32>().ok());
+    lent && parent == Some(std::os::unix::process::parent_id()) && alive(holder)
 }
 
 /// Removes the temporaries (`NAME.PID.tmp`, see [`write_atomic`](crate::write_atomic)) that a
@@ -101,8 +141,9 @@ fn sweep_temporaries(folder: &Path) {
 
 impl Drop for FolderLock {
     fn drop(&mut self) {
-        // Only our own lock is removed (not one another process took over meanwhile).
-        if std::fs::read_to_string(&self.path).is_ok_and(|h| h == self.mine) {
+        // Only our own lock is removed (not one another process took over meanwhile, nor the
+        // parent's that this process borrowed).
+        if !self.lent && std::fs::read_to_string(&self.path).is_ok_and(|h| h == self.mine) {
             let _ = std::fs::remove_file(&self.path);
         }
     }
@@ -148,6 +189,20 @@ mod tests {
         std::fs::write(dir.join("teacher/teacher.json"), "{}").unwrap();
         drop(FolderLock::acquire(&dir, "run").unwrap());
         assert!(!dir.join("teacher/teacher.json.4242.tmp").exists() && dir.join("teacher/teacher.json").exists());
+        // So is the lock of a process that has ended but is not reaped yet (a zombie).
+        let mut zombie = std::process::Command::new("true").spawn().unwrap();
+        let stat_path = format!("/proc/{}/stat", zombie.id());
+        let start = loop {
+            let stat = std::fs::read_to_string(&stat_path).unwrap();
+            let after = stat[stat.rfind(')').unwrap() + 2..].to_string();
+            if after.starts_with('Z') {
+                break after.split_whitespace().nth(19).unwrap().to_string();
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        };
+        std::fs::write(dir.join(LOCK_FILE), format!("{} {start} run", zombie.id())).unwrap();
+        drop(FolderLock::acquire(&dir, "run").unwrap());
+        zombie.wait().unwrap();
         // A half-written lock (no pid) is stale too.
         std::fs::write(dir.join(LOCK_FILE), "").unwrap();
         assert!(FolderLock::acquire(&dir, "run").is_ok());

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context as _, Result};
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
 use tsl_pipeline::{Context, TaskRun, TennisRun, stages};
@@ -98,7 +98,15 @@ enum Command {
     },
     /// Every stage in order (Circle: expert, teacher, transfers, direct VAEs, evaluation;
     /// Tennis: expert training, its evaluation, its datasets, the teachers, the assistive games).
-    Run(Common),
+    Run {
+        #[command(flatten)]
+        common: Common,
+        /// Circle students trained at once, each in a `tsl transfer` process of its own (1: one
+        /// after the other in this process; default: one per core). Their weights are the same
+        /// either way.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+    },
     /// Steer an agent with z in the terminal: Circle, the arrow keys (or WASD) move a 2-D z;
     /// Tennis, up/down a 1-D z, at the game's 50 Hz. Space pauses, r resets, tab switches agent,
     /// q quits.
@@ -237,6 +245,8 @@ fn open_writer(common: &Common) -> Result<(TaskRun, tsl_artifacts::FolderLock)> 
 }
 
 fn main_result() -> Result<()> {
+    // A student's transfer that `tsl run` started ends with it.
+    stages::exit_with_parent();
     match Cli::parse().command {
         Command::TrainExpert { common, restart } => {
             let (run, _lock) = open_writer(&common)?;
@@ -271,9 +281,18 @@ fn main_result() -> Result<()> {
             print_json(&run.eval(student.as_deref())?)?;
             eprintln!("wrote {}", run.report_path().display());
         }
-        Command::Run(c) => {
-            let (run, _lock) = open_writer(&c)?;
-            print_json(&run.run()?)?;
+        Command::Run { common, jobs } => {
+            let (run, lock) = open_writer(&common)?;
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let at_once = jobs.map_or(cores, usize::from);
+            let students = if at_once == 1 {
+                stages::StudentJobs::InTurn
+            } else {
+                let (key, line) = lock.lend();
+                let exe = std::env::current_exe().context("the path of this tsl binary")?;
+                stages::StudentJobs::Processes { exe, env: vec![(key.to_string(), line)], at_once }
+            };
+            print_json(&run.run(&students)?)?;
             eprintln!("wrote {}", run.report_path().display());
         }
         Command::Play(args) => play(args)?,

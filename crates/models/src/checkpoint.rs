@@ -185,14 +185,6 @@ fn apply_weights<M: Module>(mut model: M, bytes: Vec<u8>, path: &Path) -> Result
     Ok(model)
 }
 
-/// A module to load weights into. Its random init draws from Burn's stream, so it is made under
-/// the lock of [`seeded`](crate::seeded): a teacher loaded on one thread must not move the
-/// weights another thread is drawing from its seed.
-fn placeholder<M>(init: impl FnOnce() -> M) -> M {
-    let _draws = crate::device::burn_draws();
-    init()
-}
-
 /// Loads a whole conditional VAE.
 pub fn load_cvae(
     meta_path: &Path,
@@ -203,7 +195,7 @@ pub fn load_cvae(
     let Architecture::Cvae(shape) = &meta.architecture else {
         return Err(ArtifactError::invalid(meta_path, "architecture", "holds a decoder, expected a whole VAE").into());
     };
-    let placeholder = placeholder(|| ConditionalVae::new(shape, device));
+    let placeholder = ConditionalVae::new(shape, device);
     let model = load_weights(placeholder, meta_path, &meta.weights_file, &meta.weights_hash)?;
     Ok((model, meta))
 }
@@ -218,11 +210,9 @@ pub fn load_decoder(
     let (file, hash) = (&meta.weights_file, &meta.weights_hash);
     let decoder = match &meta.architecture {
         Architecture::Cvae(shape) => {
-            load_weights(placeholder(|| ConditionalVae::new(shape, device)), meta_path, file, hash)?.into_decoder()
+            load_weights(ConditionalVae::new(shape, device), meta_path, file, hash)?.into_decoder()
         }
-        Architecture::Decoder(shape) => {
-            load_weights(placeholder(|| Decoder::new(shape, device)), meta_path, file, hash)?
-        }
+        Architecture::Decoder(shape) => load_weights(Decoder::new(shape, device), meta_path, file, hash)?,
     };
     Ok((decoder, meta))
 }

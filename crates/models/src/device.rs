@@ -57,20 +57,10 @@ impl std::fmt::Display for DeviceKind {
     }
 }
 
-/// Burn's random stream is one per process, so weights drawn by `init` after `device.seed(seed)`
-/// are the seed's only while no other thread draws in between. `seeded` holds a process-wide
-/// lock over both, so models made on several threads at once (the students of `tsl run`) get
-/// the same weights as when made one after another.
+/// A model made by `init` with its weights drawn from `seed`: Burn's random stream is one per
+/// process, seeded on the device, so this is the seed's model as long as nothing else in the
+/// process draws meanwhile (`tsl run` trains its students in processes of their own for that).
 pub fn seeded<T>(device: &Device, seed: u64, init: impl FnOnce() -> T) -> T {
-    let _draws = burn_draws();
     device.seed(seed);
     init()
-}
-
-/// The lock of [`seeded`], for code that draws from Burn's stream without needing a seed (a
-/// checkpoint's placeholder weights before the saved ones replace them): holding it keeps those
-/// draws out of another thread's seeded init.
-pub(crate) fn burn_draws() -> std::sync::MutexGuard<'static, ()> {
-    static DRAWS: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    DRAWS.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }

@@ -14,7 +14,7 @@
 //!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
 //!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
 //! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features);
-//!   [`seeded`]: a model's weights drawn from a seed even while other threads draw too.
+//!   [`seeded`]: a model with its weights drawn from a seed.
 //!
 //! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh), rayon
 //! (the pool of a step's parts) and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.

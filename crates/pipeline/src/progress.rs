@@ -6,8 +6,8 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tsl_models::Progress;
 
 /// An indicatif bar per training run: step, loss, rate and time left. Clones share one
-/// [`MultiProgress`], so runs on several threads at once (the students of `tsl run`) draw one
-/// line each.
+/// [`MultiProgress`], so work at once (a direct VAE's training beside the spinners of the
+/// students' child processes in `tsl run`) draws one line each.
 #[derive(Clone)]
 pub struct Bars {
     lines: MultiProgress,
@@ -48,6 +48,17 @@ impl Bars {
     /// A bar for work that is not a training loop (expert rollouts, evaluation).
     pub fn task(&self, label: &str, total: u64) -> ProgressBar {
         self.make(label, total, "")
+    }
+
+    /// A spinner with the time so far, for work done elsewhere (a student's child process).
+    pub fn spinner(&self, label: &str) -> ProgressBar {
+        let bar = self.lines.add(ProgressBar::new_spinner());
+        bar.set_style(ProgressStyle::with_template("{prefix:>16} {spinner} {elapsed}").expect("valid template"));
+        bar.set_prefix(label.to_string());
+        if self.visible {
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        }
+        bar
     }
 
     /// A bar labelled `label`; `extra` goes between the counts and the rate.

@@ -209,10 +209,11 @@ impl TaskRun {
         })
     }
 
-    /// `tsl run`: every stage in order; returns the summary.
-    pub fn run(&self) -> Result<Value> {
+    /// `tsl run`: every stage in order; returns the summary. `students` says where the Circle
+    /// students train (Tennis trains its own in turn).
+    pub fn run(&self, students: &stages::StudentJobs) -> Result<Value> {
         Ok(match self {
-            Self::Circle(ctx) => serde_json::to_value(stages::run(ctx)?)?,
+            Self::Circle(ctx) => serde_json::to_value(stages::run(ctx, students)?)?,
             Self::Tennis(ctx) => serde_json::to_value(stages::run_tennis(ctx)?)?,
         })
     }

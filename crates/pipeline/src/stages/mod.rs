@@ -8,6 +8,7 @@ mod coachgan;
 mod eval;
 mod expert_eval;
 mod expert_training;
+mod student_jobs;
 mod teacher;
 mod tennis_dataset;
 pub(crate) mod tennis_eval;
@@ -27,6 +28,7 @@ pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use eval::{StudentEval, eval};
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
+pub use student_jobs::{EXIT_WITH_PARENT_ENV, StudentJobs, exit_with_parent};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
 pub use tennis_eval::{
@@ -90,18 +92,41 @@ pub(crate) fn seconds(start: Instant) -> f64 {
 /// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
 /// enabled), then the evaluation, which writes summary.json, the figures and report.html.
 ///
-/// The students run one after the other: trained side by side, one thread each (32 s against
-/// 45-49 s one after the other on two threads for the two Circle transfers), their weights were
-/// not reproducible, because other
-/// draws from Burn's process-wide random stream interleaved with their seeded inits.
-pub fn run(ctx: &Context) -> Result<Summary> {
+/// With [`StudentJobs::Processes`] the students train side by side in child processes while
+/// this one trains the direct VAEs: one transfer's small steps keep about one core busy. Each
+/// child's weights are those of `tsl transfer` alone (see `student_jobs`).
+pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
     let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
-    for name in &students {
-        transfer(ctx, name)?;
-        if ctx.config.config.direct.enabled {
-            direct_vae(ctx, name)?;
+    let direct = ctx.config.config.direct.enabled;
+    match jobs {
+        StudentJobs::InTurn => {
+            for name in &students {
+                transfer(ctx, name)?;
+                if direct {
+                    direct_vae(ctx, name)?;
+                }
+            }
+        }
+        StudentJobs::Processes { exe, env, at_once } => {
+            // The parent trains the direct VAEs while the first students train.
+            let mut direct_pending = direct;
+            for group in students.chunks((*at_once).max(1)) {
+                let children = group
+                    .iter()
+                    .map(|name| student_jobs::StudentProcess::spawn(ctx, exe, env, name))
+                    .collect::<Result<Vec<_>>>()?;
+                // An error drops (kills) the children: their files are written whole or not at all.
+                if std::mem::take(&mut direct_pending) {
+                    for name in &students {
+                        direct_vae(ctx, name)?;
+                    }
+                }
+                for child in children {
+                    child.wait()?;
+                }
+            }
         }
     }
     eval(ctx, &students)
