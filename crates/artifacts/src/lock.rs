@@ -34,13 +34,18 @@ pub struct FolderLock {
 /// This process's start time in clock ticks since boot (field 22 of `/proc/PID/stat`); `None`
 /// where there is no `/proc`, no such process, or only its zombie (ended, not yet reaped).
 fn start_time(pid: u32) -> Option<String> {
-    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
-    // The command name (field 2) is in parentheses and may hold spaces: count from after it.
-    let after = &stat[stat.rfind(')')? + 2..];
-    if after.starts_with('Z') {
+    let fields = stat_fields(pid)?;
+    if fields.starts_with('Z') {
         return None;
     }
-    after.split_whitespace().nth(19).map(str::to_string)
+    fields.split_whitespace().nth(19).map(str::to_string)
+}
+
+/// The fields of `/proc/PID/stat` from the state (field 3) on. The command name (field 2) is in
+/// parentheses and may hold spaces, so they are counted from after it.
+fn stat_fields(pid: u32) -> Option<String> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    Some(stat[stat.rfind(')')? + 2..].to_string())
 }
 
 /// Whether the process that wrote `holder` (`pid start command`) still runs. Without `/proc`
@@ -191,12 +196,10 @@ mod tests {
         assert!(!dir.join("teacher/teacher.json.4242.tmp").exists() && dir.join("teacher/teacher.json").exists());
         // So is the lock of a process that has ended but is not reaped yet (a zombie).
         let mut zombie = std::process::Command::new("true").spawn().unwrap();
-        let stat_path = format!("/proc/{}/stat", zombie.id());
         let start = loop {
-            let stat = std::fs::read_to_string(&stat_path).unwrap();
-            let after = stat[stat.rfind(')').unwrap() + 2..].to_string();
-            if after.starts_with('Z') {
-                break after.split_whitespace().nth(19).unwrap().to_string();
+            let fields = stat_fields(zombie.id()).unwrap();
+            if fields.starts_with('Z') {
+                break fields.split_whitespace().nth(19).unwrap().to_string();
             }
             std::thread::sleep(std::time::Duration::from_millis(5));
         };

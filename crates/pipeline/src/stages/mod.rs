@@ -28,7 +28,7 @@ pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use eval::{StudentEval, eval};
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
-pub use student_jobs::{EXIT_WITH_PARENT_ENV, StudentJobs, exit_with_parent};
+pub use student_jobs::{StudentJobs, exit_with_parent};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
 pub use tennis_dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
 pub use tennis_eval::{
@@ -110,15 +110,14 @@ pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
             }
         }
         StudentJobs::Processes { exe, env, at_once } => {
-            // The parent trains the direct VAEs while the first students train.
-            let mut direct_pending = direct;
-            for group in students.chunks((*at_once).max(1)) {
+            for (i, group) in students.chunks((*at_once).max(1)).enumerate() {
                 let children = group
                     .iter()
                     .map(|name| student_jobs::StudentProcess::spawn(ctx, exe, env, name))
                     .collect::<Result<Vec<_>>>()?;
-                // An error drops (kills) the children: their files are written whole or not at all.
-                if std::mem::take(&mut direct_pending) {
+                // The parent trains the direct VAEs while the first students train. An error
+                // drops (kills) the children: their files are written whole or not at all.
+                if i == 0 && direct {
                     for name in &students {
                         direct_vae(ctx, name)?;
                     }

@@ -1,12 +1,13 @@
 //! The students of `tsl run` side by side, each in a child `tsl transfer` process.
 //!
 //! One Circle transfer's small steps keep about one core busy, so on 2 cores the two students
-//! train at once: the default config's 4R transfer took 136.0 s alone and 138.6 s beside the 3R's
-//! (147.3 s) on 2026-12-17, while the parent trained the direct VAEs. They do so in processes of their own, not on threads, because Burn's random
-//! stream (weight inits, a checkpoint's placeholder weights) is one per process: on two threads
-//! of one process each student's weights depended on when the other drew, and in CI a student
-//! trained beside another differed from the same student trained alone. A child process *is* the
-//! student that `tsl transfer --student NAME` makes alone, byte for byte.
+//! train at once: the default config's 4R transfer took 136.0 s alone and 138.6 s beside the
+//! 3R's (147.3 s) on 2026-12-17, while the parent trained the direct VAEs. They do so in
+//! processes of their own, not on threads, because Burn's random stream (weight inits, a
+//! checkpoint's placeholder weights) is one per process: on two threads of one process each
+//! student's weights depended on when the other drew, and in CI a student trained beside another
+//! differed from the same student trained alone. A child process *is* the student that
+//! `tsl transfer --student NAME` makes alone, byte for byte.
 //!
 //! A child writes under the parent's folder lock (lent through the environment), reports on
 //! stderr, which the parent relays line by line, and exits when its stdin closes, so that no
@@ -23,7 +24,7 @@ use indicatif::ProgressBar;
 use super::Context;
 
 /// Set on every child: it then exits as soon as its parent does (see [`exit_with_parent`]).
-pub const EXIT_WITH_PARENT_ENV: &str = "TSL_EXIT_WITH_PARENT";
+const EXIT_WITH_PARENT_ENV: &str = "TSL_EXIT_WITH_PARENT";
 
 /// Where [`run`](super::run) trains the students.
 pub enum StudentJobs {
