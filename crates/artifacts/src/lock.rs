@@ -126,7 +126,18 @@ impl FolderLock {
 fn lent_to_this_process(holder: &str) -> bool {
     let lent = std::env::var(LENT_LOCK_ENV).is_ok_and(|line| line == holder);
     let parent = holder.split_whitespace().next().and_then(|p| p.parse::<u32>().ok());
-    lent && parent == Some(std::os::unix::process::parent_id()) && alive(holder)
+    lent && parent.is_some() && parent == parent_pid() && alive(holder)
+}
+
+#[cfg(unix)]
+fn parent_pid() -> Option<u32> {
+    Some(std::os::unix::process::parent_id())
+}
+
+/// Without a parent id to check, a lent lock is never shared (`tsl run --jobs 1` needs none).
+#[cfg(not(unix))]
+fn parent_pid() -> Option<u32> {
+    None
 }
 
 /// Removes the temporaries (`NAME.PID.tmp`, see [`write_atomic`](crate::write_atomic)) that a

@@ -41,6 +41,11 @@ impl DecoderAgent {
         self.latent
     }
 
+    /// The decoder D(z, joints, ball), inputs in that order.
+    pub fn decoder(&self) -> &DenseMlp {
+        &self.decoder
+    }
+
     /// Actions `[games, dof]` for observations `obs` (`[games, dof + 5]`) under codes `z`
     /// (`[games, latent]`).
     pub fn act(&self, z: &[f32], obs: &[f32]) -> Vec<f32> {

@@ -27,5 +27,5 @@ mod tensor_fk;
 pub use chain::PlanarChain;
 pub use error::KinematicsError;
 pub use ik::{IkOptions, IkSolution, IkTarget, Posture, wrap_angle};
-pub use middle::MiddlePose;
+pub use middle::{MiddlePose, relative_angles};
 pub use tensor_fk::TensorChain;

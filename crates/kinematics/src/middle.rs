@@ -41,23 +41,64 @@ impl PlanarChain {
         let first = target[1].atan2(target[0]) - (b * bend.sin()).atan2(a + b * bend.cos());
         let absolute: Vec<f64> =
             [first, first + bend].into_iter().chain(middle.iter().copied()).chain([orientation]).collect();
-        let mut previous = 0.0;
-        let q = absolute
-            .iter()
-            .map(|t| {
-                let relative = t - previous;
-                previous = *t;
-                relative
-            })
-            .collect();
+        let q = relative_angles(&absolute);
         let reached = [a * first.cos() + b * (first + bend).cos(), a * first.sin() + b * (first + bend).sin()];
         MiddlePose { q, residual: (reached[0] - target[0]).hypot(reached[1] - target[1]) }
     }
 }
 
+impl PlanarChain {
+    /// The joints that put every link but the first at the absolute angles `trailing` (the last
+    /// one the effector's orientation) and the first link pointing at where they start, walked
+    /// back from `tip`; the residual is how far the first link's end misses that start (0 when the
+    /// pose is reachable so). The chain must have exactly `trailing.len() + 1` links.
+    pub fn pose_with_trailing_angles(&self, trailing: &[f64], tip: [f64; 2]) -> MiddlePose {
+        let (n, m) = (self.dof(), trailing.len());
+        assert_eq!(n, m + 1, "pose_with_trailing_angles: {n} links cannot be one free and {m} given");
+        let links = self.links();
+        let mut start = tip;
+        for (l, a) in links[1..].iter().zip(trailing) {
+            start = [start[0] - l * a.cos(), start[1] - l * a.sin()];
+        }
+        let first = start[1].atan2(start[0]);
+        let absolute: Vec<f64> = std::iter::once(first).chain(trailing.iter().copied()).collect();
+        MiddlePose { q: relative_angles(&absolute), residual: (start[0].hypot(start[1]) - links[0]).abs() }
+    }
+}
+
+/// Relative joint angles from absolute link angles (the inverse of [`PlanarChain::link_angles`]).
+pub fn relative_angles(absolute: &[f64]) -> Vec<f64> {
+    let mut previous = 0.0;
+    absolute
+        .iter()
+        .map(|t| {
+            let q = t - previous;
+            previous = *t;
+            q
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn trailing_angles_give_the_posture_back_and_measure_a_miss() {
+        let chain = PlanarChain::new(vec![0.25; 4]).unwrap();
+        for q0 in [[1.2, -0.3, -0.9, -1.8], [1.5, 0.4, -1.1, -1.6]] {
+            let theta = chain.link_angles(&q0);
+            let found = chain.pose_with_trailing_angles(&theta[1..], chain.effector(&q0));
+            assert!(found.residual < 1e-12, "{found:?}");
+            assert!(found.q.iter().zip(&q0).all(|(a, b)| (a - b).abs() < 1e-12), "{found:?} against {q0:?}");
+        }
+        // A tip moved 1 cm along the first link's direction is missed by that centimetre.
+        let q0 = [0.7, -0.2, -0.4, -0.6];
+        let (theta, tip) = (chain.link_angles(&q0), chain.effector(&q0));
+        let moved = [tip[0] + 0.01 * 0.7f64.cos(), tip[1] + 0.01 * 0.7f64.sin()];
+        let found = chain.pose_with_trailing_angles(&theta[1..], moved);
+        assert!((found.residual - 0.01).abs() < 1e-9, "{found:?}");
+    }
 
     #[test]
     fn reaches_the_pose_with_the_given_middle_angles_and_bend() {

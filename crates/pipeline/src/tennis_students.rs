@@ -57,11 +57,25 @@ pub struct OwnStates {
     /// `[pool]` settings) instead of the pool's.
     #[serde(default)]
     pub fresh_games: bool,
+    /// Which teacher state labels each pair (`tsl_transfer::OwnStateLabel`).
+    #[serde(default)]
+    pub label: OwnStateLabelKind,
+}
+
+/// `[own_states] label`: `"recorded"`, the teacher's state at the same step of its game (the pair
+/// starts apart), or `"reattached"`, the teacher put at the posture corresponding to the
+/// student's own (needs `[pool.pairs] lead`) and decoded on from there (the pair starts together).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OwnStateLabelKind {
+    #[default]
+    Recorded,
+    Reattached,
 }
 
 impl Default for OwnStates {
     fn default() -> Self {
-        Self { rounds: 0, steps: 1000, every: 1, max_gap: 0.1, fresh_games: false }
+        Self { rounds: 0, steps: 1000, every: 1, max_gap: 0.1, fresh_games: false, label: OwnStateLabelKind::Recorded }
     }
 }
 
@@ -86,6 +100,9 @@ impl TennisRun {
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
         if o.steps == 0 || o.every == 0 || !(o.max_gap > 0.0) {
             bail!("[own_states]: steps and every must be at least 1 and max_gap > 0");
+        }
+        if o.rounds > 0 && o.label == OwnStateLabelKind::Reattached && !self.pool.pairs.lead {
+            bail!("[own_states] `label`: \"reattached\" needs the posture correspondence, [pool.pairs] lead = true");
         }
         for (name, s) in &self.students {
             if !(s.max_joint_speed.is_finite() && s.max_joint_speed > 0.0) {

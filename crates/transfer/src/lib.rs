@@ -51,7 +51,7 @@ pub use coachgan_isv::{Interception, IsvSample, crossed, intercept, isv_samples}
 pub use evaluate::{DriftExample, DriftReport, evaluate_drift};
 pub use hand::HandConfig;
 pub use motion::JointMotion;
-pub use own_states::{Shadow, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
+pub use own_states::{OwnStateLabel, Shadow, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
 pub use rollout::{decode_rollout, decode_steered};
 pub use steering::{SteeringReport, evaluate_steering, null_space_share};
 pub use student::{TransferConfig, refine_student, train_student};

@@ -12,6 +12,15 @@
 //! teacher's path. Repeated in rounds, this is DAgger (Ross, Gordon and Bagnell, 2011) with the
 //! teacher's recorded path as the label: no expert data, no task reward, and the student never
 //! plays the environment (the ball is the teacher's).
+//!
+//! With [`OwnStateLabel::Reattached`] the label is DAgger's own instead: the frozen teacher put at
+//! the posture that corresponds one-to-one to the student's ([`lead_posture`], from the student's
+//! joints back to the teacher's) and its next steps decoded from there, so the pair starts
+//! together and asks the student what the teacher would do in its place. That needs the posture
+//! correspondence (`TennisPairConfig::lead`): an IK posture is not the teacher's (the oracle of
+//! the pipeline's `tennis_oracle` example keeps the rally only with the correspondence). A student
+//! off the correspondence's image puts the teacher's bat tip a little off its own (the miss of
+//! [`lead_posture`]).
 
 use serde::{Deserialize, Serialize};
 use tsl_models::DenseMlp;
@@ -20,7 +29,19 @@ use crate::TransferError;
 use crate::rollout::parallel_map;
 use crate::task::StartPool;
 use crate::tennis::{BALL, PATH_WIDTH, TennisTransfer};
-use crate::tennis_pairs::path_row;
+use crate::tennis_pairs::{lead_posture, path_row};
+
+/// Which teacher state labels a pair at the student's own state ([`own_state_pairs`]).
+#[derive(Debug, Clone, Copy)]
+pub enum OwnStateLabel<'a> {
+    /// The teacher's recorded state at the same step of its game: the pair starts apart, and
+    /// with the gap-closing loss the student learns to get back onto the teacher's path.
+    Recorded,
+    /// The teacher `decoder` put at the posture corresponding to the student's own and rolled
+    /// on from there under the game's codes and balls: the pair starts together (up to the
+    /// correspondence's miss).
+    Reattached { decoder: &'a DenseMlp },
+}
 
 /// One whole game the frozen teacher played: its code and its state at every step.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,6 +152,7 @@ pub fn own_state_pairs(
     shadows: &[Shadow],
     horizon: usize,
     every: usize,
+    label: OwnStateLabel<'_>,
 ) -> Result<(StartPool, ShadowStats), TransferError> {
     let (nt, ns) = (task.teacher.dof(), task.student.dof());
     if shadows.len() != games.len() || every == 0 {
@@ -139,6 +161,18 @@ pub fn own_state_pairs(
             shadows.len(),
             games.len()
         )));
+    }
+    if let OwnStateLabel::Reattached { decoder } = label {
+        let width = games.first().map_or(1, TeacherGame::latent) + nt + BALL;
+        if !task.pairs.lead || decoder.input_dim() != width || decoder.output_dim() != nt {
+            return Err(TransferError::Config(format!(
+                "reattached own-state labels need the posture correspondence (lead: {}) and a {nt}R teacher \
+                 decoder of {width} inputs (it takes {} and gives {})",
+                task.pairs.lead,
+                decoder.input_dim(),
+                decoder.output_dim()
+            )));
+        }
     }
     let mut pool = StartPool {
         teacher: vec![],
@@ -160,13 +194,21 @@ pub fn own_state_pairs(
         let steps = game.steps();
         gaps.extend((0..steps).map(|t| tip_gap(task, teacher_q(t), student_q(t))));
         held.push(shadow.resyncs.first().copied().unwrap_or(steps) as f64);
-        for t in (0..steps.saturating_sub(horizon)).step_by(every) {
-            pool.teacher.extend(teacher_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
+        let starts: Vec<usize> = (0..steps.saturating_sub(horizon)).step_by(every).collect();
+        let paths: Vec<Vec<f64>> = match label {
+            OwnStateLabel::Recorded => {
+                starts.iter().map(|&t| game.joints[t * nt..(t + horizon + 1) * nt].to_vec()).collect()
+            }
+            OwnStateLabel::Reattached { decoder } => reattached_paths(task, decoder, game, shadow, &starts, horizon),
+        };
+        for (&t, path) in starts.iter().zip(&paths) {
+            let q = |i: usize| &path[i * nt..(i + 1) * nt];
+            pool.teacher.extend(q(0).iter().chain(game.ball(t)).map(|&v| v as f32));
             pool.student.extend(student_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
             pool.codes.extend(game.code(t));
-            for i in t..=t + horizon {
-                let previous = (i > t).then(|| teacher_q(i - 1));
-                pool.teacher_path.extend(path_row(task, previous, teacher_q(i), game.ball(i)));
+            for i in 0..=horizon {
+                let previous = (i > 0).then(|| q(i - 1));
+                pool.teacher_path.extend(path_row(task, previous, q(i), game.ball(t + i)));
             }
         }
     }
@@ -174,6 +216,38 @@ pub fn own_state_pairs(
     let stats =
         ShadowStats { median_gap: median(&mut gaps), median_steps_held: median(&mut held), resyncs_per_game: resyncs };
     Ok((pool, stats))
+}
+
+/// For each start step `t` of `starts`: the teacher's joints at the posture corresponding to the
+/// student's replayed joints at `t`, then after each of the next `horizon` steps of the frozen
+/// `decoder` under the game's codes and balls (`[(horizon + 1) * teacher dof]` per start).
+fn reattached_paths(
+    task: &TennisTransfer,
+    decoder: &DenseMlp,
+    game: &TeacherGame,
+    shadow: &Shadow,
+    starts: &[usize],
+    horizon: usize,
+) -> Vec<Vec<f64>> {
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    let mut q: Vec<Vec<f64>> = starts
+        .iter()
+        .map(|&t| lead_posture(&task.student, &shadow.joints[t * ns..(t + 1) * ns], &task.teacher).q)
+        .collect();
+    let mut paths = q.clone();
+    for i in 0..horizon {
+        let mut input = Vec::with_capacity(starts.len() * decoder.input_dim());
+        for (&t, q) in starts.iter().zip(&q) {
+            input.extend(game.code(t + i));
+            input.extend(q.iter().chain(game.ball(t + i)).map(|&v| v as f32));
+        }
+        let actions = decoder.forward(&input);
+        for (row, (q, path)) in q.iter_mut().zip(&mut paths).enumerate() {
+            task.teacher_motion.apply(q, &actions[row * nt..(row + 1) * nt]);
+            path.extend(q.iter());
+        }
+    }
+    paths
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -194,8 +268,7 @@ mod tests {
     use crate::tennis_tests::{DT, arm};
     use crate::{JointMotion, TeacherVisits, TennisPairConfig, TennisRobot, TennisWeights, TransferTask};
 
-    fn task(student: Arm, speed: f64) -> TennisTransfer {
-        let pairs = TennisPairConfig::default();
+    fn task_with(student: Arm, speed: f64, pairs: TennisPairConfig) -> TennisTransfer {
         TennisTransfer::new(
             TennisRobot { arm: arm("4r", vec![0.25; 4]), max_joint_speed: 5.0 },
             TennisRobot { arm: student, max_joint_speed: speed },
@@ -232,13 +305,21 @@ mod tests {
         TeacherGame { codes, joints, balls }
     }
 
-    #[test]
-    fn a_student_identical_to_the_teacher_replays_its_games_exactly() {
+    /// A 4R student that is the teacher's twin (`lead`: in posture correspondence), its three games
+    /// and their replays on it.
+    fn twin_replays(lead: bool) -> (TennisTransfer, DenseMlp, Vec<TeacherGame>, Vec<Shadow>) {
         let teacher = decoder(4, 3);
         let games: Vec<TeacherGame> = (0..3).map(|s| game(&teacher, 30 + 5 * s as usize, s)).collect();
-        let twin = task(arm("4r", vec![0.25; 4]), 5.0);
+        let pairs = TennisPairConfig { lead, ..TennisPairConfig::default() };
+        let twin = task_with(arm("4r", vec![0.25; 4]), 5.0, pairs);
         let start = tsl_envs::tennis::default_posture(4);
         let shadows = shadow_games(&twin, &teacher, &games, &start, 1e-3).unwrap();
+        (twin, teacher, games, shadows)
+    }
+
+    #[test]
+    fn a_student_identical_to_the_teacher_replays_its_games_exactly() {
+        let (twin, _, games, shadows) = twin_replays(false);
         for (g, s) in games.iter().zip(&shadows) {
             assert!(s.resyncs.is_empty(), "{:?}", s.resyncs);
             assert_eq!(s.joints.len(), g.joints.len());
@@ -246,7 +327,7 @@ mod tests {
             assert!(worst < 1e-5, "the twin strays {worst} rad from the teacher's joints");
         }
         // Its pairs are the teacher's own visits: the same states and paths as the pure TSL pairs.
-        let (pool, stats) = own_state_pairs(&twin, &games, &shadows, 2, 1).unwrap();
+        let (pool, stats) = own_state_pairs(&twin, &games, &shadows, 2, 1, OwnStateLabel::Recorded).unwrap();
         assert!(stats.median_gap < 1e-5 && stats.resyncs_per_game == 0.0, "{stats:?}");
         assert_eq!(stats.median_steps_held, 35.0);
         let mut visits = TeacherVisits {
@@ -274,14 +355,28 @@ mod tests {
         assert!(worst < 1e-5, "{worst}");
     }
 
+    /// `games` games of `steps` steps of the 4R teacher replayed on an untrained 5R (`lead`: in
+    /// posture correspondence, top speed 4 rad/s) from the teacher's first bat pose.
+    fn untrained_5r_replays(
+        lead: bool,
+        games: u64,
+        steps: usize,
+        seed: u64,
+        max_gap: f64,
+    ) -> (TennisTransfer, DenseMlp, Vec<TeacherGame>, Vec<Shadow>) {
+        let teacher = decoder(4, 3);
+        let games: Vec<TeacherGame> = (0..games).map(|s| game(&teacher, steps, seed + s)).collect();
+        let pairs = TennisPairConfig { lead, ..TennisPairConfig::default() };
+        let student = task_with(arm("5r", vec![0.2; 5]), 4.0, pairs);
+        let (start, _) = student.student_posture(&games[0].joints[..4]).unwrap();
+        let shadows = shadow_games(&student, &decoder(5, 7), &games, &start, max_gap).unwrap();
+        (student, teacher, games, shadows)
+    }
+
     #[test]
     fn a_lost_student_is_put_back_on_the_teachers_bat_and_never_strays_further() {
-        let teacher = decoder(4, 3);
-        let games: Vec<TeacherGame> = (0..4).map(|s| game(&teacher, 60, 10 + s)).collect();
-        let student = task(arm("5r", vec![0.2; 5]), 4.0);
-        let (start, _) = student.student_posture(&games[0].joints[..4]).unwrap();
         let max_gap = 0.02;
-        let shadows = shadow_games(&student, &decoder(5, 7), &games, &start, max_gap).unwrap();
+        let (student, _, games, shadows) = untrained_5r_replays(false, 4, 60, 10, max_gap);
         let resyncs: usize = shadows.iter().map(|s| s.resyncs.len()).sum();
         assert!(resyncs >= 4, "an untrained student should lose a moving teacher, re-attached {resyncs} times");
         for (g, s) in games.iter().zip(&shadows) {
@@ -297,5 +392,65 @@ mod tests {
         let step: f64 =
             (0..5).map(|j| (s.joints[free * 5 + j] - s.joints[(free - 1) * 5 + j]).abs()).fold(0.0, f64::max);
         assert!(step > 0.0 && step <= DT * 4.0 + 1e-12, "{step}");
+    }
+
+    #[test]
+    fn reattached_labels_of_a_twin_are_its_recorded_path() {
+        let (twin, teacher, games, shadows) = twin_replays(true);
+        let (recorded, _) = own_state_pairs(&twin, &games, &shadows, 2, 1, OwnStateLabel::Recorded).unwrap();
+        let label = OwnStateLabel::Reattached { decoder: &teacher };
+        let (reattached, _) = own_state_pairs(&twin, &games, &shadows, 2, 1, label).unwrap();
+        assert_eq!(recorded.len(), reattached.len());
+        let worst = |a: &[f32], b: &[f32]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+        // The correspondence maps a 4R onto itself, and the teacher decoded from its own state
+        // takes the step it recorded.
+        assert!(worst(&recorded.teacher, &reattached.teacher) < 1e-4);
+        assert!(worst(&recorded.teacher_path, &reattached.teacher_path) < 1e-4);
+    }
+
+    #[test]
+    fn reattached_pairs_start_together_and_step_as_the_teacher_decodes() {
+        let (student, teacher, games, shadows) = untrained_5r_replays(true, 3, 40, 20, 0.05);
+        let (recorded, _) = own_state_pairs(&student, &games, &shadows, 1, 1, OwnStateLabel::Recorded).unwrap();
+        let label = OwnStateLabel::Reattached { decoder: &teacher };
+        let (pool, _) = own_state_pairs(&student, &games, &shadows, 1, 1, label).unwrap();
+        let (tw, sw, pw) = (4 + BALL, 5 + BALL, pool.path_width);
+        let as_f64 = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
+        let (mut apart, mut together) = (0.0f64, 0.0f64);
+        for p in 0..pool.len() {
+            let tq = as_f64(&pool.teacher[p * tw..p * tw + 4]);
+            let sq = as_f64(&pool.student[p * sw..p * sw + 5]);
+            let (a, b) = (student.teacher.chain.effector(&tq), student.student.chain.effector(&sq));
+            // As close as the correspondence reaches from the student's posture (exactly, for a
+            // student on its image), with the same bat angle.
+            let miss = lead_posture(&student.student, &sq, &student.teacher).residual;
+            together = together.max((a[0] - b[0]).hypot(a[1] - b[1]) - miss);
+            let turn = student.teacher.chain.orientation(&tq) - student.student.chain.orientation(&sq);
+            assert!(turn.sin().abs() < 1e-5, "pair {p}: the bats differ by {turn} rad");
+            let rq = as_f64(&recorded.teacher[p * tw..p * tw + 4]);
+            let r = student.teacher.chain.effector(&rq);
+            apart = apart.max((r[0] - b[0]).hypot(r[1] - b[1]));
+            // The path's next row is the teacher's bat after one decoded, clamped step from there.
+            let code = &pool.codes[p * pool.latent_dim..(p + 1) * pool.latent_dim];
+            let input: Vec<f32> = code.iter().chain(&pool.teacher[p * tw..(p + 1) * tw]).copied().collect();
+            let mut next = tq.clone();
+            student.teacher_motion.apply(&mut next, &teacher.forward(&input));
+            let tip = student.teacher.chain.effector(&next);
+            let row = &pool.teacher_path[(2 * p + 1) * pw..(2 * p + 1) * pw + 3];
+            let expected = [tip[0], tip[1], student.teacher.chain.orientation(&next)];
+            for (got, want) in row.iter().zip(expected) {
+                assert!((f64::from(*got) - want).abs() < 1e-4, "pair {p}: path {row:?}, expected {expected:?}");
+            }
+        }
+        assert!(apart > 0.01, "the untrained student should stray from the recorded teacher ({apart} m)");
+        assert!(together < 1e-5, "a reattached teacher holds its bat where the student does ({together} m off)");
+    }
+
+    #[test]
+    fn reattached_labels_are_refused_without_the_posture_correspondence() {
+        let (student, teacher, games, shadows) = untrained_5r_replays(false, 1, 20, 1, 0.05);
+        let label = OwnStateLabel::Reattached { decoder: &teacher };
+        let err = own_state_pairs(&student, &games, &shadows, 1, 1, label).unwrap_err().to_string();
+        assert!(err.contains("posture correspondence"), "{err}");
     }
 }

@@ -463,6 +463,27 @@ fn lead_pairs_put_the_student_in_posture_correspondence() {
     assert!(checked >= 20, "only {checked} of 40 pairs reachable");
 }
 
+/// The correspondence between the 4R and the 5R is continuous where the 4R's joint 1 crosses 0
+/// (a bend that followed that joint's sign would flip the 5R's first two links there), and the
+/// 4R's posture comes back exactly from the 5R's on either side.
+#[test]
+fn lead_posture_is_continuous_and_undone_where_the_teachers_joint_1_crosses_zero() {
+    let task = lead_task();
+    let (teacher, student) = (&task.teacher, &task.student);
+    let side = |bend: f64| vec![1.4, bend, -0.9, -1.8];
+    let (below, above) = (lead_posture(teacher, &side(-0.01), student), lead_posture(teacher, &side(0.01), student));
+    assert!(below.residual < 1e-9 && above.residual < 1e-9, "{below:?} {above:?}");
+    let jump = below.q.iter().zip(&above.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(jump < 0.05, "0.02 rad of the teacher's joint 1 moves the student's joints by {jump} rad");
+    for bend in [-0.6, -0.01, 0.01, 0.6] {
+        let q = side(bend);
+        let there = lead_posture(teacher, &q, student);
+        let back = lead_posture(student, &there.q, teacher);
+        let worst = back.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(back.residual < 1e-9 && worst < 1e-9, "joint 1 at {bend}: back {worst} rad off ({back:?})");
+    }
+}
+
 /// Autodiff against central differences of the posture part of the loss in the student's action.
 #[test]
 fn posture_term_gradient_matches_finite_differences() {

@@ -19,13 +19,14 @@ use tsl_envs::tennis::play_games;
 use tsl_models::{Architecture, CheckpointMeta, DenseMlp, save_checkpoint};
 use tsl_rng::Rng;
 use tsl_transfer::{
-    ShadowStats, TeacherGame, TeacherVisits, TransferConfig, TransferTask, own_state_pairs, refine_student,
-    shadow_games, tennis_parts, train_student,
+    OwnStateLabel, ShadowStats, TeacherGame, TeacherVisits, TransferConfig, TransferTask, own_state_pairs,
+    refine_student, shadow_games, tennis_parts, train_student,
 };
 
 use super::tennis_eval::{load_agent, load_teacher_agent};
 use super::{Context, seconds};
 use crate::tennis_config::TennisRun;
+use crate::tennis_students::OwnStateLabelKind;
 
 /// What one Tennis transfer measured (`records/transfer_KIND_NAME.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -153,7 +154,11 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         }
         let agent = DenseMlp::from_mlp(student.valid().mlp());
         let shadows = shadow_games(&task, &agent, &games, &ready, own.max_gap)?;
-        let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every)?;
+        let label = match own.label {
+            OwnStateLabelKind::Recorded => OwnStateLabel::Recorded,
+            OwnStateLabelKind::Reattached => OwnStateLabel::Reattached { decoder: teacher.decoder() },
+        };
+        let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every, label)?;
         rounds.push(OwnStateRound { pairs: pairs.len(), stats });
         if round == own.rounds {
             break; // the last replay only measures the trained student
