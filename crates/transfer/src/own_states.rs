@@ -195,14 +195,18 @@ pub fn own_state_pairs(
         gaps.extend((0..steps).map(|t| tip_gap(task, teacher_q(t), student_q(t))));
         held.push(shadow.resyncs.first().copied().unwrap_or(steps) as f64);
         let starts: Vec<usize> = (0..steps.saturating_sub(horizon)).step_by(every).collect();
-        let paths: Vec<Vec<f64>> = match label {
-            OwnStateLabel::Recorded => {
-                starts.iter().map(|&t| game.joints[t * nt..(t + horizon + 1) * nt].to_vec()).collect()
+        let reattached = match label {
+            OwnStateLabel::Recorded => None,
+            OwnStateLabel::Reattached { decoder } => {
+                Some(reattached_paths(task, decoder, game, shadow, &starts, horizon))
             }
-            OwnStateLabel::Reattached { decoder } => reattached_paths(task, decoder, game, shadow, &starts, horizon),
         };
-        for (&t, path) in starts.iter().zip(&paths) {
-            let q = |i: usize| &path[i * nt..(i + 1) * nt];
+        for (k, &t) in starts.iter().enumerate() {
+            // The labelling teacher's joints `i` steps after the pair's start.
+            let q = |i: usize| match &reattached {
+                Some(paths) => &paths[k][i * nt..(i + 1) * nt],
+                None => teacher_q(t + i),
+            };
             pool.teacher.extend(q(0).iter().chain(game.ball(t)).map(|&v| v as f32));
             pool.student.extend(student_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
             pool.codes.extend(game.code(t));
