@@ -7,7 +7,7 @@ use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 
 use crate::{CircleAgent, CircleLive, DecoderAgent, LiveInput, LiveScene, LiveState, TennisLive, TennisSeat};
 
-fn decoder(seed: u64, input: usize, output: usize) -> DenseMlp {
+pub(crate) fn decoder(seed: u64, input: usize, output: usize) -> DenseMlp {
     let device = DeviceKind::Ndarray.device().unwrap();
     device.seed(seed);
     DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(input, &[16], output), &device))

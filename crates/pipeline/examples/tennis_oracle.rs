@@ -1,6 +1,7 @@
 //! The ceiling of bat-pose copying in Tennis: an "oracle" student that needs no training.
 //!
 //! At every step it puts a copy of the 4R teacher at its own bat pose (IK on tip and bat angle,
+//! or with the flags the config's `loss.bat_point` and bat angle,
 //! warm-started from where the teacher's last action took the copy, so that the copy keeps the
 //! teacher's own null-space motion),
 //! asks the frozen teacher decoder for its action with the player's z, moves the copy, and drives
@@ -69,6 +70,7 @@ fn main() -> Result<()> {
     let teacher_arm = cfg.teacher_robot()?.arm;
     let student_arm = if student == "teacher" { teacher_arm.clone() } else { cfg.student_robot(student)?.arm };
     let tolerance = 1e-4;
+    let point = cfg.loss.bat_point;
     let (nt, ns, dt) = (tc.dof(), sc.dof(), cfg.tennis.dt);
     let options = IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() };
     let teacher_start = cfg.teacher.start_posture.clone().unwrap_or_else(|| default_posture(nt));
@@ -84,10 +86,10 @@ fn main() -> Result<()> {
             let row = &obs[g * od..(g + 1) * od];
             let q: Vec<f64> = row[..ns].iter().map(|&v| f64::from(v)).collect();
             copies[g] = if lead {
-                lead_posture(&student_arm, &q, &teacher_arm).q
+                lead_posture(&student_arm, &q, &teacher_arm, point).q
             } else if shape {
                 // Only what the student's own posture shows: the teacher laid along its arm.
-                lay_along(&student_arm, &q, &teacher_arm, tolerance)?.q
+                lay_along(&student_arm, &q, &teacher_arm, point, tolerance)?.q
             } else {
                 tc.solve_ik_closest(pose_target(&sc, &q), &copies[g], None, &options)?.q
             };
@@ -107,9 +109,9 @@ fn main() -> Result<()> {
                 .collect();
             let q: Vec<f64> = obs[g * od..g * od + ns].iter().map(|&v| f64::from(v)).collect();
             let target = if lead {
-                lead_posture(&teacher_arm, &next, &student_arm).q
+                lead_posture(&teacher_arm, &next, &student_arm, point).q
             } else if shape {
-                lay_along(&teacher_arm, &next, &student_arm, tolerance)?.q
+                lay_along(&teacher_arm, &next, &student_arm, point, tolerance)?.q
             } else {
                 sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q
             };

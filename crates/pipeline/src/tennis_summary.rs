@@ -107,7 +107,8 @@ pub struct StudentRow {
     /// which both reached the wall (`z_points_compared`); null when there is none.
     pub z_impact_gap: Option<f64>,
     pub z_points_compared: usize,
-    /// Median bat-tip distance / L after 10 and 25 steps of the teacher's recorded codes.
+    /// Median distance / L between the matched bat points (`[loss] bat_point`, the tips by
+    /// default) after 10 and 25 steps of the teacher's recorded codes.
     pub tip_distance: TipDistanceRow,
     pub unreachable_pairs: usize,
     /// The student's joint-speed limit (rad/s).
@@ -115,8 +116,8 @@ pub struct StudentRow {
     /// Rounds of pairs at the student's own replayed states (`[own_states]`, beyond the paper);
     /// 0: the pure TSL.
     pub own_state_rounds: usize,
-    /// Median bat-tip distance / L to the teacher when the teacher's pool games are replayed on
-    /// the trained student (the ball the teacher's).
+    /// Median distance / L between the matched bat points when the teacher's pool games are
+    /// replayed on the trained student (the ball the teacher's).
     pub replay_gap: Option<f64>,
     pub z_curve: Vec<ZCurvePoint>,
 }

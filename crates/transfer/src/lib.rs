@@ -56,7 +56,7 @@ pub use rollout::{decode_rollout, decode_steered};
 pub use steering::{SteeringReport, evaluate_steering, null_space_share};
 pub use student::{TransferConfig, refine_student, train_student};
 pub use task::{StartPool, TransferTask};
-pub use tennis::{TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
+pub use tennis::{BatPoint, TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
 pub use tennis_pairs::{TeacherVisits, lay_along, lead_posture};
 pub use tsl_loss::{
     ClampGradient, GapTerm, TennisLoss, TennisWeights, action_magnitude_gap, closing_loss, effector_distance,

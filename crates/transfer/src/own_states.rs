@@ -125,9 +125,11 @@ pub fn shadow_games(
     Ok(shadows)
 }
 
-/// The bat-tip distance / L between the teacher at `teacher_q` and the student at `student_q`.
+/// The distance / L between the matched bat points ([`BatPoint`](crate::BatPoint)) of the teacher at `teacher_q`
+/// and the student at `student_q`.
 fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
-    let (a, b) = (task.teacher.chain.effector(teacher_q), task.student.chain.effector(student_q));
+    let point = task.weights.bat_point;
+    let (a, b) = (point.pose(&task.teacher, teacher_q).0, point.pose(&task.student, student_q).0);
     (a[0] - b[0]).hypot(a[1] - b[1]) / task.student.total_length()
 }
 
@@ -236,7 +238,10 @@ fn reattached_paths(
     let (nt, ns) = (task.teacher.dof(), task.student.dof());
     let mut q: Vec<Vec<f64>> = starts
         .iter()
-        .map(|&t| lead_posture(&task.student, &shadow.joints[t * ns..(t + 1) * ns], &task.teacher).q)
+        .map(|&t| {
+            let student_q = &shadow.joints[t * ns..(t + 1) * ns];
+            lead_posture(&task.student, student_q, &task.teacher, task.weights.bat_point).q
+        })
         .collect();
     let mut paths = q.clone();
     for i in 0..horizon {
@@ -270,7 +275,7 @@ mod tests {
 
     use super::*;
     use crate::tennis_tests::{DT, arm};
-    use crate::{JointMotion, TeacherVisits, TennisPairConfig, TennisRobot, TennisWeights, TransferTask};
+    use crate::{BatPoint, JointMotion, TeacherVisits, TennisPairConfig, TennisRobot, TennisWeights, TransferTask};
 
     fn task_with(student: Arm, speed: f64, pairs: TennisPairConfig) -> TennisTransfer {
         TennisTransfer::new(
@@ -427,7 +432,7 @@ mod tests {
             let (a, b) = (student.teacher.chain.effector(&tq), student.student.chain.effector(&sq));
             // As close as the correspondence reaches from the student's posture (exactly, for a
             // student on its image), with the same bat angle.
-            let miss = lead_posture(&student.student, &sq, &student.teacher).residual;
+            let miss = lead_posture(&student.student, &sq, &student.teacher, BatPoint::Tip).residual;
             together = together.max((a[0] - b[0]).hypot(a[1] - b[1]) - miss);
             let turn = student.teacher.chain.orientation(&tq) - student.student.chain.orientation(&sq);
             assert!(turn.sin().abs() < 1e-5, "pair {p}: the bats differ by {turn} rad");

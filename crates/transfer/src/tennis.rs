@@ -7,7 +7,8 @@
 //!   student's ball is taken from the teacher's recorded path at every step.
 //! - Step: as the environment, q' = q + dt * clamp(a, -1, 1) * max_joint_speed with each robot's
 //!   own limit ([`JointMotion::Limited`]).
-//! - Terms (Eq. 13, see [`tennis_loss`]): the bat tip distance, the wrapped bat orientation
+//! - Terms (Eq. 13, see [`tennis_loss`]): the distance of a bat point ([`BatPoint`]: the paper's
+//!   tip, or the bat's inner end), the wrapped bat orientation
 //!   distance, and the gap between the magnitudes of the executed (clamped) actions.
 //! - Start pairs: from states the teacher visited while playing, see [`TeacherVisits`].
 
@@ -26,10 +27,10 @@ use crate::tsl_loss::{TennisWeights, action_magnitude_gap, effector_distance, te
 
 /// Ball position and velocity: the part of the decoder state both agents share.
 pub(crate) const BALL: usize = 4;
-/// Per step of the teacher's path: bat tip x, y, bat orientation, the ball (4), and the magnitude
-/// of the executed action that led to the step (0 at the start).
+/// Per step of the teacher's path: its matched bat point ([`BatPoint`]) x, y, bat orientation,
+/// the ball (4), and the magnitude of the executed action that led to the step (0 at the start).
 pub(crate) const PATH_WIDTH: usize = 8;
-pub(crate) const PATH_TIP: std::ops::Range<usize> = 0..2;
+pub(crate) const PATH_POINT: std::ops::Range<usize> = 0..2;
 pub(crate) const PATH_ORIENTATION: std::ops::Range<usize> = 2..3;
 pub(crate) const PATH_BALL: std::ops::Range<usize> = 3..7;
 pub(crate) const PATH_ACTION: std::ops::Range<usize> = 7..8;
@@ -43,6 +44,59 @@ pub mod parts {
     pub const DISTANCE_RATIO: &str = "distance_ratio";
     pub const ORIENTATION_GAP: &str = "orientation_gap";
     pub const POSTURE: &str = "posture";
+}
+
+/// The point of each arm's bat that the position term of Eq. 13 matches; the orientation term
+/// matches the bats' angles, so with the point matched the bats lie on one line from it.
+///
+/// Where the bats differ in length the choice decides which part of the teacher's bat the
+/// student's covers. The 4R expert trained on 2026-12-17 strikes the ball 0.15-0.22 L back from
+/// its tip (5th-95th percentile of 3373 contacts; bat 0.25 L), beyond the whole length of a 5R's
+/// bat (0.2 L) in 35 % of its contacts: the pipeline's `tennis_oracle --lead` 5R made 20.0
+/// contacts per game with the tips matched and 64.8 with the wrists (the 4R copying itself: 67.0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BatPoint {
+    /// The bat's far end, the arm's effector (the paper's).
+    #[default]
+    Tip,
+    /// The bat's inner end, its last joint: the student's bat lies over the teacher's from there.
+    Wrist,
+}
+
+impl BatPoint {
+    /// How far back from the tip along `arm`'s bat (its last link) the point lies.
+    pub fn back(self, arm: &Arm) -> f64 {
+        match self {
+            Self::Tip => 0.0,
+            Self::Wrist => *arm.chain.links().last().expect("an arm has links"),
+        }
+    }
+
+    /// The point and the bat angle of `arm` at joints `q`.
+    pub fn pose(self, arm: &Arm, q: &[f64]) -> ([f64; 2], f64) {
+        let (tip, orientation) = (arm.chain.effector(q), arm.chain.orientation(q));
+        let back = self.back(arm);
+        ([tip[0] - back * orientation.cos(), tip[1] - back * orientation.sin()], orientation)
+    }
+
+    /// The tip and bat angle that put `to`'s point where `from`'s is at joints `from_q`, with
+    /// the same bat angle: the bat pose `to` must take to match `from`.
+    pub fn carry(self, from: &Arm, from_q: &[f64], to: &Arm) -> ([f64; 2], f64) {
+        let (point, orientation) = self.pose(from, from_q);
+        let back = self.back(to);
+        ([point[0] + back * orientation.cos(), point[1] + back * orientation.sin()], orientation)
+    }
+
+    /// [`Self::pose`]'s point from `arm`'s tips `[batch, 2]` and bat angles `[batch, 1]`.
+    pub fn on_tensor(self, arm: &Arm, tip: Tensor<2>, orientation: Tensor<2>) -> Tensor<2> {
+        let back = self.back(arm);
+        if back == 0.0 {
+            return tip;
+        }
+        let direction = Tensor::cat(vec![orientation.clone().cos(), orientation.sin()], 1);
+        tip - direction.mul_scalar(back)
+    }
 }
 
 /// An arm and its joint-speed limit (rad/s at a full action).
@@ -213,6 +267,7 @@ impl TransferTask for TennisTransfer {
         let (batch, n) = (state.dims()[0], self.student.dof());
         let q = state.slice([0..batch, 0..n]);
         let (tip, orientation) = fk.pose(q.clone());
+        let point = self.weights.bat_point.on_tensor(&self.student, tip, orientation.clone());
         let column = |range: std::ops::Range<usize>| teacher.clone().slice([0..batch, range]);
         let middle = self.middle_links();
         let posture = (middle > 0).then(|| {
@@ -220,7 +275,7 @@ impl TransferTask for TennisTransfer {
             wrapped_angle_distance(theta, column(PATH_WIDTH..PATH_WIDTH + middle)).mean_dim(1)
         });
         TennisTerms {
-            position: effector_distance(tip, column(PATH_TIP)),
+            position: effector_distance(point, column(PATH_POINT)),
             orientation: wrapped_angle_distance(orientation, column(PATH_ORIENTATION)),
             // The executed action, as the teacher's magnitude is of its executed action.
             action: action.map(|a| action_magnitude_gap(a.clamp(-1.0, 1.0), column(PATH_ACTION))),
@@ -252,5 +307,58 @@ impl TransferTask for TennisTransfer {
                 (parts::POSTURE, loss.posture),
             ],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use tsl_models::{DeviceKind, matrix, to_vec};
+
+    use super::*;
+
+    /// The batched point is the scalar one, and the wrist is the last joint: a bat length back from
+    /// the tip, where the chain without its bat ends.
+    #[test]
+    fn bat_points_of_the_tensor_chain_are_the_arms() {
+        let device = DeviceKind::Ndarray.device().unwrap();
+        let arm = Arm::new("5r", vec![0.2; 5], None, 0.65, 1.0).unwrap();
+        let qs = [[0.3, -0.4, 0.9, -1.2, 0.5], [2.0, 0.7, -0.3, 0.1, -2.4]];
+        let fk = TensorChain::new(&arm.chain, &device);
+        let (tip, orientation) = fk.pose(matrix(qs.concat().iter().map(|&v| v as f32).collect(), 2, 5, &device));
+        for point in [BatPoint::Tip, BatPoint::Wrist] {
+            let batched = to_vec(point.on_tensor(&arm, tip.clone(), orientation.clone()));
+            for (b, q) in qs.iter().enumerate() {
+                let (p, _) = point.pose(&arm, q);
+                for k in 0..2 {
+                    assert!(
+                        (f64::from(batched[2 * b + k]) - p[k]).abs() < 1e-5,
+                        "{point:?}, row {b}: {batched:?} {p:?}"
+                    );
+                }
+            }
+        }
+        let q = qs[1];
+        let wrist = tsl_kinematics::PlanarChain::new(vec![0.2; 4]).unwrap().effector(&q[..4]);
+        let (p, _) = BatPoint::Wrist.pose(&arm, &q);
+        assert!((p[0] - wrist[0]).hypot(p[1] - wrist[1]) < 1e-12, "{p:?} is not the last joint {wrist:?}");
+    }
+
+    /// Carried between bats of different lengths, the wrist stays put and the tip moves along the
+    /// bat by the difference; the tip carried is the tip.
+    #[test]
+    fn a_carried_wrist_keeps_the_inner_end_and_the_bat_angle() {
+        let teacher = Arm::new("4r", vec![0.25; 4], None, 0.65, 1.0).unwrap();
+        let student = Arm::new("5r", vec![0.2; 5], None, 0.65, 1.0).unwrap();
+        let q = [1.1, -0.3, -0.5, -0.6];
+        let (tip, orientation) = (teacher.chain.effector(&q), teacher.chain.orientation(&q));
+        assert_eq!(BatPoint::Tip.carry(&teacher, &q, &student), (tip, orientation));
+        let (carried, angle) = BatPoint::Wrist.carry(&teacher, &q, &student);
+        assert_eq!(angle, orientation);
+        let shift = [carried[0] - tip[0], carried[1] - tip[1]];
+        let (along, across) = (
+            shift[0] * orientation.cos() + shift[1] * orientation.sin(),
+            -shift[0] * orientation.sin() + shift[1] * orientation.cos(),
+        );
+        assert!((along + 0.05).abs() < 1e-12 && across.abs() < 1e-12, "moved {along} along, {across} across");
     }
 }

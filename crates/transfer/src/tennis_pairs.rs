@@ -5,7 +5,8 @@
 //! visited state the code z it played under and the states of the next `horizon` steps (the
 //! teacher is frozen and the ball does not depend on the student, so that path is a constant of
 //! the pair). For each visit:
-//! 1. the student reaches the teacher's bat pose (tip position and bat orientation) by
+//! 1. the student reaches the teacher's bat pose (its matched bat point, see [`BatPoint`], and
+//!    the bat orientation) by
 //!    damped-least-squares IK with its posture term, from its rest posture turned towards the tip
 //!    (and from the mirror-image bend if that does not reach);
 //! 2. a redundant student (more than 3 joints) gets Gaussian noise (`posture_noise`, radians) on
@@ -26,7 +27,7 @@ use tsl_rng::Rng;
 use crate::TransferError;
 use crate::rollout::parallel_map;
 use crate::task::StartPool;
-use crate::tennis::{BALL, PATH_WIDTH, TennisTransfer};
+use crate::tennis::{BALL, BatPoint, PATH_WIDTH, TennisTransfer};
 
 /// States the frozen teacher visited while it played, row-major, one row per visit.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,7 +88,7 @@ pub(crate) fn build_pairs(
     horizon: usize,
     rng: &mut Rng,
 ) -> Result<StartPool, TransferError> {
-    let (teacher, student) = (&task.teacher, &task.student);
+    let (teacher, student, point) = (&task.teacher, &task.student, task.weights.bat_point);
     let (nt, ns, latent) = (teacher.dof(), student.dof(), visits.latent_dim);
     visits.check().map_err(|e| TransferError::Config(format!("teacher visits: {e}")))?;
     if visits.dof != nt || visits.horizon < horizon {
@@ -110,7 +111,7 @@ pub(crate) fn build_pairs(
         for i in 0..=horizon {
             teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i)));
         }
-        poses.push((teacher.chain.effector(q(0)), teacher.chain.orientation(q(0))));
+        poses.push(point.carry(teacher, q(0), student));
         if task.pairs.shape {
             shapes.push(shape_posture(teacher, student, q(0)));
         }
@@ -129,7 +130,7 @@ pub(crate) fn build_pairs(
     let tolerance = task.pairs.reach_tolerance * student.total_length();
     let reached = if task.pairs.lead {
         let teacher_q = |v: usize| &visits.joints[v * recorded * nt..(v * recorded + 1) * nt];
-        Ok((0..size).map(|v| lead_solution(teacher, teacher_q(v), student)).collect())
+        Ok((0..size).map(|v| lead_solution(teacher, teacher_q(v), student, point)).collect())
     } else if task.pairs.shape {
         parallel_map(&poses, |v, &(tip, orientation)| shaped_pose(student, &shapes[v], tip, orientation, tolerance))
     } else if task.pairs.track && !visits.follows.is_empty() {
@@ -174,15 +175,16 @@ pub(crate) fn build_pairs(
 /// joints `q`, the ball, the magnitude of the executed action from `previous` (0 at a pair's
 /// start), and with posture correspondence the absolute angles the student's middle links follow.
 pub(crate) fn path_row(task: &TennisTransfer, previous: Option<&[f64]>, q: &[f64], ball: &[f64]) -> Vec<f32> {
-    let chain = &task.teacher.chain;
-    let (tip, orientation) = (chain.effector(q), chain.orientation(q));
+    let bat_point = task.weights.bat_point;
+    let (point, orientation) = bat_point.pose(&task.teacher, q);
     let action = previous.map_or(0.0, |p| norm(&task.teacher_motion.executed_action(p, q)));
     let mut row: Vec<f64> =
-        [tip[0], tip[1], orientation].into_iter().chain(ball.iter().copied()).chain([action]).collect();
+        [point[0], point[1], orientation].into_iter().chain(ball.iter().copied()).chain([action]).collect();
     let middle = task.middle_links();
     if middle > 0 {
         let student = &task.student.chain;
-        row.extend(&student.link_angles(&lead_posture(&task.teacher, q, &task.student).q)[2..2 + middle]);
+        let posture = lead_posture(&task.teacher, q, &task.student, bat_point).q;
+        row.extend(&student.link_angles(&posture)[2..2 + middle]);
     }
     row.into_iter().map(|v| v as f32).collect()
 }
@@ -217,16 +219,22 @@ pub(crate) fn shape_posture(teacher: &Arm, student: &Arm, teacher_q: &[f64]) -> 
     relative_angles(&angles)
 }
 
-/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own, its links laid along
-/// `from`'s arm ([`shape_posture`]); a pose it cannot take within `tolerance` (m) gets the closest
-/// configuration IK finds.
-pub fn lay_along(from: &Arm, from_q: &[f64], to: &Arm, tolerance: f64) -> Result<IkSolution, KinematicsError> {
-    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
+/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own (`point` of the two
+/// bats together, the same bat angle), its links laid along `from`'s arm ([`shape_posture`]); a
+/// pose it cannot take within `tolerance` (m) gets the closest configuration IK finds.
+pub fn lay_along(
+    from: &Arm,
+    from_q: &[f64],
+    to: &Arm,
+    point: BatPoint,
+    tolerance: f64,
+) -> Result<IkSolution, KinematicsError> {
+    let (tip, orientation) = point.carry(from, from_q, to);
     shaped_pose(to, &shape_posture(from, to, from_q), tip, orientation, tolerance)
 }
 
-/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own, with the postures in
-/// one-to-one correspondence: `to`'s links between its first two and its bat take the absolute
+/// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own (`point` of the two
+/// bats together, the same bat angle), with the postures in one-to-one correspondence: `to`'s links between its first two and its bat take the absolute
 /// angles of as many of `from`'s links before its bat, its first two links bend as `from`'s do
 /// (the sign of joint 1), and the bat takes the pose ([`PlanarChain::pose_with_middle_angles`]).
 /// Needs n_to >= 3 and n_from >= n_to - 2.
@@ -242,15 +250,16 @@ pub fn lay_along(from: &Arm, from_q: &[f64], to: &Arm, tolerance: f64) -> Result
 /// flip the longer arm's first two links whenever that joint crosses 0: the 4R expert trained on
 /// 2026-12-17 holds joint 1 within 0.1 rad of 0 in 14 % of its states, and with that rule the
 /// 5R oracle of the pipeline's `tennis_oracle --lead` made 0.14 contacts per game against its
-/// teacher's 50.3 (20.0 with this map; its students: 10.1 and 22.3 with the `const` player).
+/// teacher's 50.3 (20.0 with this map, and 64.8 with the bats' inner ends matched,
+/// [`BatPoint::Wrist`]; its students with the tips matched: 10.1 and 22.3 with the `const` player).
 ///
 /// [`PlanarChain::pose_with_middle_angles`]: tsl_kinematics::PlanarChain::pose_with_middle_angles
 /// [`PlanarChain::pose_with_trailing_angles`]: tsl_kinematics::PlanarChain::pose_with_trailing_angles
-pub fn lead_posture(from: &Arm, from_q: &[f64], to: &Arm) -> MiddlePose {
+pub fn lead_posture(from: &Arm, from_q: &[f64], to: &Arm, point: BatPoint) -> MiddlePose {
     let (nf, nt) = (from.dof(), to.dof());
     assert!(nt >= 3 && nf + 2 >= nt, "lead_posture: a {nf}R cannot lead a {nt}R");
     let absolute = from.chain.link_angles(from_q);
-    let (tip, orientation) = (from.chain.effector(from_q), from.chain.orientation(from_q));
+    let (tip, orientation) = point.carry(from, from_q, to);
     if nt >= 4 && nf == nt + 1 {
         return to.chain.pose_with_trailing_angles(&absolute[2..], tip);
     }
@@ -263,9 +272,10 @@ pub fn lead_posture(from: &Arm, from_q: &[f64], to: &Arm) -> MiddlePose {
 pub const LONGER_ARM_BEND: f64 = 1.0;
 
 /// [`lead_posture`] as an IK solution, with the IK residual of the bat pose it missed.
-fn lead_solution(from: &Arm, from_q: &[f64], to: &Arm) -> IkSolution {
-    let pose = lead_posture(from, from_q, to);
-    let target = pose_target(to, from.chain.effector(from_q), from.chain.orientation(from_q));
+fn lead_solution(from: &Arm, from_q: &[f64], to: &Arm, point: BatPoint) -> IkSolution {
+    let pose = lead_posture(from, from_q, to, point);
+    let (tip, orientation) = point.carry(from, from_q, to);
+    let target = pose_target(to, tip, orientation);
     IkSolution { residual: to.chain.residual(target, &pose.q), q: pose.q, iterations: 0 }
 }
 
@@ -351,13 +361,13 @@ impl TennisTransfer {
     /// of the pairs, without noise), and the IK residual in units of the student's length L
     /// (orientation counting L per radian). Used for the student's ready pose at a serve.
     pub fn student_posture(&self, teacher_q: &[f64]) -> Result<(Vec<f64>, f64), TransferError> {
-        let (teacher, student) = (&self.teacher, &self.student);
-        let (tip, orientation) = (teacher.chain.effector(teacher_q), teacher.chain.orientation(teacher_q));
+        let (teacher, student, point) = (&self.teacher, &self.student, self.weights.bat_point);
+        let (tip, orientation) = point.carry(teacher, teacher_q, student);
         let tolerance = self.pairs.reach_tolerance * student.total_length();
         let solution = if self.pairs.lead {
-            Ok(lead_solution(teacher, teacher_q, student))
+            Ok(lead_solution(teacher, teacher_q, student, point))
         } else if self.pairs.shape {
-            lay_along(teacher, teacher_q, student, tolerance)
+            lay_along(teacher, teacher_q, student, point, tolerance)
         } else {
             reach_pose(student, pose_target(student, tip, orientation), tip, tolerance)
         }

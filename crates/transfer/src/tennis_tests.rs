@@ -84,8 +84,11 @@ fn ik_pairs_start_at_the_teachers_bat_pose_with_the_same_ball() {
     let teacher = random_teacher(1);
     let visits = visits(&teacher, 48, 2, 2);
     let teacher_chain = teacher_arm().chain;
-    for (student, noise) in [(arm("5r", vec![0.2; 5]), 0.2), (arm("3r", vec![0.4, 0.35, 0.25]), 0.0)] {
-        let task = task(student.clone(), noise, TennisWeights::default());
+    let students = [(arm("5r", vec![0.2; 5]), 0.2), (arm("3r", vec![0.4, 0.35, 0.25]), 0.0)];
+    for ((student, noise), bat_point) in
+        students.into_iter().flat_map(|s| [(s.clone(), BatPoint::Tip), (s, BatPoint::Wrist)])
+    {
+        let task = task(student.clone(), noise, TennisWeights { bat_point, ..TennisWeights::default() });
         let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(3)).unwrap();
         assert_eq!((pool.len(), pool.student_state_dim, pool.path_width), (48, student.dof() + 4, PATH_WIDTH));
         assert!(pool.unreachable <= 2, "{}: {} of 48 unreachable", student.name, pool.unreachable);
@@ -97,7 +100,7 @@ fn ik_pairs_start_at_the_teachers_bat_pose_with_the_same_ball() {
             for (s, t) in row[ns..].iter().zip(&visits.balls[b * 3 * 4..b * 3 * 4 + 4]) {
                 assert_eq!(*s, *t as f32, "pair {b}: the student's ball is not the teacher's");
             }
-            let (et, es) = (teacher_chain.effector(&qt), student.chain.effector(&qs));
+            let (et, es) = (bat_point.pose(&teacher_arm(), &qt).0, bat_point.pose(&student, &qs).0);
             let tip = (et[0] - es[0]).hypot(et[1] - es[1]);
             let turn = wrap_angle(teacher_chain.orientation(&qt) - student.chain.orientation(&qs)).abs();
             if tip.max(turn) > 1e-4 {
@@ -186,14 +189,21 @@ fn assert_matches_differences(actions: &[f32], g: &[f32], eval: impl Fn(&[f32]) 
 }
 
 /// Autodiff against central differences of the whole one-step Tennis loss in the student's
-/// action: tip and orientation TSL terms (through the wrap) and the action-magnitude term.
+/// action: bat point (tip and wrist) and orientation TSL terms (through the wrap) and the
+/// action-magnitude term.
 #[test]
 fn tennis_loss_gradient_matches_finite_differences() {
+    for bat_point in [BatPoint::Tip, BatPoint::Wrist] {
+        tennis_loss_gradient_matches_finite_differences_at(bat_point);
+    }
+}
+
+fn tennis_loss_gradient_matches_finite_differences_at(bat_point: BatPoint) {
     let device = cpu().autodiff();
     let task = task(
         arm("3r", vec![0.4, 0.35, 0.25]),
         0.0,
-        TennisWeights { position: 1.0, orientation: 0.7, action: 1.3, ..TennisWeights::default() },
+        TennisWeights { position: 1.0, orientation: 0.7, action: 1.3, bat_point, ..TennisWeights::default() },
     );
     // One saturated component (1.6): no gradient through the clamp, and none by differences.
     let actions = vec![0.4f32, -0.3, 0.6, -0.5, 1.6, 0.2];
@@ -456,7 +466,7 @@ fn lead_pairs_put_the_student_in_posture_correspondence() {
         for j in 0..2 {
             assert!((theta[2 + j] - f64::from(path[PATH_WIDTH + j])).abs() < 1e-4, "pair {v}");
         }
-        let back = lead_posture(&task.student, &student_q, &task.teacher);
+        let back = lead_posture(&task.student, &student_q, &task.teacher, BatPoint::Tip);
         let worst = back.q.iter().zip(teacher_q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(worst < 1e-3, "pair {v}: the teacher's posture comes back {worst} rad off");
     }
@@ -471,16 +481,26 @@ fn lead_posture_is_continuous_and_undone_where_the_teachers_joint_1_crosses_zero
     let task = lead_task();
     let (teacher, student) = (&task.teacher, &task.student);
     let side = |bend: f64| vec![1.4, bend, -0.9, -1.8];
-    let (below, above) = (lead_posture(teacher, &side(-0.01), student), lead_posture(teacher, &side(0.01), student));
-    assert!(below.residual < 1e-9 && above.residual < 1e-9, "{below:?} {above:?}");
-    let jump = below.q.iter().zip(&above.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    assert!(jump < 0.05, "0.02 rad of the teacher's joint 1 moves the student's joints by {jump} rad");
-    for bend in [-0.6, -0.01, 0.01, 0.6] {
-        let q = side(bend);
-        let there = lead_posture(teacher, &q, student);
-        let back = lead_posture(student, &there.q, teacher);
-        let worst = back.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        assert!(back.residual < 1e-9 && worst < 1e-9, "joint 1 at {bend}: back {worst} rad off ({back:?})");
+    for point in [BatPoint::Tip, BatPoint::Wrist] {
+        let lead = |from: &Arm, q: &[f64], to: &Arm| lead_posture(from, q, to, point);
+        let (below, above) = (lead(teacher, &side(-0.01), student), lead(teacher, &side(0.01), student));
+        assert!(below.residual < 1e-9 && above.residual < 1e-9, "{point:?}: {below:?} {above:?}");
+        let jump = below.q.iter().zip(&above.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(jump < 0.05, "{point:?}: 0.02 rad of the teacher's joint 1 moves the student's joints by {jump} rad");
+        for bend in [-0.6, -0.01, 0.01, 0.6] {
+            let q = side(bend);
+            let there = lead(teacher, &q, student);
+            // The student's point and bat angle are the teacher's.
+            let (want, got) = (point.pose(teacher, &q), point.pose(student, &there.q));
+            let miss = (want.0[0] - got.0[0]).hypot(want.0[1] - got.0[1]) + wrap_angle(want.1 - got.1).abs();
+            assert!(miss < 1e-9, "{point:?}, joint 1 at {bend}: the student's bat is {miss} off");
+            let back = lead(student, &there.q, teacher);
+            let worst = back.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(
+                back.residual < 1e-9 && worst < 1e-9,
+                "{point:?}, joint 1 at {bend}: back {worst} rad off ({back:?})"
+            );
+        }
     }
 }
 

@@ -10,8 +10,8 @@
 //!
 //! - Circle: f_ISV is the effector position through the batched forward kinematics F (Eq. 11),
 //!   and the loss is Eq. 12 on [`effector_distance`].
-//! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on the bat tip (the effector of the
-//!   chain whose last link is the bat) + the same Eq. 12 term on the bat orientation (the
+//! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on a point of the bat (the last link):
+//!   the paper's bat tip, or its inner end where the bats differ in length ([`BatPoint`]) + the same Eq. 12 term on the bat orientation (the
 //!   absolute angle of the last link, differences wrapped to (-pi, pi],
 //!   [`wrapped_angle_distance`]) + an action term. The paper writes that term ||A_t - A_s||, a
 //!   difference of vectors of different sizes when the robots differ; its text speaks of "the
@@ -23,6 +23,8 @@
 
 use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
+
+use crate::tennis::BatPoint;
 
 /// Eq. 5, 7 and 11: the Euclidean distance `[batch, 1]` between two ISV batches `[batch, k]`.
 /// A tiny constant under the root keeps the gradient finite when the two coincide.
@@ -97,6 +99,9 @@ pub struct TennisWeights {
     /// What the position and orientation terms ask of a pair that starts apart.
     #[serde(default)]
     pub gap: GapTerm,
+    /// The point of the bats the position term matches.
+    #[serde(default)]
+    pub bat_point: BatPoint,
 }
 
 /// The per-step distance term of the position and orientation parts of Eq. 13.
@@ -151,6 +156,7 @@ impl Default for TennisWeights {
             posture: 0.0,
             clamp_gradient: ClampGradient::Zero,
             gap: GapTerm::Keep,
+            bat_point: BatPoint::Tip,
         }
     }
 }
@@ -165,7 +171,7 @@ pub struct TennisLoss {
     pub posture: Tensor<1>,
 }
 
-/// Eq. 13: Eq. 12 on the bat tip distances `position` and on the bat orientation distances
+/// Eq. 13: Eq. 12 on the bat point distances `position` and on the bat orientation distances
 /// `orientation` (steps 0..=k), plus the mean of the per-step action gaps `action_gaps` (steps
 /// 1..=k), each weighted by `weights`.
 pub fn tennis_loss(

@@ -52,8 +52,9 @@ pub struct TennisEvalRecord {
     pub players: Vec<String>,
 }
 
-/// The median bat-tip distance / L between teacher and student after 10 and 25 steps of the
-/// same codes from the same serves, over the games still in play for both (`None`: none was).
+/// The median distance / L between teacher and student bat points (`[loss] bat_point`: the tips
+/// by default) after 10 and 25 steps of the same codes from the same serves, over the games still
+/// in play for both (`None`: none was).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TipDistance {
     pub after_10: Option<f64>,
@@ -80,7 +81,10 @@ fn shadow(
     let tremor = PlayerConfig::Tremor(e.tremor);
     let mut player = Player::new(tremor, curve, &lead_env, ctx.seed_for("shadow tremor"));
     let seed = ctx.seed_for("assist games");
-    let path = replay_codes(&mut lead_env, teacher, &mut player, &mut follow_env, student, seed, 25);
+    // The bat points the transfer matched (`[loss] bat_point`).
+    let point = cfg.loss.bat_point;
+    let back = [point.back(&cfg.teacher_robot()?.arm), point.back(&cfg.student_robot(name)?.arm)];
+    let path = replay_codes(&mut lead_env, teacher, &mut player, &mut follow_env, student, seed, 25, back);
     let length: f64 = cfg.teacher.links.iter().sum();
     let at = |step: usize| {
         let mut d: Vec<f64> = path[step - 1].iter().flatten().map(|d| d / length).collect();
