@@ -122,7 +122,7 @@ impl TaskRun {
                     .iter()
                     .map(|r| {
                         format!(
-                            "transfer {}/{student}: final loss {:.3e}, bat tip {:.4} L after the horizon, {} of {} pairs unreachable, {:.1} s",
+                            "transfer {}/{student}: final loss {:.3e}, bat point {:.4} L after the horizon, {} of {} pairs unreachable, {:.1} s",
                             r.teacher,
                             r.final_loss,
                             r.distance_ratio.last().copied().unwrap_or(f64::NAN),

@@ -216,7 +216,7 @@ pub fn write(
         let mut header: Vec<String> = vec!["student".into()];
         header.extend(players.iter().map(|p| format!("contacts ({p})")));
         header.extend(players.iter().map(|p| format!("retention ({p})")));
-        header.extend(["bat tip after 10 steps / L".into(), "unreachable pairs".into()]);
+        header.extend(["bat points after 10 steps / L".into(), "unreachable pairs".into()]);
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
     }

@@ -78,13 +78,13 @@ impl TeacherGame {
 pub struct Shadow {
     /// `[steps, student dof]`: the student's joints before each step.
     pub joints: Vec<f64>,
-    /// Steps at which the student had lost the teacher (its bat tip more than `max_gap` L from
+    /// Steps at which the student had lost the teacher (its bat point more than `max_gap` L from
     /// the teacher's) and was put back onto the teacher's bat pose by the pairs' IK.
     pub resyncs: Vec<usize>,
 }
 
 /// Replays every game on the student from `start` (its ready pose), decoding each game's code
-/// with the teacher's ball of the same step. Where the student's bat tip ends up more than
+/// with the teacher's ball of the same step. Where the student's bat point ends up more than
 /// `max_gap` L from the teacher's, it is put back onto the teacher's bat pose (as a pair's
 /// student is): states that far off teach nothing, and a lost student can spin its joints far
 /// beyond any angle the teacher visits.
@@ -125,8 +125,8 @@ pub fn shadow_games(
     Ok(shadows)
 }
 
-/// The distance / L between the matched bat points ([`BatPoint`](crate::BatPoint)) of the teacher at `teacher_q`
-/// and the student at `student_q`.
+/// The distance / L between the matched bat points ([`BatPoint`](crate::BatPoint)) of the
+/// teacher at `teacher_q` and the student at `student_q`.
 fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
     let point = task.weights.bat_point;
     let (a, b) = (point.pose(&task.teacher, teacher_q).0, point.pose(&task.student, student_q).0);
@@ -136,9 +136,9 @@ fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
 /// What the replays showed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ShadowStats {
-    /// Median bat-tip distance / L to the teacher over the replayed states.
+    /// Median bat point distance / L to the teacher over the replayed states.
     pub median_gap: f64,
-    /// Median over games of the steps from the serve until the student's bat tip first strayed
+    /// Median over games of the steps from the serve until the student's bat point first strayed
     /// more than `max_gap` L from the teacher's (then it is put back on the teacher's).
     pub median_steps_held: f64,
     /// Mean re-attachments per game.

@@ -35,8 +35,8 @@ pub(crate) const PATH_ORIENTATION: std::ops::Range<usize> = 2..3;
 pub(crate) const PATH_BALL: std::ops::Range<usize> = 3..7;
 pub(crate) const PATH_ACTION: std::ops::Range<usize> = 7..8;
 
-/// Names of the recorded parts: the three terms of Eq. 13 before their weights, the mean bat tip
-/// distance after the horizon / L, and the mean bat orientation gap after the horizon (rad).
+/// Names of the recorded parts: the three terms of Eq. 13 before their weights, the mean bat point
+/// distance ([`BatPoint`]) after the horizon / L, and the mean bat orientation gap after the horizon (rad).
 pub mod parts {
     pub const POSITION: &str = "position";
     pub const ORIENTATION: &str = "orientation";

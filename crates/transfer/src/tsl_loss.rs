@@ -10,10 +10,10 @@
 //!
 //! - Circle: f_ISV is the effector position through the batched forward kinematics F (Eq. 11),
 //!   and the loss is Eq. 12 on [`effector_distance`].
-//! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on a point of the bat (the last link):
-//!   the paper's bat tip, or its inner end where the bats differ in length ([`BatPoint`]) + the same Eq. 12 term on the bat orientation (the
-//!   absolute angle of the last link, differences wrapped to (-pi, pi],
-//!   [`wrapped_angle_distance`]) + an action term. The paper writes that term ||A_t - A_s||, a
+//! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on a point of the bat (the last link:
+//!   the paper's bat tip, or its inner end where the bats differ in length, [`BatPoint`]) + the
+//!   same Eq. 12 term on the bat orientation (the absolute angle of the last link, differences
+//!   wrapped to (-pi, pi], [`wrapped_angle_distance`]) + an action term. The paper writes that term ||A_t - A_s||, a
 //!   difference of vectors of different sizes when the robots differ; its text speaks of "the
 //!   difference between the magnitude of the actions", which is what is implemented:
 //!   | ||a_T|| - ||a_S|| | ([`action_magnitude_gap`]), averaged over steps and batch, not weighted

@@ -1,5 +1,5 @@
 //! `tsl transfer --student NAME` for Tennis: every teacher kind's frozen decoder distilled into
-//! the student with the TSL of Eq. 13 (bat tip, bat orientation, action magnitude).
+//! the student with the TSL of Eq. 13 (bat point, bat orientation, action magnitude).
 //!
 //! Start pairs come from the teacher and the simulation only: the frozen teacher plays
 //! `pool.games` whole games (z ~ N(0, 1) per game, with the `pool` walk and redraws), and its
@@ -43,7 +43,7 @@ pub struct TennisTransferRecord {
     pub steps: usize,
     pub horizon: usize,
     pub final_loss: f64,
-    /// Per step: the loss and the mean bat-tip distance after the horizon / L.
+    /// Per step: the loss and the mean bat point distance after the horizon / L.
     pub loss: Vec<f64>,
     pub distance_ratio: Vec<f64>,
     /// The teacher's pool games replayed on the student before each round of pairs at its own
