@@ -6,9 +6,8 @@
 //! teacher is frozen and the ball does not depend on the student, so that path is a constant of
 //! the pair). For each visit:
 //! 1. the student reaches the teacher's bat pose (its matched bat point, see [`BatPoint`], and
-//!    the bat orientation) by
-//!    damped-least-squares IK with its posture term, from its rest posture turned towards the tip
-//!    (and from the mirror-image bend if that does not reach);
+//!    the bat orientation) by damped-least-squares IK with its posture term, from its rest
+//!    posture turned towards the tip (and from the mirror-image bend if that does not reach);
 //! 2. a redundant student (more than 3 joints) gets Gaussian noise (`posture_noise`, radians) on
 //!    its joints, and IK without the posture term moves the bat back onto the pose: the noise
 //!    survives only in the null space, as in the Circle pairs;
@@ -234,9 +233,10 @@ pub fn lay_along(
 }
 
 /// Arm `to` holding its bat as arm `from` at joints `from_q` holds its own (`point` of the two
-/// bats together, the same bat angle), with the postures in one-to-one correspondence: `to`'s links between its first two and its bat take the absolute
-/// angles of as many of `from`'s links before its bat, its first two links bend as `from`'s do
-/// (the sign of joint 1), and the bat takes the pose ([`PlanarChain::pose_with_middle_angles`]).
+/// bats together, the same bat angle), with the postures in one-to-one correspondence: `to`'s
+/// links between its first two and its bat take the absolute angles of as many of `from`'s links
+/// before its bat, its first two links bend as `from`'s do (the sign of joint 1), and the bat
+/// takes the pose ([`PlanarChain::pose_with_middle_angles`]).
 /// Needs n_to >= 3 and n_from >= n_to - 2.
 ///
 /// Between an nR (n >= 4) and an (n+1)R the map is continuous both ways and its reverse undoes it

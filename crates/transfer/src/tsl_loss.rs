@@ -13,13 +13,13 @@
 //! - Tennis (Eq. 13, [`tennis_loss`]): L_tennis = L_circle on a point of the bat (the last link:
 //!   the paper's bat tip, or its inner end where the bats differ in length, [`BatPoint`]) + the
 //!   same Eq. 12 term on the bat orientation (the absolute angle of the last link, differences
-//!   wrapped to (-pi, pi], [`wrapped_angle_distance`]) + an action term. The paper writes that term ||A_t - A_s||, a
-//!   difference of vectors of different sizes when the robots differ; its text speaks of "the
-//!   difference between the magnitude of the actions", which is what is implemented:
-//!   | ||a_T|| - ||a_S|| | ([`action_magnitude_gap`]), averaged over steps and batch, not weighted
-//!   by w_i (an action is not a distance that starts small). Each of the three terms has a weight
-//!   ([`TennisWeights`], the paper's 1, 1, 1); the orientation term's w_i uses the orientation
-//!   distance itself, with the same alpha_task (in 1/rad there).
+//!   wrapped to (-pi, pi], [`wrapped_angle_distance`]) + an action term. The paper writes that
+//!   term ||A_t - A_s||, a difference of vectors of different sizes when the robots differ; its
+//!   text speaks of "the difference between the magnitude of the actions", which is what is
+//!   implemented: | ||a_T|| - ||a_S|| | ([`action_magnitude_gap`]), averaged over steps and
+//!   batch, not weighted by w_i (an action is not a distance that starts small). Each of the
+//!   three terms has a weight ([`TennisWeights`], the paper's 1, 1, 1); the orientation term's
+//!   w_i uses the orientation distance itself, with the same alpha_task (in 1/rad there).
 
 use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
