@@ -42,7 +42,7 @@ pub fn replay_codes(
     let games = lead_env.num_envs();
     assert_eq!(follow_env.num_envs(), games, "replay_codes: both envs play the same games");
     let mut lead_codes = Vec::with_capacity(steps);
-    let tips =
+    let points =
         |env: &mut TennisEnv, agent: &DecoderAgent, back: f64, codes: &mut dyn FnMut(usize, &[f32]) -> Vec<f32>| {
             let chain = PlanarChain::new(env.links().to_vec()).expect("a game's arm is a valid chain");
             let mut obs = vec![0.0; games * env.obs_dim()];
@@ -56,11 +56,7 @@ pub fn replay_codes(
                 let row: Vec<Option<[f64; 2]>> = (0..games)
                     .map(|g| {
                         alive[g] &= !(out.terminated[g] || out.truncated[g]);
-                        alive[g].then(|| {
-                            let q = env.state(g).q;
-                            let (tip, orientation) = (chain.effector(&q), chain.orientation(&q));
-                            [tip[0] - back * orientation.cos(), tip[1] - back * orientation.sin()]
-                        })
+                        alive[g].then(|| chain.point_before_effector(&env.state(g).q, back))
                     })
                     .collect();
                 path.push(row);
@@ -68,12 +64,12 @@ pub fn replay_codes(
             }
             path
         };
-    let lead_path = tips(lead_env, lead, back[0], &mut |_, obs| {
+    let lead_path = points(lead_env, lead, back[0], &mut |_, obs| {
         let z = player.codes(obs, lead);
         lead_codes.push(z.clone());
         z
     });
-    let follow_path = tips(follow_env, follower, back[1], &mut |t, _| lead_codes[t].clone());
+    let follow_path = points(follow_env, follower, back[1], &mut |t, _| lead_codes[t].clone());
     lead_path
         .iter()
         .zip(&follow_path)

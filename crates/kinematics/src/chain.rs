@@ -73,6 +73,13 @@ impl PlanarChain {
         [x, y]
     }
 
+    /// The point `back` (m) from the effector back along the last link (0: the effector; the
+    /// last link's length: the last joint). Panics on a wrong `q` length.
+    pub fn point_before_effector(&self, q: &[f64], back: f64) -> [f64; 2] {
+        let (tip, theta) = (self.effector(q), self.orientation(q));
+        [tip[0] - back * theta.cos(), tip[1] - back * theta.sin()]
+    }
+
     /// Absolute angle of every link, theta_i = q_0 + ... + q_i (not wrapped). Panics on a wrong
     /// `q` length.
     pub fn link_angles(&self, q: &[f64]) -> Vec<f64> {
@@ -111,6 +118,20 @@ impl PlanarChain {
 mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// Back along the last link: 0 is the effector, the link's length the last joint, half of it
+    /// halfway between them.
+    #[test]
+    fn a_point_before_the_effector_lies_on_the_last_link() {
+        let chain = PlanarChain::new(vec![0.4, 0.3, 0.2]).unwrap();
+        let q = [0.7, -1.1, 0.4];
+        let joints = chain.joint_positions(&q);
+        let (wrist, tip) = (joints[2], joints[3]);
+        assert!(close(chain.point_before_effector(&q, 0.0), tip, 1e-12));
+        assert!(close(chain.point_before_effector(&q, 0.2), wrist, 1e-12));
+        let middle = [(wrist[0] + tip[0]) / 2.0, (wrist[1] + tip[1]) / 2.0];
+        assert!(close(chain.point_before_effector(&q, 0.1), middle, 1e-12));
+    }
 
     fn close(a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
         (a[0] - b[0]).abs() < tol && (a[1] - b[1]).abs() < tol

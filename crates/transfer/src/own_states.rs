@@ -105,7 +105,8 @@ pub fn shadow_games(
     for t in 0..longest {
         let live: Vec<usize> = (0..games.len()).filter(|&g| t < games[g].steps()).collect();
         let teacher_q = |g: usize| &games[g].joints[t * nt..(t + 1) * nt];
-        let lost: Vec<usize> = live.iter().copied().filter(|&g| tip_gap(task, teacher_q(g), &q[g]) > max_gap).collect();
+        let lost: Vec<usize> =
+            live.iter().copied().filter(|&g| point_gap(task, teacher_q(g), &q[g]) > max_gap).collect();
         let found = parallel_map(&lost, |_, &g| task.student_posture(teacher_q(g)))?;
         for (&g, (posture, _)) in lost.iter().zip(found) {
             q[g] = posture;
@@ -127,7 +128,7 @@ pub fn shadow_games(
 
 /// The distance / L between the matched bat points ([`BatPoint`](crate::BatPoint)) of the
 /// teacher at `teacher_q` and the student at `student_q`.
-fn tip_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
+fn point_gap(task: &TennisTransfer, teacher_q: &[f64], student_q: &[f64]) -> f64 {
     let point = task.weights.bat_point;
     let (a, b) = (point.pose(&task.teacher, teacher_q).0, point.pose(&task.student, student_q).0);
     (a[0] - b[0]).hypot(a[1] - b[1]) / task.student.total_length()
@@ -194,7 +195,7 @@ pub fn own_state_pairs(
         let teacher_q = |t: usize| &game.joints[t * nt..(t + 1) * nt];
         let student_q = |t: usize| &shadow.joints[t * ns..(t + 1) * ns];
         let steps = game.steps();
-        gaps.extend((0..steps).map(|t| tip_gap(task, teacher_q(t), student_q(t))));
+        gaps.extend((0..steps).map(|t| point_gap(task, teacher_q(t), student_q(t))));
         held.push(shadow.resyncs.first().copied().unwrap_or(steps) as f64);
         let starts: Vec<usize> = (0..steps.saturating_sub(horizon)).step_by(every).collect();
         let reattached = match label {
@@ -390,7 +391,7 @@ mod tests {
         assert!(resyncs >= 4, "an untrained student should lose a moving teacher, re-attached {resyncs} times");
         for (g, s) in games.iter().zip(&shadows) {
             for t in 0..g.steps() {
-                let gap = tip_gap(&student, &g.joints[t * 4..(t + 1) * 4], &s.joints[t * 5..(t + 1) * 5]);
+                let gap = point_gap(&student, &g.joints[t * 4..(t + 1) * 4], &s.joints[t * 5..(t + 1) * 5]);
                 let limit = if s.resyncs.contains(&t) { 1e-4 } else { max_gap };
                 assert!(gap <= limit, "step {t}: the student's bat is {gap} L off (resyncs {:?})", s.resyncs);
             }

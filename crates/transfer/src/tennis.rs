@@ -75,9 +75,7 @@ impl BatPoint {
 
     /// The point and the bat angle of `arm` at joints `q`.
     pub fn pose(self, arm: &Arm, q: &[f64]) -> ([f64; 2], f64) {
-        let (tip, orientation) = (arm.chain.effector(q), arm.chain.orientation(q));
-        let back = self.back(arm);
-        ([tip[0] - back * orientation.cos(), tip[1] - back * orientation.sin()], orientation)
+        (arm.chain.point_before_effector(q, self.back(arm)), arm.chain.orientation(q))
     }
 
     /// The tip and bat angle that put `to`'s point where `from`'s is at joints `from_q`, with
