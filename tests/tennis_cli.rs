@@ -288,6 +288,9 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let wild = edited_config(&dir, &cfg, "rho = 0.95 }", "rho = 1.5 }");
     let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &wild, "--out", out_s]));
     assert!(err.contains("[pool] `walk`") && err.contains("rho 1.5"), "{err}");
+    let more = edited_config(&dir, &cfg, "max_gap = 0.1", "max_gap = 0.1\ngames = 9");
+    let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &more, "--out", out_s]));
+    assert!(err.contains("[own_states] `games`: 9 replayed games, but [pool] plays only 4"), "{err}");
 
     // Each command says which task it needs.
     let circle = root().join("configs/circle-small.toml");

@@ -50,7 +50,7 @@ fn runs_fused(device: &DispatchDevice) -> bool {
 /// tanh as a clamped rational function (the odd 13/6 fit Eigen uses for f32): plain arithmetic
 /// that vectorises, within 2e-6 of libm's tanh (tested), where libm's tanhf costs tens of
 /// nanoseconds an element.
-#[inline]
+#[inline(always)]
 pub(crate) fn fast_tanh(x: f32) -> f32 {
     const CLAMP: f32 = 7.905_311;
     let x = x.clamp(-CLAMP, CLAMP);

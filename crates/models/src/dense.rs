@@ -44,6 +44,28 @@ impl DenseMlp {
 
     /// `input` is row-major `[batch, input_dim]`; returns `[batch, output_dim]`.
     pub fn forward(&self, input: &[f32]) -> Vec<f32> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked on the line above).
+            return unsafe { self.forward_avx(input) };
+        }
+        self.forward_portable(input)
+    }
+
+    /// [`forward`](Self::forward) compiled for AVX's 8-lane registers (the default x86-64 target
+    /// has only SSE2's 4). AVX alone, not FMA: every product is rounded before its sum, as on
+    /// SSE2, so both give the same bits. Four own-state replays of 400 Tennis games on a
+    /// 10-128-128-5 student (single-row forwards, most of a replay's time) with their pairs took
+    /// 17.1 s with SSE2, 13.7 s with AVX and 10.8 s with AVX and blocks of 64 (medians of 3
+    /// interleaved runs, 2 cores).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn forward_avx(&self, input: &[f32]) -> Vec<f32> {
+        self.forward_portable(input)
+    }
+
+    #[inline(always)]
+    fn forward_portable(&self, input: &[f32]) -> Vec<f32> {
         let batch = input.len() / self.input_dim();
         assert_eq!(batch * self.input_dim(), input.len(), "input length is not a multiple of the input width");
         let mut current = input.to_vec();
@@ -66,14 +88,17 @@ impl DenseMlp {
 
 /// `out += input * weight` for one row (`weight` row-major `[input.len(), out.len()]`).
 ///
-/// Outputs go in blocks of 16 (then 4, then one) held in a local array, so the accumulators stay
-/// in registers over the whole input row instead of being loaded and stored for every input:
+/// Outputs go in blocks of 64 (then 16, 4 and one) held in a local array, so the accumulators
+/// stay in registers over the whole input row instead of being loaded and stored for every input:
 /// about 5x faster than the plain axpy loop at width 64 (a 9-64-64-4 forward at batch 64 went
-/// from 260 to 80 us in a standalone timing). Each output still sums its inputs in order, so the
-/// result is the same to the bit.
+/// from 260 to 80 us in a standalone timing, with blocks of 16). A block of 64 is 8 AVX
+/// registers, enough independent sums to hide the adds' latency (a block of 16 is 2, and waited on
+/// them). Each output still sums its inputs in order, so the result is the same to the bit.
+#[inline(always)]
 fn row_times_matrix(input: &[f32], weight: &[f32], out: &mut [f32]) {
     let width = out.len();
     let mut start = 0;
+    start = accumulate_blocks::<64>(input, weight, out, start);
     start = accumulate_blocks::<16>(input, weight, out, start);
     start = accumulate_blocks::<4>(input, weight, out, start);
     accumulate_blocks::<1>(input, weight, out, start);
@@ -101,10 +126,10 @@ fn accumulate_blocks<const B: usize>(input: &[f32], weight: &[f32], out: &mut [f
 
 #[cfg(test)]
 mod tests {
-    /// Every block path (16, 4 and single outputs) against the textbook triple loop.
+    /// Every block path (64, 16, 4 and single outputs) against the textbook triple loop.
     #[test]
     fn row_times_matrix_matches_the_plain_product() {
-        for (inputs, width) in [(9, 64), (5, 23), (3, 4), (7, 1), (2, 37)] {
+        for (inputs, width) in [(9, 64), (10, 128), (5, 87), (5, 23), (3, 4), (7, 1), (2, 37)] {
             let input: Vec<f32> = (0..inputs).map(|i| (i as f32 * 0.7).sin()).collect();
             let weight: Vec<f32> = (0..inputs * width).map(|i| (i as f32 * 0.31).cos()).collect();
             let mut out: Vec<f32> = (0..width).map(|j| j as f32 * 0.01).collect();
@@ -117,5 +142,26 @@ mod tests {
             super::row_times_matrix(&input, &weight, &mut out);
             assert_eq!(out, expected, "{inputs} x {width}");
         }
+    }
+
+    /// The forward the CPU gets (AVX where it has it) gives the portable build's bits.
+    #[test]
+    fn the_dispatched_forward_is_the_portable_one_to_the_bit() {
+        let widths = [10, 128, 128, 5];
+        let layers = widths
+            .windows(2)
+            .enumerate()
+            .map(|(l, w)| super::DenseLayer {
+                weight: (0..w[0] * w[1]).map(|i| ((i * 7 + l) as f32 * 0.013).sin() * 0.3).collect(),
+                bias: (0..w[1]).map(|j| (j as f32 * 0.17).cos() * 0.1).collect(),
+                input: w[0],
+                output: w[1],
+            })
+            .collect();
+        let mlp = super::DenseMlp { layers };
+        let input: Vec<f32> = (0..3 * widths[0]).map(|i| (i as f32 * 0.41).sin() * 2.0).collect();
+        let out = mlp.forward(&input);
+        assert_eq!(out.len(), 3 * widths[3]);
+        assert_eq!(out, mlp.forward_portable(&input));
     }
 }

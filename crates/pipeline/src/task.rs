@@ -122,13 +122,15 @@ impl TaskRun {
                     .iter()
                     .map(|r| {
                         format!(
-                            "transfer {}/{student}: final loss {:.3e}, bat point {:.4} L after the horizon, {} of {} pairs unreachable, {:.1} s",
+                            "transfer {}/{student}: final loss {:.3e}, bat point {:.4} L after the horizon, {} of {} pairs unreachable, {:.1} s ({:.1} s of training steps, {:.1} s of replays)",
                             r.teacher,
                             r.final_loss,
                             r.distance_ratio.last().copied().unwrap_or(f64::NAN),
                             r.unreachable_pairs,
                             r.pairs,
-                            r.seconds
+                            r.seconds,
+                            r.training_seconds,
+                            r.replay_seconds
                         )
                     })
                     .collect();

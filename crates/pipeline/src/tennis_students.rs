@@ -53,6 +53,10 @@ pub struct OwnStates {
     pub steps: usize,
     pub every: usize,
     pub max_gap: f64,
+    /// Teacher games replayed each round: the first `games` of the pool's (0, the default: all).
+    /// Each replay steps every game's student once per step, so this sets a round's cost.
+    #[serde(default)]
+    pub games: usize,
     /// Each round after the first replays new teacher games (new serves and codes, the same
     /// `[pool]` settings) instead of the pool's.
     #[serde(default)]
@@ -75,7 +79,15 @@ pub enum OwnStateLabelKind {
 
 impl Default for OwnStates {
     fn default() -> Self {
-        Self { rounds: 0, steps: 1000, every: 1, max_gap: 0.1, fresh_games: false, label: OwnStateLabelKind::Recorded }
+        Self {
+            rounds: 0,
+            steps: 1000,
+            every: 1,
+            max_gap: 0.1,
+            games: 0,
+            fresh_games: false,
+            label: OwnStateLabelKind::Recorded,
+        }
     }
 }
 
@@ -100,6 +112,9 @@ impl TennisRun {
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
         if o.steps == 0 || o.every == 0 || !(o.max_gap > 0.0) {
             bail!("[own_states]: steps and every must be at least 1 and max_gap > 0");
+        }
+        if o.games > p.games {
+            bail!("[own_states] `games`: {} replayed games, but [pool] plays only {}", o.games, p.games);
         }
         if o.rounds > 0 && o.label == OwnStateLabelKind::Reattached && !self.pool.pairs.lead {
             bail!("[own_states] `label`: \"reattached\" needs the posture correspondence, [pool.pairs] lead = true");

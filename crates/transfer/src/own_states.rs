@@ -95,35 +95,36 @@ pub fn shadow_games(
     start: &[f64],
     max_gap: f64,
 ) -> Result<Vec<Shadow>, TransferError> {
+    // Games are independent and the forward treats each row alone, so one game at a time on
+    // every core gives the same joints, to the bit, as all of them in one batch.
+    parallel_map(games, |_, game| shadow_game(task, student, game, start, max_gap))
+}
+
+/// One game of [`shadow_games`].
+fn shadow_game(
+    task: &TennisTransfer,
+    student: &DenseMlp,
+    game: &TeacherGame,
+    start: &[f64],
+    max_gap: f64,
+) -> Result<Shadow, TransferError> {
     let (nt, ns) = (task.teacher.dof(), task.student.dof());
-    let latent = games.first().map_or(0, TeacherGame::latent);
-    let width = latent + ns + BALL;
-    let longest = games.iter().map(TeacherGame::steps).max().unwrap_or(0);
-    let mut q: Vec<Vec<f64>> = vec![start.to_vec(); games.len()];
-    let mut shadows: Vec<Shadow> =
-        games.iter().map(|g| Shadow { joints: Vec::with_capacity(g.steps() * ns), resyncs: vec![] }).collect();
-    for t in 0..longest {
-        let live: Vec<usize> = (0..games.len()).filter(|&g| t < games[g].steps()).collect();
-        let teacher_q = |g: usize| &games[g].joints[t * nt..(t + 1) * nt];
-        let lost: Vec<usize> =
-            live.iter().copied().filter(|&g| point_gap(task, teacher_q(g), &q[g]) > max_gap).collect();
-        let found = parallel_map(&lost, |_, &g| task.student_posture(teacher_q(g)))?;
-        for (&g, (posture, _)) in lost.iter().zip(found) {
-            q[g] = posture;
-            shadows[g].resyncs.push(t);
+    let mut q = start.to_vec();
+    let mut shadow = Shadow { joints: Vec::with_capacity(game.steps() * ns), resyncs: vec![] };
+    let mut input = Vec::with_capacity(game.latent() + ns + BALL);
+    for t in 0..game.steps() {
+        let teacher_q = &game.joints[t * nt..(t + 1) * nt];
+        if point_gap(task, teacher_q, &q) > max_gap {
+            q = task.student_posture(teacher_q)?.0;
+            shadow.resyncs.push(t);
         }
-        let mut input = Vec::with_capacity(live.len() * width);
-        for &g in &live {
-            shadows[g].joints.extend(&q[g]);
-            input.extend(games[g].code(t));
-            input.extend(q[g].iter().chain(games[g].ball(t)).map(|&v| v as f32));
-        }
-        let actions = student.forward(&input);
-        for (row, &g) in live.iter().enumerate() {
-            task.student_motion.apply(&mut q[g], &actions[row * ns..(row + 1) * ns]);
-        }
+        shadow.joints.extend(&q);
+        input.clear();
+        input.extend(game.code(t));
+        input.extend(q.iter().chain(game.ball(t)).map(|&v| v as f32));
+        task.student_motion.apply(&mut q, &student.forward(&input));
     }
-    Ok(shadows)
+    Ok(shadow)
 }
 
 /// The distance / L between the matched bat points ([`BatPoint`](crate::BatPoint)) of the
@@ -190,39 +191,60 @@ pub fn own_state_pairs(
         path_width: PATH_WIDTH + task.middle_links(),
         unreachable: 0,
     };
+    // Each game's pairs on its own core, joined in game order: the same pool as one pass.
+    let parts = parallel_map(games, |g, game| {
+        let empty = StartPool { teacher: vec![], student: vec![], codes: vec![], teacher_path: vec![], ..pool };
+        Ok::<_, TransferError>(game_pairs(task, game, &shadows[g], empty, horizon, every, label))
+    })?;
     let (mut gaps, mut held) = (Vec::new(), Vec::new());
-    for (game, shadow) in games.iter().zip(shadows) {
-        let teacher_q = |t: usize| &game.joints[t * nt..(t + 1) * nt];
-        let student_q = |t: usize| &shadow.joints[t * ns..(t + 1) * ns];
-        let steps = game.steps();
-        gaps.extend((0..steps).map(|t| point_gap(task, teacher_q(t), student_q(t))));
-        held.push(shadow.resyncs.first().copied().unwrap_or(steps) as f64);
-        let starts: Vec<usize> = (0..steps.saturating_sub(horizon)).step_by(every).collect();
-        let reattached = match label {
-            OwnStateLabel::Recorded => None,
-            OwnStateLabel::Reattached { decoder } => {
-                Some(reattached_paths(task, decoder, game, shadow, &starts, horizon))
-            }
-        };
-        for (k, &t) in starts.iter().enumerate() {
-            // The labelling teacher's joints `i` steps after the pair's start.
-            let q = |i: usize| match &reattached {
-                Some(paths) => &paths[k][i * nt..(i + 1) * nt],
-                None => teacher_q(t + i),
-            };
-            pool.teacher.extend(q(0).iter().chain(game.ball(t)).map(|&v| v as f32));
-            pool.student.extend(student_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
-            pool.codes.extend(game.code(t));
-            for i in 0..=horizon {
-                let previous = (i > 0).then(|| q(i - 1));
-                pool.teacher_path.extend(path_row(task, previous, q(i), game.ball(t + i)));
-            }
-        }
+    for (part, game_gaps, game_held) in parts {
+        pool.append(part)?;
+        gaps.extend(game_gaps);
+        held.push(game_held);
     }
     let resyncs = shadows.iter().map(|s| s.resyncs.len()).sum::<usize>() as f64 / shadows.len().max(1) as f64;
     let stats =
         ShadowStats { median_gap: median(&mut gaps), median_steps_held: median(&mut held), resyncs_per_game: resyncs };
     Ok((pool, stats))
+}
+
+/// One game's pairs of [`own_state_pairs`], added to `pool`, with the bat point gap / L at
+/// each of its steps and the steps until its first re-attachment.
+fn game_pairs(
+    task: &TennisTransfer,
+    game: &TeacherGame,
+    shadow: &Shadow,
+    mut pool: StartPool,
+    horizon: usize,
+    every: usize,
+    label: OwnStateLabel<'_>,
+) -> (StartPool, Vec<f64>, f64) {
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    let teacher_q = |t: usize| &game.joints[t * nt..(t + 1) * nt];
+    let student_q = |t: usize| &shadow.joints[t * ns..(t + 1) * ns];
+    let steps = game.steps();
+    let gaps = (0..steps).map(|t| point_gap(task, teacher_q(t), student_q(t))).collect();
+    let held = shadow.resyncs.first().copied().unwrap_or(steps) as f64;
+    let starts: Vec<usize> = (0..steps.saturating_sub(horizon)).step_by(every).collect();
+    let reattached = match label {
+        OwnStateLabel::Recorded => None,
+        OwnStateLabel::Reattached { decoder } => Some(reattached_paths(task, decoder, game, shadow, &starts, horizon)),
+    };
+    for (k, &t) in starts.iter().enumerate() {
+        // The labelling teacher's joints `i` steps after the pair's start.
+        let q = |i: usize| match &reattached {
+            Some(paths) => &paths[k][i * nt..(i + 1) * nt],
+            None => teacher_q(t + i),
+        };
+        pool.teacher.extend(q(0).iter().chain(game.ball(t)).map(|&v| v as f32));
+        pool.student.extend(student_q(t).iter().chain(game.ball(t)).map(|&v| v as f32));
+        pool.codes.extend(game.code(t));
+        for i in 0..=horizon {
+            let previous = (i > 0).then(|| q(i - 1));
+            pool.teacher_path.extend(path_row(task, previous, q(i), game.ball(t + i)));
+        }
+    }
+    (pool, gaps, held)
 }
 
 /// For each start step `t` of `starts`: the teacher's joints at the posture corresponding to the

@@ -36,6 +36,12 @@ pub struct TennisTransferRecord {
     /// Playing the teacher, building the pairs and training.
     pub seconds: f64,
     pub pool_seconds: f64,
+    /// Of `seconds`: the optimiser steps (the first TSL and every round's).
+    #[serde(default)]
+    pub training_seconds: f64,
+    /// Of `seconds`: the own-state replays and their pairs (`[own_states]`).
+    #[serde(default)]
+    pub replay_seconds: f64,
     pub pairs: usize,
     /// Pairs whose bat pose the student could not take (IK residual above the tolerance).
     pub unreachable_pairs: usize,
@@ -61,27 +67,27 @@ pub struct OwnStateRound {
     pub stats: ShadowStats,
 }
 
-/// The teacher's games: `pool.games` whole games, each under a code z ~ N(0, 1), redrawn every
+/// The teacher's games: `count` whole games, each under a code z ~ N(0, 1), redrawn every
 /// `pool.hold_steps` steps (0: held for the game), plus the AR(1) offset of `pool.walk`.
-fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64) -> Result<Vec<TeacherGame>> {
+fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, count: usize) -> Result<Vec<TeacherGame>> {
     let cfg = &ctx.config.config;
     let p = &cfg.pool;
     let dof = agent.dof();
-    let mut env = cfg.teacher_env(p.games, cfg.tennis.max_steps)?;
+    let mut env = cfg.teacher_env(count, cfg.tennis.max_steps)?;
     let mut base_rng = Rng::seed_from(seed);
-    let mut base: Vec<f32> = base_rng.normals_f32(p.games);
+    let mut base: Vec<f32> = base_rng.normals_f32(count);
     let mut walk_rng = Rng::seed_from(seed ^ 0x5741_4c4b);
-    let mut offset = vec![0.0f64; p.games];
+    let mut offset = vec![0.0f64; count];
     if let Some(w) = &p.walk {
         offset.iter_mut().for_each(|o| *o = w.std * walk_rng.normal());
     }
     let mut step = 0usize;
-    let mut codes: Vec<Vec<f32>> = vec![Vec::new(); p.games];
-    let all: Vec<usize> = (0..p.games).collect();
+    let mut codes: Vec<Vec<f32>> = vec![Vec::new(); count];
+    let all: Vec<usize> = (0..count).collect();
     let played = play_games(&mut env, seed, &all, |obs| {
         let games = obs.len() / (dof + 5);
         if p.hold_steps > 0 && step > 0 && step.is_multiple_of(p.hold_steps) {
-            base = base_rng.normals_f32(p.games);
+            base = base_rng.normals_f32(count);
         }
         if let (Some(w), true) = (&p.walk, step > 0) {
             let innovation = w.std * (1.0 - w.rho * w.rho).sqrt();
@@ -134,23 +140,30 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
     let device = ctx.device()?.autodiff();
     let (_, teacher) = load_teacher_agent(ctx, kind, &ctx.device()?)?;
     let horizon = cfg.transfer.horizon;
-    let mut games = teacher_games(ctx, &teacher, ctx.seed_for(&format!("tennis visits {kind}")))?;
+    let mut games = teacher_games(ctx, &teacher, ctx.seed_for(&format!("tennis visits {kind}")), cfg.pool.games)?;
     let visits = teacher_visits(&games, teacher.dof(), horizon, cfg.pool.every);
+    let own = &cfg.own_states;
+    let replayed = if own.games == 0 { cfg.pool.games } else { own.games };
+    games.truncate(replayed);
     let mut rng = Rng::seed_from(ctx.seed_for(&format!("tennis pool {kind} {name}")));
     let mut pool = task.start_pairs(&visits, horizon, &mut rng)?;
     let pool_seconds = seconds(start);
     let seed = ctx.seed_for(&format!("tennis tsl {kind} {name}"));
     let context = || format!("transferring teacher `{kind}` to student `{name}`");
+    let training = Instant::now();
     let (mut student, mut history) =
         train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone()).with_context(context)?;
-    let own = &cfg.own_states;
+    let mut training_seconds = seconds(training);
     let mut rounds = Vec::with_capacity(own.rounds);
     let (ready, _) = task.student_posture(&cfg.teacher_ready())?;
     let round_config = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
+    let mut replay_seconds = 0.0;
     for round in 0..=own.rounds {
+        let replay = Instant::now();
         if own.fresh_games && round > 0 {
             // New serves and codes for every round, as DAgger collects new trajectories.
-            games = teacher_games(ctx, &teacher, ctx.seed_for(&format!("tennis own games {kind} {round}")))?;
+            let seed = ctx.seed_for(&format!("tennis own games {kind} {round}"));
+            games = teacher_games(ctx, &teacher, seed, replayed)?;
         }
         let agent = DenseMlp::from_mlp(student.valid().mlp());
         let shadows = shadow_games(&task, &agent, &games, &ready, own.max_gap)?;
@@ -161,14 +174,18 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every, label)?;
         rounds.push(OwnStateRound { pairs: pairs.len(), stats });
         if round == own.rounds {
+            replay_seconds += seconds(replay);
             break; // the last replay only measures the trained student
         }
         pool.append(pairs)?;
+        replay_seconds += seconds(replay);
         let seed = ctx.seed_for(&format!("tennis own states {kind} {name} {round}"));
+        let training = Instant::now();
         let refined = refine_student(&task, &pool, &round_config, student, &device, seed, &mut ctx.bars.clone())
             .with_context(context)?;
         student = refined.0;
         history.extend(refined.1);
+        training_seconds += seconds(training);
     }
     let seconds = seconds(start);
     let robot = cfg.student_robot(name)?;
@@ -189,6 +206,8 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         student: name.to_string(),
         seconds,
         pool_seconds,
+        training_seconds,
+        replay_seconds,
         pairs: pool.len(),
         unreachable_pairs: pool.unreachable,
         max_joint_speed: robot.max_joint_speed,
