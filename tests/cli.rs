@@ -225,6 +225,12 @@ fn config_errors_name_the_file_and_the_key() {
     let err = stderr(&tsl(&["gen-expert", "--config", &bad_value]));
     assert!(err.contains("edited.toml") && err.contains("inner_radius"), "{err}");
 
+    // The analytic gradient is the Tennis loss's: a Circle config that asks for it is refused.
+    let analytic = edited_config(&dir, &small_config(), "horizon = 3", "horizon = 3\ngradient = \"analytic\"");
+    let err = stderr(&tsl(&["gen-expert", "--config", &analytic]));
+    assert!(err.contains("edited.toml") && err.contains("gradient"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+
     let err = stderr(&tsl(&["gen-expert", "--config", "/nonexistent/c.toml"]));
     assert!(err.contains("/nonexistent/c.toml"), "{err}");
 

@@ -11,15 +11,15 @@ use crate::mlp::Mlp;
 #[derive(Debug, Clone, PartialEq)]
 pub struct DenseMlp {
     /// Per layer: weights row-major `[in, out]`, bias `[out]`, and the two widths.
-    layers: Vec<DenseLayer>,
+    pub(crate) layers: Vec<DenseLayer>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-struct DenseLayer {
-    weight: Vec<f32>,
-    bias: Vec<f32>,
-    input: usize,
-    output: usize,
+pub(crate) struct DenseLayer {
+    pub(crate) weight: Vec<f32>,
+    pub(crate) bias: Vec<f32>,
+    pub(crate) input: usize,
+    pub(crate) output: usize,
 }
 
 impl DenseMlp {

@@ -1,7 +1,8 @@
 //! Neural networks of `tsl` and the loop that trains them, on Burn 0.22.
 //!
 //! - [`Mlp`]: the tanh feed-forward block everything is built from; [`DenseMlp`] is its
-//!   plain-Rust forward for fast rollouts. [`tanh`] (file `activation.rs`) is a Burn backend
+//!   plain-Rust forward for fast rollouts, and with [`DenseMlp::backward`] (file
+//!   `dense_gradient.rs`) its gradient, for losses whose output gradient is written by hand. [`tanh`] (file `activation.rs`) is a Burn backend
 //!   extension: one fused pass forward and one backward on the CPU backends, Burn ops elsewhere.
 //! - [`ConditionalVae`] and its [`Decoder`] (the assistive controller), with [`vae_loss`]
 //!   (Eq. 1-4 of the paper).
@@ -24,6 +25,7 @@ mod batch_parts;
 mod checkpoint;
 mod cvae;
 mod dense;
+mod dense_gradient;
 mod device;
 mod error;
 mod grad_clip;
@@ -42,13 +44,16 @@ pub use checkpoint::{
 };
 pub use cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 pub use dense::DenseMlp;
+pub use dense_gradient::{DenseTrace, add_layer_gradients};
 pub use device::{DeviceKind, seeded};
 pub use error::ModelError;
 pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, StepValues, Trainer, fit};
+pub use train::{
+    OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, StepValues, Trainer, fit, fit_with_gradients,
+};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]

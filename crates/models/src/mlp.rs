@@ -3,6 +3,7 @@
 
 use burn::module::{Module, Param};
 use burn::nn::{Initializer, Linear, LinearConfig};
+use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
@@ -86,6 +87,20 @@ impl Mlp {
         x
     }
 
+    /// Draws every parameter not drawn yet, in the order a forward pass reads them (each layer's
+    /// weight, then its bias). Burn draws a new module's parameters lazily, at their first read
+    /// from the process's random stream: a model first read by something other than a forward
+    /// ([`shape`](Self::shape) reads the weights alone, [`export`](Self::export) layer by layer)
+    /// would get other values from the same seed. Call it inside [`seeded`](crate::seeded).
+    pub fn initialize_now(&self) {
+        for layer in &self.layers {
+            let _ = layer.weight.val();
+            if let Some(bias) = &layer.bias {
+                let _ = bias.val();
+            }
+        }
+    }
+
     pub fn shape(&self) -> MlpShape {
         let mut widths = vec![self.layers[0].weight.dims()[0]];
         widths.extend(self.layers.iter().map(|l| l.weight.dims()[1]));
@@ -104,6 +119,43 @@ impl Mlp {
                     None => vec![0.0; l.weight.dims()[1]],
                 };
                 (w, b)
+            })
+            .collect()
+    }
+    /// `layers` (each layer's weight `[in, out]` and bias gradient, as
+    /// [`DenseMlp::backward`](crate::DenseMlp::backward) gives them) as the gradients of this
+    /// network's parameters, for Burn's optimiser.
+    pub fn gradients(&self, layers: &[LayerWeights]) -> GradientsParams {
+        assert_eq!(layers.len(), self.layers.len(), "one gradient per layer");
+        let mut grads = GradientsParams::new();
+        for (layer, (weight, bias)) in self.layers.iter().zip(layers) {
+            let device = layer.weight.val().device();
+            let dims = layer.weight.dims();
+            // On the parameters' device without its autodiff, where Burn's own gradients live.
+            let tensor = Tensor::<2>::from_data(TensorData::new(weight.clone(), dims), &device).inner();
+            grads.register(layer.weight.id, tensor);
+            if let Some(b) = &layer.bias {
+                grads.register(b.id, Tensor::<1>::from_data(TensorData::new(bias.clone(), [dims[1]]), &device).inner());
+            }
+        }
+        grads
+    }
+
+    /// Every layer's weight and bias gradient in `grads` (absent ones as zeros), the inverse of
+    /// [`gradients`](Self::gradients).
+    #[cfg(test)]
+    pub(crate) fn gradient_layers(&self, grads: &GradientsParams) -> Vec<LayerWeights> {
+        let read = |t: Option<Tensor<1>>, len: usize| match t {
+            Some(t) => t.into_data().try_into_vec::<f32>().expect("f32 gradients"),
+            None => vec![0.0; len],
+        };
+        self.layers
+            .iter()
+            .map(|l| {
+                let [input, output] = l.weight.dims();
+                let weight = read(grads.get::<2>(l.weight.id).map(|t| t.reshape([input * output])), input * output);
+                let bias = read(l.bias.as_ref().and_then(|b| grads.get::<1>(b.id)), output);
+                (weight, bias)
             })
             .collect()
     }

@@ -274,11 +274,11 @@ impl StepValues {
 /// the run in progress output and in the error when a loss goes NaN or infinite, which stops
 /// training at once.
 pub fn fit<M, B, P, L>(
-    mut model: M,
+    model: M,
     steps: usize,
     optim: &OptimConfig,
     label: &str,
-    mut prepare: P,
+    prepare: P,
     loss: L,
     progress: &mut dyn Progress,
 ) -> Result<(M, Vec<StepRecord>), ModelError>
@@ -288,12 +288,34 @@ where
     P: FnMut(usize) -> B,
     L: Fn(&M, &B, BatchPart) -> StepLoss + Sync,
 {
+    let gradients = |model: &M, batch: &B| batch_gradients(model, batch, &loss, optim.threads);
+    fit_with_gradients(model, steps, optim, label, prepare, gradients, progress)
+}
+
+/// [`fit`] with the step's loss values and gradients from `gradients(model, batch)` instead of
+/// Burn's autodiff of a loss: for losses whose gradient is written by hand (see
+/// [`DenseMlp::backward`](crate::DenseMlp::backward)). The rest of the loop (Adam, schedule, NaN
+/// stop, progress) is the same.
+pub fn fit_with_gradients<M, B, P, G>(
+    mut model: M,
+    steps: usize,
+    optim: &OptimConfig,
+    label: &str,
+    mut prepare: P,
+    gradients: G,
+    progress: &mut dyn Progress,
+) -> Result<(M, Vec<StepRecord>), ModelError>
+where
+    M: Module,
+    P: FnMut(usize) -> B,
+    G: Fn(&M, &B) -> Result<(StepValues, GradientsParams), ModelError>,
+{
     let mut trainer = Trainer::new(optim);
     let mut history = Vec::with_capacity(steps);
     progress.begin(label, steps);
     for step in 0..steps {
         let batch = prepare(step);
-        let (values, grads) = batch_gradients(&model, &batch, &loss, optim.threads)?;
+        let (values, grads) = gradients(&model, &batch)?;
         let parts = Parts(values.parts);
         let bad_part = parts.iter().find(|(_, v)| !v.is_finite());
         if !values.total.is_finite() || bad_part.is_some() {

@@ -89,8 +89,15 @@ pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult
     let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0, steering: None };
     let transfer = CircleTransfer::new(task, teacher_arm, student_arm, pool_cfg);
     let pool = transfer.start_pairs(&DenseMlp::from_mlp(teacher.mlp()), 1, &mut rng)?;
-    let tsl_cfg =
-        TransferConfig { steps: warmup + steps, batch, horizon: 1, alpha_task: 10.0, hidden: vec![64, 64], optim };
+    let tsl_cfg = TransferConfig {
+        steps: warmup + steps,
+        batch,
+        horizon: 1,
+        alpha_task: 10.0,
+        hidden: vec![64, 64],
+        optim,
+        gradient: Default::default(),
+    };
     let mut clock = StepClock { ends: Vec::new() };
     train_student(&transfer, &pool, &tsl_cfg, &ad, 3, &mut clock)?;
     let tsl_step_ms = median_step_ms(&clock, warmup);

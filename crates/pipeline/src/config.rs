@@ -161,6 +161,9 @@ impl RunSettings for Config {
         self.circle.validate().map_err(|e| anyhow::anyhow!("[circle]: {e}"))?;
         self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
         self.transfer.validate().map_err(|e| anyhow::anyhow!("[transfer]: {e}"))?;
+        if self.transfer.gradient == tsl_transfer::GradientKind::Analytic {
+            bail!("[transfer] `gradient`: \"analytic\" is written for the Tennis loss only; Circle takes \"autodiff\"");
+        }
         if self.students.is_empty() {
             bail!("[students]: name at least one student, e.g. [students.4r] links = [0.25, 0.25, 0.25, 0.25]");
         }

@@ -9,7 +9,9 @@
 //! - [`tsl_loss`] (file `tsl_loss.rs`): Eq. 5-10 and 12, Circle's Eq. 11-12, Tennis's Eq. 13.
 //! - [`CircleTransfer`] and [`TennisTransfer`]: the two tasks; Tennis start pairs come from
 //!   [`TeacherVisits`] the caller records while the frozen teacher plays.
-//! - [`train_student`]: the distillation for any task, run in `tsl_models::fit`.
+//! - [`train_student`]: the distillation for any task, run in `tsl_models::fit`; with
+//!   [`GradientKind::Analytic`] (file `analytic_step.rs`) a task's one-step loss is taken in plain
+//!   Rust with its gradient written out ([`AnalyticLoss`]; Tennis's in `tennis_gradient.rs`).
 //! - [`evaluate_drift`]: the Circle Fig. 10 measurement (effector distance after 10 shared
 //!   commands).
 //! - [`evaluate_steering`] (file `steering.rs`, beyond the paper): the same comparison while a
@@ -23,10 +25,12 @@
 //!   GAN over the bat tip at contact and a student generator trained against its frozen critic;
 //!   its data and interception test in `coachgan_isv.rs`.
 //!
-//! Depends on `kinematics` (FK, IK, differentiable FK), `models` (decoders, training loop),
+//! Depends on `kinematics` (FK, IK, differentiable FK), `models` (decoders, training loop,
+//! the plain-Rust gradient), rayon (the analytic step's parts),
 //! `envs` (arms and the Circle task's start region) and `rng`. The student never sees the expert
 //! or its data.
 
+mod analytic_step;
 mod circle;
 mod coachgan;
 mod coachgan_isv;
@@ -39,9 +43,11 @@ mod steering;
 mod student;
 mod task;
 mod tennis;
+mod tennis_gradient;
 mod tennis_pairs;
 mod tsl_loss;
 
+pub use analytic_step::{AnalyticLoss, GradientKind};
 pub use circle::{CircleTransfer, DISTANCE_RATIO, PoolConfig, PoolSteering};
 pub use coachgan::{
     AdversarialPair, CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, GanTraining, IsvData, IsvScale, Proposal, Proposer,
@@ -77,6 +83,8 @@ pub enum TransferError {
 mod coachgan_tests;
 #[cfg(test)]
 mod steering_tests;
+#[cfg(test)]
+mod tennis_gradient_tests;
 #[cfg(test)]
 mod tennis_tests;
 #[cfg(test)]

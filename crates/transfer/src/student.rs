@@ -3,10 +3,14 @@
 
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
-use tsl_models::{BatchPart, Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, gather_rows, matrix, seeded};
+use tsl_models::{
+    BatchPart, Decoder, MlpShape, OptimConfig, Progress, StepRecord, fit, fit_with_gradients, gather_rows, matrix,
+    seeded,
+};
 use tsl_rng::Rng;
 
 use crate::TransferError;
+use crate::analytic_step::{GradientKind, analytic_gradients};
 use crate::task::{StartPool, TransferTask};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -20,6 +24,9 @@ pub struct TransferConfig {
     pub alpha_task: f64,
     pub hidden: Vec<usize>,
     pub optim: OptimConfig,
+    /// Burn's autodiff of the task's tensor loss, or the task's analytic one-step gradient.
+    #[serde(default)]
+    pub gradient: GradientKind,
 }
 
 impl TransferConfig {
@@ -30,6 +37,9 @@ impl TransferConfig {
         }
         if !(self.alpha_task >= 0.0) {
             return Err("alpha_task must be >= 0".into());
+        }
+        if self.gradient == GradientKind::Analytic && self.horizon != 1 {
+            return Err(format!("gradient = \"analytic\" needs horizon = 1, not {}", self.horizon));
         }
         Ok(())
     }
@@ -48,7 +58,13 @@ pub fn train_student<T: TransferTask + Sync>(
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
     let (latent, ns) = (pool.latent_dim, task.student_state_dim());
     let shape = MlpShape::new(latent + ns, &config.hidden, task.student_action_dim());
-    let student = seeded(device, seed, || Decoder::new(&shape, device));
+    // Drawn now, in a forward pass's order: the autodiff step's first read is a forward, the
+    // analytic step's an export, and both start from these weights.
+    let student = seeded(device, seed, || {
+        let student = Decoder::new(&shape, device);
+        student.mlp().initialize_now();
+        student
+    });
     refine_student(task, pool, config, student, device, seed, progress)
 }
 
@@ -97,7 +113,24 @@ pub fn refine_student<T: TransferTask + Sync>(
         task.loss(terms, config.alpha_task)
     };
     let label = format!("transfer {}", task.student_name());
-    let (student, history) = fit(student, config.steps, &config.optim, &label, prepare, loss, progress)?;
+    let (student, history) = match config.gradient {
+        GradientKind::Autodiff => fit(student, config.steps, &config.optim, &label, prepare, loss, progress)?,
+        GradientKind::Analytic => {
+            let analytic = task.analytic_loss().filter(|_| horizon == 1 && pool.code_steps == 1).ok_or_else(|| {
+                TransferError::Config(format!(
+                    "transfer.gradient = \"analytic\" needs a task with an analytic loss and horizon = 1; \
+                     student `{}` has {}, horizon {horizon}",
+                    task.student_name(),
+                    if task.analytic_loss().is_some() { "one" } else { "none" }
+                ))
+            })?;
+            let threads = config.optim.threads;
+            let gradients = |student: &Decoder, idx: &Vec<usize>| {
+                analytic_gradients(analytic, student, pool, idx, config.alpha_task, threads)
+            };
+            fit_with_gradients(student, config.steps, &config.optim, &label, prepare, gradients, progress)?
+        }
+    };
     Ok((student, history))
 }
 

@@ -15,6 +15,7 @@ use tsl_models::StepLoss;
 use tsl_rng::Rng;
 
 use crate::TransferError;
+use crate::analytic_step::AnalyticLoss;
 
 /// A task the TSL can transfer a skill in. Batches are `[batch, width]` tensors.
 pub trait TransferTask {
@@ -60,6 +61,12 @@ pub trait TransferTask {
 
     /// The loss of a batch from its terms at steps 0..=horizon, with named parts to record.
     fn loss(&self, terms: Vec<Self::Terms>, alpha_task: f64) -> StepLoss;
+
+    /// The one-step loss in plain Rust with its action gradient written out, for
+    /// `[transfer] gradient = "analytic"`; `None` (the default) where the task has none.
+    fn analytic_loss(&self) -> Option<&dyn AnalyticLoss> {
+        None
+    }
 }
 
 /// Start pairs with their codes and the teacher's path, row-major:

@@ -20,6 +20,7 @@ use tsl_models::StepLoss;
 use tsl_rng::Rng;
 
 use crate::TransferError;
+use crate::analytic_step::AnalyticLoss;
 use crate::motion::JointMotion;
 use crate::task::{StartPool, TransferTask};
 use crate::tennis_pairs::{TeacherVisits, build_pairs};
@@ -305,6 +306,11 @@ impl TransferTask for TennisTransfer {
                 (parts::POSTURE, loss.posture),
             ],
         }
+    }
+
+    /// The same loss for a horizon of one step, in plain Rust (`tennis_gradient.rs`).
+    fn analytic_loss(&self) -> Option<&dyn AnalyticLoss> {
+        Some(self)
     }
 }
 

@@ -14,7 +14,7 @@ use crate::tennis::{PATH_WIDTH, parts};
 
 pub(crate) const DT: f64 = 0.02;
 
-fn cpu() -> Device {
+pub(crate) fn cpu() -> Device {
     DeviceKind::Ndarray.device().unwrap()
 }
 
@@ -22,11 +22,11 @@ pub(crate) fn arm(name: &str, links: Vec<f64>) -> Arm {
     Arm::new(name, links, None, 0.65, 1.0).unwrap()
 }
 
-fn teacher_arm() -> Arm {
+pub(crate) fn teacher_arm() -> Arm {
     arm("4r", vec![0.25; 4])
 }
 
-fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTransfer {
+pub(crate) fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTransfer {
     let teacher = TennisRobot { arm: teacher_arm(), max_joint_speed: 5.0 };
     let student = TennisRobot { arm: student, max_joint_speed: 4.0 };
     TennisTransfer::new(
@@ -39,7 +39,7 @@ fn task(student: Arm, posture_noise: f64, weights: TennisWeights) -> TennisTrans
     .unwrap()
 }
 
-fn random_teacher(seed: u64) -> DenseMlp {
+pub(crate) fn random_teacher(seed: u64) -> DenseMlp {
     let device = cpu();
     let _rng = crate::tests::device_rng();
     device.seed(seed);
@@ -48,7 +48,7 @@ fn random_teacher(seed: u64) -> DenseMlp {
 
 /// `count` visits of the 4R teacher: a start near its ready posture and a ball in flight, run
 /// for 0..=5 steps under a random code, then recorded for `horizon` more steps.
-fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64) -> TeacherVisits {
+pub(crate) fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64) -> TeacherVisits {
     let motion = JointMotion::Limited { dt: DT, max_joint_speed: 5.0 };
     let mut rng = Rng::seed_from(seed);
     let mut out = TeacherVisits {
@@ -437,7 +437,7 @@ fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
-fn lead_task() -> TennisTransfer {
+pub(crate) fn lead_task() -> TennisTransfer {
     let mut task = task(arm("5r", vec![0.2; 5]), 0.0, TennisWeights { posture: 1.0, ..TennisWeights::default() });
     task.pairs.lead = true;
     task

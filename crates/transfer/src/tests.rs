@@ -97,6 +97,7 @@ pub(crate) fn small_transfer() -> TransferConfig {
         alpha_task: 10.0,
         hidden: vec![32, 32],
         optim: OptimConfig { lr: 5e-3, weight_decay: 0.0, lr_final_ratio: 0.1, grad_clip_norm: None, threads: 1 },
+        gradient: GradientKind::Autodiff,
     }
 }
 
@@ -141,6 +142,7 @@ fn a_pool_for_another_horizon_is_refused() {
         alpha_task: 1.0,
         hidden: vec![8],
         optim: OptimConfig { lr: 1e-3, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 },
+        gradient: GradientKind::Autodiff,
     };
     let err = train_student(&task, &pool, &transfer, &cpu().autodiff(), 1, &mut Silent).unwrap_err().to_string();
     assert!(err.contains("horizon"), "{err}");
