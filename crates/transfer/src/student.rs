@@ -10,7 +10,7 @@ use tsl_models::{
 use tsl_rng::Rng;
 
 use crate::TransferError;
-use crate::analytic_step::{GradientKind, analytic_gradients};
+use crate::analytic_step::{AnalyticLoss, GradientKind, analytic_gradients};
 use crate::task::{StartPool, TransferTask};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,6 +56,11 @@ pub fn train_student<T: TransferTask + Sync>(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, Vec<StepRecord>), TransferError> {
+    // Checked before the draw: a refused run takes nothing from the process's random stream.
+    check_pool(task, pool, config)?;
+    if config.gradient == GradientKind::Analytic {
+        analytic_loss(task, pool, config)?;
+    }
     let (latent, ns) = (pool.latent_dim, task.student_state_dim());
     let shape = MlpShape::new(latent + ns, &config.hidden, task.student_action_dim());
     // Drawn now, in a forward pass's order: the autodiff step's first read is a forward, the
@@ -116,14 +121,7 @@ pub fn refine_student<T: TransferTask + Sync>(
     let (student, history) = match config.gradient {
         GradientKind::Autodiff => fit(student, config.steps, &config.optim, &label, prepare, loss, progress)?,
         GradientKind::Analytic => {
-            let analytic = task.analytic_loss().filter(|_| horizon == 1 && pool.code_steps == 1).ok_or_else(|| {
-                TransferError::Config(format!(
-                    "transfer.gradient = \"analytic\" needs a task with an analytic loss and horizon = 1; \
-                     student `{}` has {}, horizon {horizon}",
-                    task.student_name(),
-                    if task.analytic_loss().is_some() { "one" } else { "none" }
-                ))
-            })?;
+            let analytic = analytic_loss(task, pool, config)?;
             let threads = config.optim.threads;
             let gradients = |student: &Decoder, idx: &Vec<usize>| {
                 analytic_gradients(analytic, student, pool, idx, config.alpha_task, threads)
@@ -132,6 +130,24 @@ pub fn refine_student<T: TransferTask + Sync>(
         }
     };
     Ok((student, history))
+}
+
+/// The task's analytic loss, for `gradient = "analytic"`: an error where it has none or the run
+/// unrolls more than one step.
+fn analytic_loss<'a, T: TransferTask>(
+    task: &'a T,
+    pool: &StartPool,
+    config: &TransferConfig,
+) -> Result<&'a dyn AnalyticLoss, TransferError> {
+    let horizon = config.horizon;
+    task.analytic_loss().filter(|_| horizon == 1 && pool.code_steps == 1).ok_or_else(|| {
+        TransferError::Config(format!(
+            "transfer.gradient = \"analytic\" needs a task with an analytic loss and horizon = 1; \
+             student `{}` has {}, horizon {horizon}",
+            task.student_name(),
+            if task.analytic_loss().is_some() { "one" } else { "none" }
+        ))
+    })
 }
 
 fn check_pool<T: TransferTask>(task: &T, pool: &StartPool, config: &TransferConfig) -> Result<(), TransferError> {
