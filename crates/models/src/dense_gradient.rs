@@ -28,10 +28,6 @@ impl DenseTrace {
     pub fn output(&self) -> &[f32] {
         self.outputs.last().expect("an MLP has at least one layer")
     }
-
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
 }
 
 /// A row-major matrix operand of [`product`]: its first element and its row and column strides.

@@ -2,8 +2,9 @@
 //!
 //! - [`Mlp`]: the tanh feed-forward block everything is built from; [`DenseMlp`] is its
 //!   plain-Rust forward for fast rollouts, and with [`DenseMlp::backward`] (file
-//!   `dense_gradient.rs`) its gradient, for losses whose output gradient is written by hand. [`tanh`] (file `activation.rs`) is a Burn backend
-//!   extension: one fused pass forward and one backward on the CPU backends, Burn ops elsewhere.
+//!   `dense_gradient.rs`) its gradient, for losses whose output gradient is written by hand.
+//!   [`tanh`] (file `activation.rs`) is a Burn backend extension: one fused pass forward and one
+//!   backward on the CPU backends, Burn ops elsewhere.
 //! - [`ConditionalVae`] and its [`Decoder`] (the assistive controller), with [`vae_loss`]
 //!   (Eq. 1-4 of the paper).
 //! - [`fit`]: the one training loop (Adam, schedule, NaN stop, progress); [`train_vae`] runs

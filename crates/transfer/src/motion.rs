@@ -45,13 +45,19 @@ impl JointMotion {
         }
     }
 
+    /// How far a joint moves in one step per unit of (clamped) action: dt, or dt *
+    /// max_joint_speed.
+    pub fn action_scale(&self) -> f64 {
+        match *self {
+            Self::Velocity { dt } => dt,
+            Self::Limited { dt, max_joint_speed } => dt * max_joint_speed,
+        }
+    }
+
     /// The action the robot executed between `q` and `next` (for `Limited`, the clamped one: a
     /// recorded path cannot tell a saturated command from a larger one).
     pub fn executed_action(&self, q: &[f64], next: &[f64]) -> Vec<f64> {
-        let scale = match *self {
-            Self::Velocity { dt } => dt,
-            Self::Limited { dt, max_joint_speed } => dt * max_joint_speed,
-        };
+        let scale = self.action_scale();
         q.iter().zip(next).map(|(a, b)| (b - a) / scale).collect()
     }
 }

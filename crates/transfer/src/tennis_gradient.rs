@@ -16,7 +16,6 @@
 //! autodiff and against finite differences), in f64 per pair.
 
 use crate::analytic_step::AnalyticLoss;
-use crate::motion::JointMotion;
 use crate::task::TransferTask;
 use crate::tennis::{BatPoint, PATH_ACTION, PATH_ORIENTATION, PATH_POINT, PATH_WIDTH, TennisTransfer, parts};
 use crate::tsl_loss::{ClampGradient, GapTerm};
@@ -65,12 +64,7 @@ impl Pose {
 impl TennisTransfer {
     fn analytic_pose(&self, q: &[f64], path: &[f32]) -> Pose {
         let links = self.student.chain.links();
-        let mut theta = Vec::with_capacity(q.len());
-        let mut sum = 0.0;
-        for &qi in q {
-            sum += qi;
-            theta.push(sum);
-        }
+        let theta = self.student.chain.link_angles(q);
         let sin_cos: Vec<(f64, f64)> = theta.iter().take(self.point_links()).map(|t| t.sin_cos()).collect();
         let mut point = [0.0, 0.0];
         for (l, (sin, cos)) in links.iter().zip(&sin_cos) {
@@ -93,14 +87,6 @@ impl TennisTransfer {
         match self.weights.bat_point {
             BatPoint::Tip => self.student.dof(),
             BatPoint::Wrist => self.student.dof() - 1,
-        }
-    }
-
-    /// dt * max_joint_speed of the student's step.
-    fn action_scale(&self) -> f64 {
-        match self.student_motion {
-            JointMotion::Limited { dt, max_joint_speed } => dt * max_joint_speed,
-            JointMotion::Velocity { dt } => dt,
         }
     }
 }
@@ -139,7 +125,7 @@ impl AnalyticLoss for TennisTransfer {
         assert_eq!(action.len(), rows * n, "one action per joint and pair");
         assert_eq!(path.len(), rows * 2 * width, "the teacher's path at steps 0 and 1 per pair");
         let w = &self.weights;
-        let (scale, length) = (self.action_scale(), self.student.total_length());
+        let (scale, length) = (self.student_motion.action_scale(), self.student.total_length());
         let mut sums = vec![0.0f64; 6];
         let mut total = 0.0;
         let (mut q, mut next) = (vec![0.0f64; n], vec![0.0f64; n]);
