@@ -16,12 +16,15 @@ mod config;
 mod physics;
 mod play;
 mod shots;
+mod strike_reach;
 #[cfg(test)]
 mod tests;
 
 pub use config::{TennisConfig, TennisReward, default_posture};
+pub use physics::BatStrike;
 pub use play::{GameScore, Played, RecordedStep, play_games};
 pub use shots::{Balanced, Shot, balance_shots, height_bin, split_shots};
+pub use strike_reach::{StrikeReach, strike_reach};
 
 use crate::env::{StepOutput, VecEnv};
 use physics::Ball;
@@ -35,6 +38,8 @@ pub struct TennisStepInfo {
     pub wall_contact: Option<f64>,
     /// The bat struck the ball during the step.
     pub bat_contact: bool,
+    /// Where and how the bat struck the ball (the first strike of the step, if several).
+    pub bat_strike: Option<BatStrike>,
     /// The paper's reward of the step, whatever [`TennisEnv::set_training_reward`] says.
     pub paper_reward: f64,
     /// The training-only shaping of the step (counted in the env's reward only in training mode).
@@ -323,6 +328,7 @@ impl VecEnv for TennisEnv {
                     info.wall_contact = ev.wall;
                 }
                 info.bat_contact |= ev.bat;
+                info.bat_strike = info.bat_strike.or(ev.strike);
                 towards_wall |= ev.bat_towards_wall;
             }
             g.steps += 1;

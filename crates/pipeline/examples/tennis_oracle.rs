@@ -22,13 +22,12 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use tsl_assist::{DecoderAgent, Player, PlayerConfig, sweep_z};
+use anyhow::Result;
+use tsl_assist::{Player, PlayerConfig, sweep_z};
 use tsl_envs::tennis::{TennisEnv, default_posture};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::{IkOptions, IkTarget, PlanarChain};
-use tsl_models::{DenseMlp, Expectation, load_decoder};
-use tsl_pipeline::{Loaded, TennisRun};
+use tsl_pipeline::{Loaded, TennisRun, run_teacher_agent};
 use tsl_transfer::{lay_along, lead_posture};
 
 fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
@@ -51,11 +50,7 @@ fn main() -> Result<()> {
     let (reattach, shape, lead) = (mode == "--reattach", mode == "--shape", mode == "--lead");
     let loaded: Loaded<TennisRun> = Loaded::load(Path::new(config))?;
     let cfg = &loaded.config;
-    let device = tsl_models::DeviceKind::Ndarray.device()?;
-    let path = Path::new(run).join("teachers").join(kind).join("teacher.json");
-    let (decoder, _) = load_decoder(&path, &Expectation::default(), &device).context("run tsl train-teacher first")?;
-    let teacher =
-        DecoderAgent::new(DenseMlp::from_mlp(decoder.mlp()), cfg.teacher.links.len()).map_err(anyhow::Error::msg)?;
+    let teacher = run_teacher_agent(&loaded, Path::new(run), kind)?;
     let games = cfg.eval.games;
     let max_steps = cfg.tennis.max_steps;
     let (mut env, student_speed): (TennisEnv, f64) = if student == "teacher" {

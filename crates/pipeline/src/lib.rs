@@ -35,6 +35,7 @@ pub use config::{Config, LoadedConfig};
 pub use play::PlaySetup;
 pub use settings::{Loaded, RunSettings};
 pub use stages::Context;
+pub use stages::tennis_eval::run_teacher_agent;
 pub use summary::Summary;
 pub use task::{AnyConfig, TaskRun};
 pub use tennis_config::TennisRun;

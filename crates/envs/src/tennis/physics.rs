@@ -24,6 +24,26 @@ pub(crate) struct Events {
     pub bat: bool,
     /// A bat contact that left the ball moving towards the wall.
     pub bat_towards_wall: bool,
+    /// The bat contact's geometry, when `bat`.
+    pub strike: Option<BatStrike>,
+}
+
+/// One bat contact: what any bat must present to send the ball off as this one did. The
+/// impulse is along `normal` alone (no friction), so the ball leaves with the same velocity from
+/// every bat whose surface touches it at `point` with that outward normal, the touching point
+/// moving along the normal at `normal_speed`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatStrike {
+    /// The touching point of the bat (its last link's segment), world frame.
+    pub point: [f64; 2],
+    /// Unit normal from that point to the ball's centre.
+    pub normal: [f64; 2],
+    /// Distance of `point` from the last joint along the bat, in [0, bat length].
+    pub along: f64,
+    /// On the bat's face (`normal` across the bat); false at a round end.
+    pub on_face: bool,
+    /// The touching point's velocity along `normal`, m/s.
+    pub normal_speed: f64,
 }
 
 /// The bat's pose and motion: last joint `a`, its velocity `va`, unit direction, angular speed.
@@ -156,9 +176,9 @@ pub(crate) fn substep(cfg: &TennisConfig, links: &[f64], q: &mut [f64], qd: &[f6
         let dist = (du * du + w * w).sqrt();
         let (nu, nw) = if dist > 0.0 { (du / dist, w / dist) } else { (0.0, 1.0) };
         let n = [nu * bat.dir[0] - nw * bat.dir[1], nu * bat.dir[1] + nw * bat.dir[0]];
-        ([bat.a[0] + uc * bat.dir[0], bat.a[1] + uc * bat.dir[1]], n)
+        ([bat.a[0] + uc * bat.dir[0], bat.a[1] + uc * bat.dir[1]], n, uc, du == 0.0)
     });
-    if let Some((pt, n)) = contact {
+    if let Some((pt, n, along, on_face)) = contact {
         let rel = [pt[0] - bat.a[0], pt[1] - bat.a[1]];
         let vp = [bat.va[0] - bat.omega * rel[1], bat.va[1] + bat.omega * rel[0]];
         let vn = (ball.v[0] - vp[0]) * n[0] + (ball.v[1] - vp[1]) * n[1];
@@ -167,6 +187,8 @@ pub(crate) fn substep(cfg: &TennisConfig, links: &[f64], q: &mut [f64], qd: &[f6
             ball.v = [ball.v[0] - k * n[0], ball.v[1] - k * n[1]];
             ev.bat = true;
             ev.bat_towards_wall = ball.v[0] > 0.0;
+            let normal_speed = vp[0] * n[0] + vp[1] * n[1];
+            ev.strike = Some(BatStrike { point: pt, normal: n, along, on_face, normal_speed });
         }
         ball.p = [pt[0] + r * n[0], pt[1] + r * n[1]];
     }

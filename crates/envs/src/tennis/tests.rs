@@ -61,12 +61,18 @@ fn wall_restitution() {
 fn still_bat_restitution() {
     let mut env = one_link(0.0);
     set_ball(&mut env, vec![0.0], [0.5, 0.3], [0.0, -2.0], 1.0);
-    let mut contacts = 0;
+    let (mut contacts, mut strikes) = (0, vec![]);
     for _ in 0..20 {
         step(&mut env, &[0.0]);
         contacts += env.info()[0].bat_contact as usize;
+        strikes.extend(env.info()[0].bat_strike);
     }
     assert_eq!(contacts, 1);
+    // Straight down onto the face of a still bat lying along +x.
+    let [strike] = strikes[..] else { panic!("one strike expected, got {strikes:?}") };
+    assert!((strike.point[0] - 0.5).abs() < 1e-12 && strike.point[1].abs() < 1e-12, "{strike:?}");
+    assert_eq!((strike.normal, strike.on_face, strike.normal_speed), ([0.0, 1.0], true, 0.0));
+    assert!((strike.along - 0.5).abs() < 1e-12);
     let s = env.state(0);
     assert!((s.ball_velocity[1] - 0.8 * 2.0).abs() < 1e-9, "{:?}", s.ball_velocity);
     assert!(s.ball_velocity[0].abs() < 1e-12);
@@ -95,12 +101,19 @@ fn swinging_bat_gives_the_predicted_speed() {
         k += 1;
     };
     let expected = (1.0 + e) * omega * u;
-    let mut hit = false;
+    let (mut hit, mut strike) = (false, None);
     for _ in 0..3 {
         step(&mut env, &[1.0]);
         hit |= env.info()[0].bat_contact;
+        strike = strike.or(env.info()[0].bat_strike);
     }
     assert!(hit);
+    // The strike records the touching point u along the blade, the blade's normal there and the
+    // point's speed along it: what another bat would have to present to send the ball the same way.
+    let strike = strike.expect("the hit is recorded");
+    assert!(strike.on_face && (strike.along - u).abs() < 1e-9, "{strike:?} vs u {u}");
+    assert!((strike.normal[0] - n[0]).abs() < 1e-9 && (strike.normal[1] - n[1]).abs() < 1e-9, "{strike:?}");
+    assert!((strike.normal_speed - omega * u).abs() < 1e-9, "{strike:?}");
     let v = env.state(0).ball_velocity;
     assert!(
         (v[0] - expected * n[0]).abs() < 1e-9 && (v[1] - expected * n[1]).abs() < 1e-9,

@@ -25,7 +25,9 @@ use super::tennis_teacher::TennisTeacherRecord;
 use super::tennis_transfer::{TennisTransferRecord, load_student_agent};
 use super::transfer::require;
 use super::{Context, seconds};
+use crate::layout::RunDir;
 use crate::people::{self, PersonRow};
+use crate::settings::Loaded;
 use crate::tennis_config::TennisRun;
 use crate::tennis_summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
@@ -118,6 +120,16 @@ pub(crate) fn load_teacher_agent(
     let cfg = &ctx.config.config;
     let command = format!("train-teacher --config {}", ctx.config.path.display());
     load_agent(&ctx.dir.tennis_teacher(kind), &command, &cfg.teacher.robot, &cfg.teacher.links, device)
+}
+
+/// The frozen teacher `kind` of the run in `run` as an agent (for the analysis examples; its
+/// checkpoint is checked against the config's teacher robot), on the CPU.
+pub fn run_teacher_agent(loaded: &Loaded<TennisRun>, run: &std::path::Path, kind: &str) -> Result<DecoderAgent> {
+    let cfg = &loaded.config;
+    let command = format!("train-teacher --config {}", loaded.path.display());
+    let device = tsl_models::DeviceKind::Ndarray.device()?;
+    let path = RunDir::new(run).tennis_teacher(kind);
+    Ok(load_agent(&path, &command, &cfg.teacher.robot, &cfg.teacher.links, &device)?.1)
 }
 
 /// A Tennis decoder checkpoint of robot `robot` with `links` as an agent: a missing file names
