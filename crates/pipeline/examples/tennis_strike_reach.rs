@@ -38,7 +38,6 @@ fn main() -> Result<()> {
     let cfg = &loaded.config;
     let teacher = run_teacher_agent(&loaded, Path::new(run), kind)?;
     let (games, max_steps) = (cfg.eval.games, cfg.tennis.max_steps);
-    let strikes = teacher_strikes(cfg, &teacher, games, max_steps)?;
     let mut arms = vec![ArmSpec {
         name: "teacher".into(),
         links: cfg.teacher.links.clone(),
@@ -52,11 +51,12 @@ fn main() -> Result<()> {
             max_joint_speed: robot.max_joint_speed,
         });
     }
-    let total: usize = strikes.iter().map(Vec::len).sum();
-    println!("teacher {kind}: {total} strikes in {games} games ({:.1} per game)", total as f64 / games as f64);
     if let Some(arm) = arms.iter().find(|a| a.links.len() < 3) {
         anyhow::bail!("arm `{}`: the search needs at least two links before the bat", arm.name);
     }
+    let strikes = teacher_strikes(cfg, &teacher, games, max_steps)?;
+    let total: usize = strikes.iter().map(Vec::len).sum();
+    println!("teacher {kind}: {total} strikes in {games} games ({:.1} per game)", total as f64 / games as f64);
     for arm in &arms {
         let made: Vec<Vec<StrikeReach>> = strikes
             .iter()

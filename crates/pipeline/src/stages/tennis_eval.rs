@@ -117,19 +117,26 @@ pub(crate) fn load_teacher_agent(
     kind: &str,
     device: &Device,
 ) -> Result<(Decoder, DecoderAgent)> {
-    let cfg = &ctx.config.config;
-    let command = format!("train-teacher --config {}", ctx.config.path.display());
-    load_agent(&ctx.dir.tennis_teacher(kind), &command, &cfg.teacher.robot, &cfg.teacher.links, device)
+    teacher_in(&ctx.config, &ctx.dir, kind, device)
 }
 
 /// The frozen teacher `kind` of the run in `run` as an agent (for the analysis examples; its
 /// checkpoint is checked against the config's teacher robot), on the CPU.
 pub fn run_teacher_agent(loaded: &Loaded<TennisRun>, run: &std::path::Path, kind: &str) -> Result<DecoderAgent> {
+    let device = tsl_models::DeviceKind::Ndarray.device()?;
+    Ok(teacher_in(loaded, &RunDir::new(run), kind, &device)?.1)
+}
+
+/// Teacher `kind` of the run folder `dir`, checked against `loaded`'s teacher robot.
+fn teacher_in(
+    loaded: &Loaded<TennisRun>,
+    dir: &RunDir,
+    kind: &str,
+    device: &Device,
+) -> Result<(Decoder, DecoderAgent)> {
     let cfg = &loaded.config;
     let command = format!("train-teacher --config {}", loaded.path.display());
-    let device = tsl_models::DeviceKind::Ndarray.device()?;
-    let path = RunDir::new(run).tennis_teacher(kind);
-    Ok(load_agent(&path, &command, &cfg.teacher.robot, &cfg.teacher.links, &device)?.1)
+    load_agent(&dir.tennis_teacher(kind), &command, &cfg.teacher.robot, &cfg.teacher.links, device)
 }
 
 /// A Tennis decoder checkpoint of robot `robot` with `links` as an agent: a missing file names
