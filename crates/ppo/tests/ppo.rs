@@ -117,14 +117,34 @@ fn a_short_run_checkpoints_and_resumes_with_identical_actions() {
     assert_eq!(resumed.config, config);
     let agent = resumed.agent();
     // JSON keeps the statistics to the last bit or so (serde_json's default float parser).
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs().max(1.0);
     let (a, b) = (agent.obs_norm.as_ref().unwrap(), after.obs_norm.as_ref().unwrap());
-    for (x, y) in a.mean.iter().chain(&a.var).zip(b.mean.iter().chain(&b.var)) {
-        assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} vs {y}");
+    for (&x, &y) in a.mean.iter().chain(&a.var).zip(b.mean.iter().chain(&b.var)) {
+        assert!(close(x, y), "{x} vs {y}");
     }
     assert_eq!(agent.act(&obs), after.act(&obs));
     assert_eq!(agent.policy, after.policy);
-    // The learning curve and the training time survive the checkpoint.
-    assert_eq!(resumed.history, ppo.history);
+    // The learning curve and the training time survive the checkpoint, the curve's floats to the
+    // last bit or so too: on an AVX2 machine a policy loss came back one digit off in the 17th.
+    assert_eq!(resumed.history.len(), ppo.history.len());
+    for (a, b) in resumed.history.iter().zip(&ppo.history) {
+        assert_eq!(
+            (a.update, a.env_steps, a.mean_return.is_some(), a.mean_length.is_some()),
+            (b.update, b.env_steps, b.mean_return.is_some(), b.mean_length.is_some())
+        );
+        let floats = |r: &tsl_ppo::UpdateRecord| {
+            [
+                r.seconds,
+                r.mean_return.unwrap_or(0.0),
+                r.mean_length.unwrap_or(0.0),
+                r.policy_loss,
+                r.value_loss,
+                r.entropy,
+                r.approx_kl,
+            ]
+        };
+        assert!(floats(a).iter().zip(floats(b)).all(|(&x, y)| close(x, y)), "{a:?} vs {b:?}");
+    }
     assert_eq!(ppo.history.iter().map(|r| (r.update, r.env_steps)).collect::<Vec<_>>(), [(1, 128), (2, 256)]);
     assert!(resumed.train_seconds > 0.0 && resumed.train_seconds == ppo.train_seconds);
     // A resumed run continues to the new total, extending the curve and the clock.
