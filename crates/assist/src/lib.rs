@@ -6,7 +6,8 @@
 //! - [`Player`]: three scripted players of clearly different skill, who only choose z:
 //!   `const` holds one aim for the whole game, `tremor` is that aim with a shaky hand (a random
 //!   walk on z), `lookahead` plays every candidate z of a grid forward in a copy of the
-//!   simulation every few steps and keeps the best.
+//!   simulation every few steps and keeps the best; four hands move z as people do, whatever
+//!   the aim: `sweep`, `jumps`, `hold` and a random mixture, `hands`.
 //! - [`ZCurve`]: what z does to the impact height (whole games at each z of a grid), the
 //!   players' knowledge of an agent and the figure "impact height against z".
 //! - [`play_assisted`], [`sweep_z`]: seeded whole games, the same serves for every agent;
@@ -19,6 +20,7 @@
 
 mod agent;
 mod games;
+mod hand_players;
 pub mod live;
 pub mod live_circle;
 pub mod live_tennis;
@@ -28,6 +30,7 @@ mod players;
 
 pub use agent::DecoderAgent;
 pub use games::{ZCurve, ZPoint, play_assisted, replay_codes, sweep_z};
+pub use hand_players::{HandKind, HandPlayersConfig, hand_codes};
 pub use live::{LiveInput, LiveScene, LiveState, RecordedTick, SESSION_FORMAT, SessionHeader, Tick};
 pub use live_circle::{CircleAgent, CircleLive, CircleState};
 pub use live_tennis::{LiveGame, TennisLive, TennisLiveState, TennisSeat};

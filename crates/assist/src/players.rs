@@ -10,6 +10,8 @@
 //!   of the simulation (the person's mental model of the ball) and keeps the best: a dropped ball
 //!   scores `drop_penalty`, each wall impact 1 + `accuracy` exp(-|impact - target| / `scale`);
 //!   ties go to the z nearest the aim.
+//! - `sweep`, `jumps`, `hold`, `hands`: hands that move z as people do, whatever the aim
+//!   (`hand_players.rs`).
 
 use serde::{Deserialize, Serialize};
 use tsl_envs::StepOutput;
@@ -20,6 +22,7 @@ use tsl_rng::Rng;
 
 use crate::agent::DecoderAgent;
 use crate::games::ZCurve;
+use crate::hand_players::{HandKind, HandPlayersConfig, hand_codes};
 
 /// The shaky hand of `tremor` (`[eval.tremor]` of a Tennis config).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -74,15 +77,17 @@ pub enum PlayerConfig {
     Const,
     Tremor(TremorConfig),
     Lookahead(LookaheadConfig),
+    Hand(HandKind, HandPlayersConfig),
 }
 
 impl PlayerConfig {
-    /// The player's name in reports: `const`, `tremor`, `lookahead`.
+    /// The player's name in reports: `const`, `tremor`, `lookahead`, or a hand's name.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Const => "const",
             Self::Tremor(_) => "tremor",
             Self::Lookahead(_) => "lookahead",
+            Self::Hand(kind, _) => kind.name(),
         }
     }
 }
@@ -96,6 +101,8 @@ pub struct Player {
     chosen: Vec<f32>,
     steps: usize,
     planner: Option<Planner>,
+    /// A hand player's codes, per game and step, drawn when the player is made.
+    scripts: Vec<Vec<f64>>,
 }
 
 impl Player {
@@ -107,15 +114,15 @@ impl Player {
             PlayerConfig::Lookahead(c) => Some(Planner::new(c, env, games)),
             _ => None,
         };
-        Self {
-            config,
-            curve,
-            offsets: vec![0.0; games],
-            rng: Rng::seed_from(seed),
-            chosen: vec![0.0; games],
-            steps: 0,
-            planner,
-        }
+        let mut rng = Rng::seed_from(seed);
+        let scripts = match &config {
+            PlayerConfig::Hand(kind, c) => {
+                let (steps, dt) = (env.config().max_steps, env.config().dt);
+                (0..games).map(|_| hand_codes(*kind, c, steps, dt, &mut rng)).collect()
+            }
+            _ => Vec::new(),
+        };
+        Self { config, curve, offsets: vec![0.0; games], rng, chosen: vec![0.0; games], steps: 0, planner, scripts }
     }
 
     /// The codes `[games, 1]` for the observations `obs` (`[games, dof + 5]`, the target last).
@@ -142,6 +149,9 @@ impl Player {
                     self.chosen = planner.choose(c, obs, &aims, agent);
                 }
                 self.chosen.clone()
+            }
+            PlayerConfig::Hand(..) => {
+                self.scripts.iter().map(|codes| codes[self.steps.min(codes.len() - 1)] as f32).collect()
             }
         };
         self.steps += 1;

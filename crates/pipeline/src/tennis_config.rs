@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_assist::{LookaheadConfig, PlayerConfig, TremorConfig};
+use tsl_assist::{HandKind, HandPlayersConfig, LookaheadConfig, PlayerConfig, TremorConfig};
 use tsl_envs::tennis::{TennisConfig, TennisEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_models::{DeviceKind, VaeTrainingConfig};
@@ -156,6 +156,9 @@ pub struct AssistEval {
     pub tremor: TremorConfig,
     #[serde(default)]
     pub lookahead: LookaheadConfig,
+    /// The hand players' range and pace (`sweep`, `jumps`, `hold`, `hands`).
+    #[serde(default)]
+    pub hands: HandPlayersConfig,
 }
 
 impl AssistEval {
@@ -166,9 +169,11 @@ impl AssistEval {
         (0..k).map(|i| if k == 1 { lo } else { lo + (hi - lo) * i as f64 / (k - 1) as f64 }).collect()
     }
 
-    /// The three scripted players, in report order.
+    /// The three scripted players, then the four hands, in report order.
     pub fn players(&self) -> Vec<PlayerConfig> {
-        vec![PlayerConfig::Const, PlayerConfig::Tremor(self.tremor), PlayerConfig::Lookahead(self.lookahead.clone())]
+        let scripted =
+            [PlayerConfig::Const, PlayerConfig::Tremor(self.tremor), PlayerConfig::Lookahead(self.lookahead.clone())];
+        scripted.into_iter().chain(HandKind::ALL.map(|kind| PlayerConfig::Hand(kind, self.hands))).collect()
     }
 }
 
@@ -349,7 +354,7 @@ impl TennisRun {
         if l.candidates == 0 || l.every == 0 || l.horizon == 0 || l.scale.is_nan() || l.scale <= 0.0 {
             bail!("[eval.lookahead]: candidates, every and horizon must be at least 1 and scale > 0");
         }
-        Ok(())
+        e.hands.validate().map_err(|m| anyhow::anyhow!("[eval.hands] {m}"))
     }
 
     pub fn teacher_chain(&self) -> Result<PlanarChain> {

@@ -76,7 +76,8 @@ fn write_figures(
         "assist_bounces",
         grouped_box_plot("Wall contacts per 30 s game", "contacts per game", &groups)?,
         format!(
-            "Fig. 13: wall contacts per whole 30 s game, {} seeded games per box of a scripted player (the same \
+            "Fig. 13: wall contacts per whole 30 s game, {} seeded games per box of a scripted player or a hand \
+             (`sweep`, `jumps`, `hold`, `hands`: z moved as people move it, whatever the target; the same \
              serves for every agent and player); `person NAME` groups are games people played with `tsl play`, \
              one at a time from the play seed's serves; box p25-p75 with the median, whiskers p10-p90, the mean \
              as a marker.",

@@ -7,7 +7,7 @@ use tsl_assist::TremorConfig;
 use tsl_envs::Arm;
 use tsl_envs::tennis::{TennisEnv, default_posture};
 use tsl_kinematics::PlanarChain;
-use tsl_transfer::{TennisPairConfig, TennisRobot, TennisTransfer};
+use tsl_transfer::{HandConfig, TennisPairConfig, TennisRobot, TennisTransfer};
 
 use crate::tennis_config::TennisRun;
 
@@ -36,8 +36,27 @@ pub struct TennisPool {
     /// default): `walk = { std = 0.4, rho = 0.95 }`.
     #[serde(default)]
     pub walk: Option<TremorConfig>,
+    /// Beyond the paper: a hand on the stick (`tsl_transfer::HandConfig`) that gives the codes of
+    /// a share `hand_share` of the games instead, sweeping, holding and jumping as people do.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hand: Option<HandConfig>,
+    /// The share of the games the hand plays (the last ones), in [0, 1].
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub hand_share: f64,
     /// `[pool.pairs]`: how each visit becomes a pair (`tsl_transfer::TennisPairConfig`).
     pub pairs: TennisPairConfig,
+}
+
+/// Left out of the serialised config at its default, so configs without a hand keep their hash.
+fn is_zero(share: &f64) -> bool {
+    *share == 0.0
+}
+
+impl TennisPool {
+    /// Games of `count` the hand plays: the last ones.
+    pub fn hand_games(&self, count: usize) -> usize {
+        if self.hand.is_some() { (self.hand_share * count as f64).round() as usize } else { 0 }
+    }
 }
 
 /// `[own_states]`, beyond the paper (the paper's student never moves before it is trained): after
@@ -107,6 +126,15 @@ impl TennisRun {
             if !(w.std >= 0.0 && w.rho.abs() < 1.0) {
                 bail!("[pool] `walk`: expected std >= 0 and -1 < rho < 1, got std {} and rho {}", w.std, w.rho);
             }
+        }
+        if let Some(h) = &p.hand {
+            h.validate().map_err(|m| anyhow::anyhow!("[pool.hand] {m}"))?;
+        }
+        if !(0.0..=1.0).contains(&p.hand_share) || (p.hand_share > 0.0 && p.hand.is_none()) {
+            bail!(
+                "[pool] `hand_share`: expected a share in [0, 1] of the games, with a [pool.hand], got {}",
+                p.hand_share
+            );
         }
         let o = &self.own_states;
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too

@@ -18,27 +18,35 @@ fn the_tennis_config_sets_the_tasks_defaults() {
     assert_eq!(from_file, default, "TennisConfig::default() is the setting the expert learned with");
 }
 
-/// A broken steering table is refused in one line naming the table and the field.
-#[test]
-fn broken_steering_tables_are_refused_naming_the_field() {
-    let base =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/circle-small.toml")).unwrap();
-    let dir = std::env::temp_dir().join(format!("tsl-configs-{}", std::process::id()));
+/// Each edit `(from, to, expected)` of the shipped config `name` is refused in one line that
+/// contains `expected`.
+fn assert_edits_refused(name: &str, edits: &[(&str, &str, &str)]) {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs").join(name)).unwrap();
+    let dir = std::env::temp_dir().join(format!("tsl-configs-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (from, to, expected) in [
-        ("samples = 100\nsteps = 30", "samples = 0\nsteps = 30", "[steering]: samples and steps"),
-        ("steps = 30\n", "steps = 30\nhand = { max_speed = -1.0 }\n", "max_speed"),
-        ("steps = 30\n", "steps = 30\nhand = { speed = 1.0 }\n", "speed"),
-        ("horizon = 5\n", "horizon = 0\n", "[steering_training]"),
-        ("pool_size = 512\n", "pool_size = 512\nheld_share = 2.0\n", "held_share"),
-    ] {
-        assert!(base.contains(from), "circle-small.toml has `{from}`");
+    for &(from, to, expected) in edits {
+        assert!(base.contains(from), "{name} has `{from}`");
         let path = dir.join("broken.toml");
         std::fs::write(&path, base.replacen(from, to, 1)).unwrap();
         let error = format!("{:#}", AnyConfig::load(&path).err().unwrap_or_else(|| panic!("`{to}` was accepted")));
         assert!(error.contains(expected) && !error.contains('\n'), "`{to}`: {error}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A broken steering table is refused in one line naming the table and the field.
+#[test]
+fn broken_steering_tables_are_refused_naming_the_field() {
+    assert_edits_refused(
+        "circle-small.toml",
+        &[
+            ("samples = 100\nsteps = 30", "samples = 0\nsteps = 30", "[steering]: samples and steps"),
+            ("steps = 30\n", "steps = 30\nhand = { max_speed = -1.0 }\n", "max_speed"),
+            ("steps = 30\n", "steps = 30\nhand = { speed = 1.0 }\n", "speed"),
+            ("horizon = 5\n", "horizon = 0\n", "[steering_training]"),
+            ("pool_size = 512\n", "pool_size = 512\nheld_share = 2.0\n", "held_share"),
+        ],
+    );
 }
 
 /// PPO's minibatch threads change only the speed, so the Tennis config's hash (under which its
@@ -55,4 +63,24 @@ fn the_tennis_hash_ignores_ppo_threads_only() {
     let other_lr = text.replacen("\nlr = 3e-4", "\nlr = 4e-4", 1);
     assert_ne!(other_lr, text);
     assert_ne!(hash_of(&text), hash_of(&other_lr));
+}
+
+/// The hand players' table and the pool's hand are refused in one line naming the field.
+#[test]
+fn broken_hand_tables_of_a_tennis_config_are_refused_naming_the_field() {
+    let hand = "hand = { hold_steps = [25, 100], jump_share = 0.5 }";
+    let hands = |table: &str| format!("[eval.hands]\n{table}\n\n[eval.lookahead]");
+    let (slow, backwards, unknown) =
+        (hands("sweep_speed = [0.0, 2.0]"), hands("hold_s = [3.0, 1.0]"), hands("speed = 1.0"));
+    assert_edits_refused(
+        "tennis-small.toml",
+        &[
+            ("[eval.lookahead]", &slow, "[eval.hands] sweep_speed"),
+            ("[eval.lookahead]", &backwards, "[eval.hands] hold_s"),
+            ("[eval.lookahead]", &unknown, "speed"),
+            (hand, "hand = { hold_steps = [25, 100], jump_share = 1.5 }", "[pool.hand] jump_share"),
+            ("hand_share = 0.5 ", "hand_share = 1.5 ", "[pool] `hand_share`"),
+            (hand, "", "[pool] `hand_share`"),
+        ],
+    );
 }

@@ -6,7 +6,8 @@
 //!   with time constant `smoothing_s` and spread `max_speed / 2`, is capped at `max_speed`
 //!   (z units per second, per sequence as a vector norm), and z integrates it;
 //! - **held, then moved**: z is held for a number of steps drawn from `hold_steps`, then moved in
-//!   a straight line at `max_speed` to a new code drawn from N(0, I), held again, and so on.
+//!   a straight line at `max_speed` to a new code drawn from N(0, I), held again, and so on; a
+//!   share `jump_share` of the moves are jumps, made in one step.
 //!
 //! Both start at a code drawn from N(0, I) and keep every coordinate within `z_limit` (a wall
 //! stops the stick: the coordinate stays at the limit and its velocity is zeroed).
@@ -32,6 +33,14 @@ pub struct HandConfig {
     /// to reach the rare large codes a person can still hold (1: the teacher's prior N(0, I)).
     #[serde(skip_serializing_if = "is_prior")]
     pub code_std: f64,
+    /// Share of the held-then-moved sequences' moves made in one step (a jump to the new code).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub jump_share: f64,
+}
+
+/// Left out at its default, as `code_std`.
+fn is_zero(share: &f64) -> bool {
+    *share == 0.0
 }
 
 /// Left out of the serialised config at its default, so configs from before the field keep
@@ -42,7 +51,15 @@ fn is_prior(code_std: &f64) -> bool {
 
 impl Default for HandConfig {
     fn default() -> Self {
-        Self { max_speed: 2.0, smoothing_s: 0.25, held_share: 0.5, hold_steps: [5, 20], z_limit: 2.5, code_std: 1.0 }
+        Self {
+            max_speed: 2.0,
+            smoothing_s: 0.25,
+            held_share: 0.5,
+            hold_steps: [5, 20],
+            z_limit: 2.5,
+            code_std: 1.0,
+            jump_share: 0.0,
+        }
     }
 }
 
@@ -67,6 +84,9 @@ impl HandConfig {
         }
         if !(self.code_std > 0.0 && self.code_std.is_finite()) {
             return Err("code_std must be positive".into());
+        }
+        if !(0.0..=1.0).contains(&self.jump_share) {
+            return Err("jump_share must lie in [0, 1]".into());
         }
         Ok(())
     }
@@ -125,7 +145,9 @@ impl HandConfig {
             let hold = self.hold_steps[0] + rng.below(self.hold_steps[1] - self.hold_steps[0] + 1);
             out.extend(std::iter::repeat_n(z.clone(), hold.max(1)));
             let target = self.start(latent, rng);
-            let reach = self.max_speed * dt;
+            // Drawn only where jumps can happen, so hands without them keep their codes.
+            let jump = self.jump_share > 0.0 && rng.uniform(0.0, 1.0) < self.jump_share;
+            let reach = if jump { f64::INFINITY } else { self.max_speed * dt };
             loop {
                 let gap: Vec<f64> = target.iter().zip(&z).map(|(t, z)| t - z).collect();
                 let distance = gap.iter().map(|g| g * g).sum::<f64>().sqrt();
@@ -185,6 +207,22 @@ mod tests {
         assert!(v.iter().all(|&s| s <= 2.0 + 1e-4));
         let full = v.iter().filter(|&&s| (s - 2.0).abs() < 1e-3).count();
         assert!(full > v.len() / 4, "{full} of {} steps at full speed", v.len());
+    }
+
+    #[test]
+    fn jumps_reach_the_next_code_in_one_step_and_only_their_share_does() {
+        let hand = HandConfig { held_share: 1.0, hold_steps: [10, 10], jump_share: 0.5, ..HandConfig::default() };
+        let blocks = hand.codes(200, 200, 1, 0.05, &mut Rng::seed_from(9));
+        let v = speeds(&blocks, 1, 0.05);
+        let (jumps, glides) =
+            (v.iter().filter(|&&s| s > 2.0 + 1e-4).count(), v.iter().filter(|&&s| s > 0.0 && s <= 2.0 + 1e-4).count());
+        assert!(jumps > 200, "{jumps} jumps");
+        assert!(glides > jumps, "{glides} gliding steps against {jumps} jumps");
+        let none = HandConfig { jump_share: 0.0, ..hand.clone() };
+        assert!(
+            speeds(&none.codes(200, 200, 1, 0.05, &mut Rng::seed_from(9)), 1, 0.05).iter().all(|&s| s <= 2.0 + 1e-4)
+        );
+        assert!(HandConfig { jump_share: 1.5, ..hand }.validate().unwrap_err().contains("jump_share"));
     }
 
     #[test]

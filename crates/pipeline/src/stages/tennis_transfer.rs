@@ -2,9 +2,9 @@
 //! the student with the TSL of Eq. 13 (bat point, bat orientation, action magnitude).
 //!
 //! Start pairs come from the teacher and the simulation only: the frozen teacher plays
-//! `pool.games` whole games (z ~ N(0, 1) per game, with the `pool` walk and redraws), and its
-//! visited states (with the next `horizon` steps) become pairs whose student holds its bat as
-//! the teacher does, with the same ball. No expert data. With `[own_states] rounds` > 0 (beyond the
+//! `pool.games` whole games (z ~ N(0, 1) per game, with the `pool` walk and redraws, or a share
+//! of them under the codes of the `pool` hand), and its visited states (with the next `horizon`
+//! steps) become pairs whose student holds its bat as the teacher does, with the same ball. No expert data. With `[own_states] rounds` > 0 (beyond the
 //! paper) the teacher's games are then replayed on the student, round after round, and the states
 //! it reaches become pairs too (`tsl_transfer::own_state_pairs`); the ball stays the teacher's, so
 //! the student still never plays.
@@ -68,7 +68,8 @@ pub struct OwnStateRound {
 }
 
 /// The teacher's games: `count` whole games, each under a code z ~ N(0, 1), redrawn every
-/// `pool.hold_steps` steps (0: held for the game), plus the AR(1) offset of `pool.walk`.
+/// `pool.hold_steps` steps (0: held for the game), plus the AR(1) offset of `pool.walk`; the
+/// last `pool.hand_games(count)` games take their codes from the hand of `pool.hand` instead.
 fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, count: usize) -> Result<Vec<TeacherGame>> {
     let cfg = &ctx.config.config;
     let p = &cfg.pool;
@@ -81,6 +82,13 @@ fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, coun
     if let Some(w) = &p.walk {
         offset.iter_mut().for_each(|o| *o = w.std * walk_rng.normal());
     }
+    let handed = p.hand_games(count);
+    let hand_codes = match &p.hand {
+        Some(hand) if handed > 0 => {
+            hand.codes(handed, cfg.tennis.max_steps, 1, cfg.tennis.dt, &mut Rng::seed_from(seed ^ 0x4841_4e44))
+        }
+        _ => Vec::new(),
+    };
     let mut step = 0usize;
     let mut codes: Vec<Vec<f32>> = vec![Vec::new(); count];
     let all: Vec<usize> = (0..count).collect();
@@ -93,7 +101,10 @@ fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, coun
             let innovation = w.std * (1.0 - w.rho * w.rho).sqrt();
             offset.iter_mut().for_each(|o| *o = w.rho * *o + innovation * walk_rng.normal());
         }
-        let z: Vec<f32> = (0..games).map(|g| base[g] + offset[g] as f32).collect();
+        let mut z: Vec<f32> = (0..games).map(|g| base[g] + offset[g] as f32).collect();
+        if let Some(block) = hand_codes.get(step) {
+            z[count - handed..].copy_from_slice(block);
+        }
         z.iter().zip(&mut codes).for_each(|(&v, c)| c.push(v));
         step += 1;
         agent.act(&z, obs)
