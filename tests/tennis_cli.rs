@@ -29,8 +29,8 @@ fn the_tennis_expert_learns_in_a_million_steps() {
     assert!(last >= 0.75 && last >= 2.0 * first, "training return {first:.3} -> {last:.3}");
 }
 
-/// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once by `tsl run` of the
-/// shipped config): a cheap 5R transfer from that teacher plays the games far better than a
+/// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once from the shipped
+/// config of before 2026-12-21): a cheap 5R transfer from that teacher plays the games far better than a
 /// random decoder of its shape, and PPO from it (boost) ends above PPO from scratch. Summed over
 /// every player (20 games each) when written: teacher 24.4 contacts per game, the student 21.5,
 /// its random init 1.0; boost 6.45 -> 2.85, scratch 0.0 -> 0.15. With the transfer's training
