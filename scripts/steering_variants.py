@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The training variants for steering (README "Steering for seconds"), one at a time.
+"""The training variants for steering (docs/method.md, "Circle: steering for seconds"), one at a time.
 
     python3 scripts/steering_variants.py VARIANT STUDENT [--run runs/circle]
 

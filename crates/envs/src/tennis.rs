@@ -321,8 +321,11 @@ impl VecEnv for TennisEnv {
             }
             let mut info = TennisStepInfo::default();
             let mut towards_wall = false;
-            for _ in 0..cfg.substeps {
-                let ev = physics::substep(cfg, &self.links, q, &self.qd, &mut g.ball, h);
+            for k in 0..cfg.substeps {
+                let mut ev = physics::substep(cfg, &self.links, q, &self.qd, &mut g.ball, h);
+                if let Some(strike) = &mut ev.strike {
+                    strike.time = (k + 1) as f64 * h;
+                }
                 // At most one wall contact counts per step (c is a per-step flag).
                 if info.wall_contact.is_none() {
                     info.wall_contact = ev.wall;

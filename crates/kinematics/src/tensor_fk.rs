@@ -17,6 +17,10 @@ pub struct TensorChain {
     cumulate: Tensor<2>,
     /// `[2n, 2]`: rows `j` give `(l_j, 0)`, rows `n + j` give `(0, l_j)`.
     lengths: Tensor<2>,
+    /// `[1, n]`: the link lengths.
+    links: Tensor<2>,
+    /// `[n, n]`, `B[k][j] = 1` for `k < j`: joint j's position sums the links before it.
+    before: Tensor<2>,
 }
 
 impl TensorChain {
@@ -28,6 +32,8 @@ impl TensorChain {
                 cumulate[i * n + j] = 1.0;
             }
         }
+        let before: Vec<f32> = (0..n * n).map(|i| if i / n < i % n { 1.0 } else { 0.0 }).collect();
+        let links: Vec<f32> = chain.links().iter().map(|&l| l as f32).collect();
         let mut lengths = vec![0.0f32; 2 * n * 2];
         for (j, l) in chain.links().iter().enumerate() {
             lengths[j * 2] = *l as f32;
@@ -37,6 +43,8 @@ impl TensorChain {
             dof: n,
             cumulate: Tensor::from_data(TensorData::new(cumulate, [n, n]), device),
             lengths: Tensor::from_data(TensorData::new(lengths, [2 * n, 2]), device),
+            links: Tensor::from_data(TensorData::new(links, [1, n]), device),
+            before: Tensor::from_data(TensorData::new(before, [n, n]), device),
         }
     }
 
@@ -59,6 +67,14 @@ impl TensorChain {
         let theta = self.link_angles(q);
         let orientation = theta.clone().slice([0..theta.dims()[0], self.dof - 1..self.dof]);
         (self.effector_of_angles(theta), orientation)
+    }
+
+    /// The joints' positions from absolute link angles `theta` `[batch, n]`: x and y `[batch, n]`,
+    /// column j joint j's (column 0 the base, column n - 1 the last joint, where the last link
+    /// starts).
+    pub fn joint_positions(&self, theta: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
+        let along = |t: Tensor<2>| (t * self.links.clone()).matmul(self.before.clone());
+        (along(theta.clone().cos()), along(theta.sin()))
     }
 
     fn effector_of_angles(&self, theta: Tensor<2>) -> Tensor<2> {
@@ -96,6 +112,33 @@ mod tests {
                 let e = chain.effector(qb);
                 assert!((eff[2 * b] as f64 - e[0]).abs() < 1e-5 && (eff[2 * b + 1] as f64 - e[1]).abs() < 1e-5);
                 assert!((ori[b] as f64 - chain.orientation(qb)).abs() < 1e-5);
+            }
+        }
+    }
+
+    /// The batched joint positions are the f64 chain's, the base first.
+    #[test]
+    fn batched_joint_positions_match_f64_joints() {
+        let mut rng = tsl_rng::Rng::seed_from(13);
+        for links in [vec![0.2; 5], vec![0.5, 0.3, 0.2]] {
+            let chain = PlanarChain::new(links).unwrap();
+            let (n, batch) = (chain.dof(), 6);
+            let q = random_q(&mut rng, batch, n);
+            let tc = TensorChain::new(&chain, &device());
+            let qt =
+                Tensor::<2>::from_data(TensorData::new(q.iter().map(|&v| v as f32).collect(), [batch, n]), &device());
+            let (x, y) = tc.joint_positions(tc.link_angles(qt));
+            let (x, y) = (x.into_data().try_to_vec::<f32>().unwrap(), y.into_data().try_to_vec::<f32>().unwrap());
+            for b in 0..batch {
+                let joints = chain.joint_positions(&q[b * n..(b + 1) * n]);
+                for j in 0..n {
+                    let (ex, ey) = (joints[j][0], joints[j][1]);
+                    let (gx, gy) = (f64::from(x[b * n + j]), f64::from(y[b * n + j]));
+                    assert!(
+                        (gx - ex).abs() < 1e-5 && (gy - ey).abs() < 1e-5,
+                        "row {b} joint {j}: ({gx}, {gy}) vs ({ex}, {ey})"
+                    );
+                }
             }
         }
     }

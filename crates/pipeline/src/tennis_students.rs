@@ -7,7 +7,7 @@ use tsl_assist::TremorConfig;
 use tsl_envs::Arm;
 use tsl_envs::tennis::{TennisEnv, default_posture};
 use tsl_kinematics::PlanarChain;
-use tsl_transfer::{HandConfig, TennisPairConfig, TennisRobot, TennisTransfer};
+use tsl_transfer::{BallPhysics, GradientKind, HandConfig, TennisPairConfig, TennisRobot, TennisTransfer};
 
 use crate::tennis_config::TennisRun;
 
@@ -147,6 +147,23 @@ impl TennisRun {
         if o.rounds > 0 && o.label == OwnStateLabelKind::Reattached && !self.pool.pairs.lead {
             bail!("[own_states] `label`: \"reattached\" needs the posture correspondence, [pool.pairs] lead = true");
         }
+        let l = &self.loss;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
+        if !(l.ball_contact >= 0.0
+            && l.ball_velocity >= 0.0
+            && l.ball_contact.is_finite()
+            && l.ball_velocity.is_finite())
+        {
+            bail!("[loss] `ball_contact`, `ball_velocity`: expected weights >= 0");
+        }
+        if l.on_ball() && self.transfer.gradient == GradientKind::Analytic {
+            bail!("[loss] `ball_velocity`: the ball terms need [transfer] gradient = \"autodiff\"");
+        }
+        if l.on_ball() && o.rounds > 0 && o.label == OwnStateLabelKind::Reattached {
+            bail!(
+                "[loss] `ball_velocity`: the ball terms need [own_states] label = \"recorded\" (the teacher's strikes)"
+            );
+        }
         for (name, s) in &self.students {
             if !(s.max_joint_speed.is_finite() && s.max_joint_speed > 0.0) {
                 bail!("[students.{name}] `max_joint_speed`: expected a speed > 0 (rad/s), got {}", s.max_joint_speed);
@@ -187,7 +204,8 @@ impl TennisRun {
             self.tennis.dt,
             self.loss.clone(),
             self.pool.pairs.clone(),
-        )?)
+        )?
+        .with_ball_physics(BallPhysics { restitution: self.tennis.bat_restitution, radius: self.tennis.ball_radius }))
     }
 
     /// The teacher's joints at each serve.

@@ -22,7 +22,10 @@ fn the_tennis_config_sets_the_tasks_defaults() {
 /// contains `expected`.
 fn assert_edits_refused(name: &str, edits: &[(&str, &str, &str)]) {
     let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs").join(name)).unwrap();
-    let dir = std::env::temp_dir().join(format!("tsl-configs-{}-{name}", std::process::id()));
+    // One folder per call: tests run side by side, and two may edit the same config.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("tsl-configs-{}-{call}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for &(from, to, expected) in edits {
         assert!(base.contains(from), "{name} has `{from}`");
@@ -81,6 +84,21 @@ fn broken_hand_tables_of_a_tennis_config_are_refused_naming_the_field() {
             (hand, "hand = { hold_steps = [25, 100], jump_share = 1.5 }", "[pool.hand] jump_share"),
             ("hand_share = 0.5 ", "hand_share = 1.5 ", "[pool] `hand_share`"),
             (hand, "", "[pool] `hand_share`"),
+        ],
+    );
+}
+
+/// The ball terms refuse a negative weight, the analytic gradient (which does not cover them) and
+/// reattached own-state labels (whose teacher paths have no recorded strikes).
+#[test]
+fn broken_ball_terms_are_refused_naming_the_field() {
+    let weights = "ball_velocity = 0.1\n";
+    assert_edits_refused(
+        "tennis-small.toml",
+        &[
+            (weights, "ball_velocity = -0.1\n", "[loss] `ball_contact`, `ball_velocity`"),
+            ("horizon = 2\n", "horizon = 1\ngradient = \"analytic\"\n", "gradient = \"autodiff\""),
+            ("max_gap = 0.1\n", "max_gap = 0.1\nlabel = \"reattached\"\n", "label = \"recorded\""),
         ],
     );
 }

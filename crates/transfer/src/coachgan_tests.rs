@@ -20,7 +20,8 @@ fn step(before_x: f32, ball: [f64; 4], q: Vec<f64>, wall: bool, bat: bool) -> Re
         steps: 0,
         bounces: 0,
     };
-    RecordedStep { obs, action: vec![0.0; 2], after, wall_contact: wall.then_some(1.0), bat_contact: bat }
+    let (wall_contact, bat_strike) = (wall.then_some(1.0), None);
+    RecordedStep { obs, action: vec![0.0; 2], after, wall_contact, bat_contact: bat, bat_strike }
 }
 
 #[test]

@@ -43,6 +43,7 @@ mod steering;
 mod student;
 mod task;
 mod tennis;
+mod tennis_ball;
 mod tennis_gradient;
 mod tennis_pairs;
 mod tsl_loss;
@@ -63,6 +64,7 @@ pub use steering::{SteeringReport, evaluate_steering, null_space_share};
 pub use student::{TransferConfig, refine_student, train_student};
 pub use task::{StartPool, TransferTask};
 pub use tennis::{BatPoint, TennisPairConfig, TennisRobot, TennisTerms, TennisTransfer, parts as tennis_parts};
+pub use tennis_ball::{BallPhysics, IMPULSE_SMOOTHING};
 pub use tennis_pairs::{TeacherVisits, lay_along, lead_posture};
 pub use tsl_loss::{
     ClampGradient, GapTerm, TennisLoss, TennisWeights, action_magnitude_gap, closing_loss, effector_distance,

@@ -23,12 +23,13 @@
 //! [`lead_posture`]).
 
 use serde::{Deserialize, Serialize};
+use tsl_envs::tennis::BatStrike;
 use tsl_models::DenseMlp;
 
 use crate::TransferError;
 use crate::rollout::parallel_map;
-use crate::task::StartPool;
-use crate::tennis::{BALL, PATH_WIDTH, TennisTransfer};
+use crate::task::{StartPool, TransferTask};
+use crate::tennis::{BALL, TennisTransfer};
 use crate::tennis_pairs::{lead_posture, path_row};
 
 /// Which teacher state labels a pair at the student's own state ([`own_state_pairs`]).
@@ -52,6 +53,9 @@ pub struct TeacherGame {
     pub joints: Vec<f64>,
     /// `[steps, 4]`: the ball's x, y, vx, vy at the same steps.
     pub balls: Vec<f64>,
+    /// `[steps]`: the bat strike during each step (`None`: none); needed only by the ball terms
+    /// (empty: not recorded).
+    pub strikes: Vec<Option<BatStrike>>,
 }
 
 impl TeacherGame {
@@ -65,6 +69,11 @@ impl TeacherGame {
 
     fn latent(&self) -> usize {
         self.codes.len() / self.steps().max(1)
+    }
+
+    /// The bat strike during step `t`, if recorded.
+    fn strike(&self, t: usize) -> Option<&BatStrike> {
+        self.strikes.get(t).and_then(Option::as_ref)
     }
 
     fn code(&self, t: usize) -> &[f32] {
@@ -166,6 +175,16 @@ pub fn own_state_pairs(
             games.len()
         )));
     }
+    if let OwnStateLabel::Reattached { .. } = label
+        && task.weights.on_ball()
+    {
+        return Err(TransferError::Config(
+            "the ball terms need the teacher's recorded strikes; reattached own-state labels have none".into(),
+        ));
+    }
+    if task.weights.on_ball() && games.iter().any(|g| g.strikes.len() != g.steps()) {
+        return Err(TransferError::Config("the ball terms need every teacher game's bat strikes".into()));
+    }
     if let OwnStateLabel::Reattached { decoder } = label {
         let width = games.first().map_or(1, TeacherGame::latent) + nt + BALL;
         if !task.pairs.lead || decoder.input_dim() != width || decoder.output_dim() != nt {
@@ -188,7 +207,7 @@ pub fn own_state_pairs(
         latent_dim: games.first().map_or(1, TeacherGame::latent),
         code_steps: 1,
         horizon,
-        path_width: PATH_WIDTH + task.middle_links(),
+        path_width: task.path_width(),
         unreachable: 0,
     };
     // Each game's pairs on its own core, joined in game order: the same pool as one pass.
@@ -241,7 +260,9 @@ fn game_pairs(
         pool.codes.extend(game.code(t));
         for i in 0..=horizon {
             let previous = (i > 0).then(|| q(i - 1));
-            pool.teacher_path.extend(path_row(task, previous, q(i), game.ball(t + i)));
+            // A reattached teacher's path is decoded anew, so its strikes are not recorded.
+            let strike = (i > 0 && reattached.is_none()).then(|| game.strike(t + i - 1)).flatten();
+            pool.teacher_path.extend(path_row(task, previous, q(i), game.ball(t + i), strike));
         }
     }
     (pool, gaps, held)
@@ -334,7 +355,7 @@ mod tests {
             motion.apply(&mut q, &teacher.forward(&input));
             ball = [ball[0] + DT * ball[2], ball[1] + DT * ball[3], ball[2], ball[3] - 9.81 * DT];
         }
-        TeacherGame { codes, joints, balls }
+        TeacherGame { codes, joints, balls, strikes: vec![] }
     }
 
     /// A 4R student that is the teacher's twin (`lead`: in posture correspondence), its three games
@@ -370,6 +391,7 @@ mod tests {
             balls: vec![],
             codes: vec![],
             follows: vec![],
+            strikes: vec![],
         };
         for g in &games {
             for t in 0..g.steps() - 2 {

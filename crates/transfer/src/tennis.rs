@@ -23,6 +23,7 @@ use crate::TransferError;
 use crate::analytic_step::AnalyticLoss;
 use crate::motion::JointMotion;
 use crate::task::{StartPool, TransferTask};
+use crate::tennis_ball::{BallPhysics, BallTerms, STRIKE_WIDTH, ball_loss, ball_terms};
 use crate::tennis_pairs::{TeacherVisits, build_pairs};
 use crate::tsl_loss::{TennisWeights, action_magnitude_gap, effector_distance, tennis_loss, wrapped_angle_distance};
 
@@ -45,6 +46,9 @@ pub mod parts {
     pub const DISTANCE_RATIO: &str = "distance_ratio";
     pub const ORIENTATION_GAP: &str = "orientation_gap";
     pub const POSTURE: &str = "posture";
+    /// With the ball terms on (`tennis_ball.rs`): their means over the teacher's strikes.
+    pub const BALL_CONTACT: &str = "ball_contact";
+    pub const BALL_VELOCITY: &str = "ball_velocity";
 }
 
 /// The point of each arm's bat that the position term of Eq. 13 matches; the orientation term
@@ -163,6 +167,8 @@ pub struct TennisTransfer {
     pub student_motion: JointMotion,
     pub weights: TennisWeights,
     pub pairs: TennisPairConfig,
+    /// The contact law of the ball terms (`weights.ball_contact`, `ball_velocity`).
+    pub ball: BallPhysics,
 }
 
 /// The Eq. 13 terms of one step, `[batch, 1]` each.
@@ -173,6 +179,8 @@ pub struct TennisTerms {
     pub action: Option<Tensor<2>>,
     /// The mean wrapped angle distance of the middle links (`None` without posture correspondence).
     pub posture: Option<Tensor<2>>,
+    /// The ball terms (`None` at the start, or with them off).
+    pub ball: Option<BallTerms>,
 }
 
 impl TennisTransfer {
@@ -208,7 +216,13 @@ impl TennisTransfer {
             student: student.arm,
             weights,
             pairs,
+            ball: BallPhysics::default(),
         })
+    }
+
+    /// The same transfer with the ball terms' contact law `ball` (the environment's constants).
+    pub fn with_ball_physics(self, ball: BallPhysics) -> Self {
+        Self { ball, ..self }
     }
 }
 
@@ -217,6 +231,13 @@ impl TennisTransfer {
     /// teacher's in posture correspondence (`pairs.lead`); 0 without it.
     pub fn middle_links(&self) -> usize {
         if self.pairs.lead { self.student.dof().saturating_sub(3) } else { 0 }
+    }
+
+    /// Where the ball terms' columns start in a step of the teacher's path, if the loss has them
+    /// (after [`PATH_WIDTH`] and the middle links').
+    pub(crate) fn strike_columns(&self) -> Option<std::ops::Range<usize>> {
+        let start = PATH_WIDTH + self.middle_links();
+        self.weights.on_ball().then_some(start..start + STRIKE_WIDTH)
     }
 }
 
@@ -239,9 +260,9 @@ impl TransferTask for TennisTransfer {
     }
 
     /// [`PATH_WIDTH`], then with posture correspondence the teacher's absolute angles of the
-    /// links the student's middle links follow.
+    /// links the student's middle links follow, then with the ball terms the teacher's strike.
     fn path_width(&self) -> usize {
-        PATH_WIDTH + self.middle_links()
+        PATH_WIDTH + self.middle_links() + self.strike_columns().map_or(0, |c| c.len())
     }
 
     /// One pair per visit; see [`TeacherVisits`].
@@ -270,8 +291,14 @@ impl TransferTask for TennisTransfer {
         let column = |range: std::ops::Range<usize>| teacher.clone().slice([0..batch, range]);
         let middle = self.middle_links();
         let posture = (middle > 0).then(|| {
-            let theta = fk.link_angles(q).slice([0..batch, 2..2 + middle]);
+            let theta = fk.link_angles(q.clone()).slice([0..batch, 2..2 + middle]);
             wrapped_angle_distance(theta, column(PATH_WIDTH..PATH_WIDTH + middle)).mean_dim(1)
+        });
+        let ball = self.strike_columns().zip(action.clone()).map(|(columns, a)| {
+            // The step's joint speed (rad/s): the executed action times the limit.
+            let speed = self.student_motion.action_scale() / self.student_motion.dt();
+            let qdot = self.weights.clamp_gradient.clamp(a).mul_scalar(speed);
+            ball_terms(fk, self.ball, &self.student, q, qdot, column(columns))
         });
         TennisTerms {
             position: effector_distance(point, column(PATH_POINT)),
@@ -279,6 +306,7 @@ impl TransferTask for TennisTransfer {
             // The executed action, as the teacher's magnitude is of its executed action.
             action: action.map(|a| action_magnitude_gap(a.clamp(-1.0, 1.0), column(PATH_ACTION))),
             posture,
+            ball,
         }
     }
 
@@ -286,17 +314,27 @@ impl TransferTask for TennisTransfer {
         let last = terms.last().expect("horizon >= 1");
         let distance_ratio = last.position.clone().mean().div_scalar(self.student.total_length());
         let orientation_gap = last.orientation.clone().mean();
-        let (mut position, mut orientation, mut actions, mut posture) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut position, mut orientation, mut actions, mut posture, mut ball) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for t in terms {
             position.push(t.position);
             orientation.push(t.orientation);
             actions.extend(t.action);
             posture.extend(t.posture);
+            ball.extend(t.ball);
         }
         let loss = tennis_loss(&position, &orientation, &actions, &posture, &self.weights, alpha_task);
+        let mut total = loss.total;
+        let mut ball_parts = Vec::new();
+        if self.weights.on_ball() {
+            let (contact, velocity) = ball_loss(&ball);
+            total = total
+                + contact.clone().mul_scalar(self.weights.ball_contact)
+                + velocity.clone().mul_scalar(self.weights.ball_velocity);
+            ball_parts = vec![(parts::BALL_CONTACT, contact), (parts::BALL_VELOCITY, velocity)];
+        }
         StepLoss {
-            total: loss.total,
+            total,
             parts: vec![
                 (parts::POSITION, loss.position),
                 (parts::ORIENTATION, loss.orientation),
@@ -304,13 +342,17 @@ impl TransferTask for TennisTransfer {
                 (parts::DISTANCE_RATIO, distance_ratio),
                 (parts::ORIENTATION_GAP, orientation_gap),
                 (parts::POSTURE, loss.posture),
-            ],
+            ]
+            .into_iter()
+            .chain(ball_parts)
+            .collect(),
         }
     }
 
-    /// The same loss for a horizon of one step, in plain Rust (`tennis_gradient.rs`).
+    /// The same loss for a horizon of one step, in plain Rust (`tennis_gradient.rs`), which does
+    /// not cover the ball terms.
     fn analytic_loss(&self) -> Option<&dyn AnalyticLoss> {
-        Some(self)
+        (!self.weights.on_ball()).then_some(self as &dyn AnalyticLoss)
     }
 }
 

@@ -19,14 +19,16 @@
 //! A pose the student cannot reach (IK residual above `reach_tolerance` L) keeps the closest
 //! configuration IK found and is counted in [`StartPool::unreachable`].
 
+use tsl_envs::tennis::BatStrike;
 use tsl_envs::{Arm, ArmError};
 use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError, MiddlePose, Posture, relative_angles};
 use tsl_rng::Rng;
 
 use crate::TransferError;
 use crate::rollout::parallel_map;
-use crate::task::StartPool;
-use crate::tennis::{BALL, BatPoint, PATH_WIDTH, TennisTransfer};
+use crate::task::{StartPool, TransferTask};
+use crate::tennis::{BALL, BatPoint, TennisTransfer};
+use crate::tennis_ball::strike_columns;
 
 /// States the frozen teacher visited while it played, row-major, one row per visit.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,6 +45,9 @@ pub struct TeacherVisits {
     pub balls: Vec<f64>,
     /// `[visits, latent_dim]`: the code the teacher played under.
     pub codes: Vec<f32>,
+    /// `[visits, horizon]`: the bat strike of each of the `horizon` steps after the visited state
+    /// (`None`: none in that step); needed only by the ball terms (empty: not recorded).
+    pub strikes: Vec<Option<BatStrike>>,
     /// Per visit: it is the step after the previous visit, in the same game (empty: none is).
     /// With `TennisPairConfig::track` the student's posture then follows on from the previous
     /// pair's instead of being solved afresh.
@@ -67,6 +72,9 @@ impl TeacherVisits {
         if !self.follows.is_empty() && self.follows.len() != n {
             return Err(format!("{} `follows` flags for {n} visits", self.follows.len()));
         }
+        if !self.strikes.is_empty() && self.strikes.len() != n * self.horizon {
+            return Err(format!("{} strike entries for {n} visits of {} steps", self.strikes.len(), self.horizon));
+        }
         if self.joints.len() != n * steps * self.dof || self.balls.len() != n * steps * BALL {
             return Err(format!(
                 "{n} visits of {steps} steps need {} joint and {} ball values, not {} and {}",
@@ -90,6 +98,13 @@ pub(crate) fn build_pairs(
     let (teacher, student, point) = (&task.teacher, &task.student, task.weights.bat_point);
     let (nt, ns, latent) = (teacher.dof(), student.dof(), visits.latent_dim);
     visits.check().map_err(|e| TransferError::Config(format!("teacher visits: {e}")))?;
+    if task.weights.on_ball() && visits.strikes.is_empty() && !visits.is_empty() {
+        return Err(TransferError::Config(
+            "the ball terms ([loss] ball_contact, ball_velocity) need the teacher's bat strikes, \
+             and these visits have none recorded"
+                .into(),
+        ));
+    }
     if visits.dof != nt || visits.horizon < horizon {
         return Err(TransferError::Config(format!(
             "the teacher visits are of a {}-joint teacher with {} steps recorded; \
@@ -100,7 +115,7 @@ pub(crate) fn build_pairs(
     let size = visits.len();
     let recorded = visits.horizon + 1;
     let mut teacher_states = Vec::with_capacity(size * (nt + BALL));
-    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * (PATH_WIDTH + task.middle_links()));
+    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * task.path_width());
     let mut poses = Vec::with_capacity(size);
     let mut shapes = Vec::new();
     for v in 0..size {
@@ -108,7 +123,9 @@ pub(crate) fn build_pairs(
         let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
         teacher_states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
         for i in 0..=horizon {
-            teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i)));
+            let strike =
+                (i > 0).then(|| visits.strikes.get(v * visits.horizon + i - 1)).flatten().and_then(Option::as_ref);
+            teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i), strike));
         }
         poses.push(point.carry(teacher, q(0), student));
         if task.pairs.shape {
@@ -165,15 +182,22 @@ pub(crate) fn build_pairs(
         latent_dim: latent,
         code_steps: 1,
         horizon,
-        path_width: PATH_WIDTH + task.middle_links(),
+        path_width: task.path_width(),
         unreachable,
     })
 }
 
-/// One step of the teacher's path (`path_width` values, see [`PATH_WIDTH`]): its bat pose at
+/// One step of the teacher's path (`path_width` values, see [`PATH_WIDTH`](crate::tennis::PATH_WIDTH)): its bat pose at
 /// joints `q`, the ball, the magnitude of the executed action from `previous` (0 at a pair's
-/// start), and with posture correspondence the absolute angles the student's middle links follow.
-pub(crate) fn path_row(task: &TennisTransfer, previous: Option<&[f64]>, q: &[f64], ball: &[f64]) -> Vec<f32> {
+/// start), with posture correspondence the absolute angles the student's middle links follow,
+/// and with the ball terms the bat `strike` of the step that led to `q` (`tennis_ball.rs`).
+pub(crate) fn path_row(
+    task: &TennisTransfer,
+    previous: Option<&[f64]>,
+    q: &[f64],
+    ball: &[f64],
+    strike: Option<&BatStrike>,
+) -> Vec<f32> {
     let bat_point = task.weights.bat_point;
     let (point, orientation) = bat_point.pose(&task.teacher, q);
     let action = previous.map_or(0.0, |p| norm(&task.teacher_motion.executed_action(p, q)));
@@ -184,6 +208,9 @@ pub(crate) fn path_row(task: &TennisTransfer, previous: Option<&[f64]>, q: &[f64
         let student = &task.student.chain;
         let posture = lead_posture(&task.teacher, q, &task.student, bat_point).q;
         row.extend(&student.link_angles(&posture)[2..2 + middle]);
+    }
+    if task.strike_columns().is_some() {
+        row.extend(strike_columns(strike, task.teacher_motion.dt()));
     }
     row.into_iter().map(|v| v as f32).collect()
 }

@@ -59,6 +59,7 @@ pub(crate) fn visits(teacher: &DenseMlp, count: usize, horizon: usize, seed: u64
         balls: Vec::new(),
         codes: Vec::new(),
         follows: Vec::new(),
+        strikes: Vec::new(),
     };
     for _ in 0..count {
         let mut q: Vec<f64> = tsl_envs::tennis::default_posture(4).iter().map(|v| v + 0.3 * rng.normal()).collect();
@@ -354,6 +355,7 @@ fn consecutive_visits(teacher: &DenseMlp, steps: usize, seed: u64) -> TeacherVis
         balls: Vec::new(),
         codes: Vec::new(),
         follows: Vec::new(),
+        strikes: Vec::new(),
     };
     for t in 0..steps {
         for (q, b) in &states[t..=t + 1] {
@@ -529,4 +531,37 @@ fn posture_term_gradient_matches_finite_differences() {
     let g = to_vec(a.grad(&loss(a.clone()).backward()).unwrap());
     let eval = |v: &[f32]| f64::from(to_vec(loss(matrix(v.to_vec(), 2, 5, &device)))[0]);
     assert_matches_differences(&actions, &g, eval);
+}
+
+/// With the ball terms on, visits without recorded strikes are refused, and each path step
+/// after the start carries the strike of the step that led to it (none at the start).
+#[test]
+fn ball_term_pairs_carry_the_teachers_strikes() {
+    let teacher = random_teacher(21);
+    let mut visits = visits(&teacher, 6, 2, 22);
+    let weights = TennisWeights { ball_contact: 1.0, ball_velocity: 0.5, ..TennisWeights::default() };
+    let task = task(arm("3r", vec![0.4, 0.35, 0.25]), 0.0, weights);
+    let err = task.start_pairs(&visits, 2, &mut Rng::seed_from(1)).unwrap_err().to_string();
+    assert!(err.contains("strikes") && !err.contains('\n'), "{err}");
+    let strike = tsl_envs::tennis::BatStrike {
+        centre: [0.6, 0.4],
+        ball_in: [-1.5, 0.2],
+        ball_out: [2.0, 1.0],
+        time: 0.012,
+        ..Default::default()
+    };
+    // One strike, in the second step after visit 3.
+    visits.strikes = (0..12).map(|k| (k == 3 * 2 + 1).then_some(strike)).collect();
+    let pool = task.start_pairs(&visits, 2, &mut Rng::seed_from(1)).unwrap();
+    let width = PATH_WIDTH + 8;
+    assert_eq!((pool.path_width, task.path_width()), (width, width));
+    for v in 0..6 {
+        for i in 0..3 {
+            let row = &pool.teacher_path[(v * 3 + i) * width..(v * 3 + i + 1) * width];
+            let expected = if (v, i) == (3, 2) { [1.0, 0.6, 0.4, -1.5, 0.2, 2.0, 1.0, 0.008] } else { [0.0; 8] };
+            for (got, want) in row[PATH_WIDTH..].iter().zip(expected) {
+                assert!((f64::from(*got) - want).abs() < 1e-6, "visit {v} step {i}: {:?}", &row[PATH_WIDTH..]);
+            }
+        }
+    }
 }

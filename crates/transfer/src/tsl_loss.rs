@@ -102,6 +102,25 @@ pub struct TennisWeights {
     /// The point of the bats the position term matches.
     #[serde(default)]
     pub bat_point: BatPoint,
+    /// Beyond the paper: at the teacher's strikes, the student's bat surface against the ball's
+    /// centre (| |c - P| - r | / L, see `tennis_ball.rs`); 0: off.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub ball_contact: f64,
+    /// Beyond the paper: at the teacher's strikes, the ball's velocity after the student's bat
+    /// against after the teacher's (m/s, see `tennis_ball.rs`); 0: off.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub ball_velocity: f64,
+}
+
+impl TennisWeights {
+    /// The loss has the ball terms of `tennis_ball.rs`.
+    pub fn on_ball(&self) -> bool {
+        self.ball_contact > 0.0 || self.ball_velocity > 0.0
+    }
+}
+
+fn is_zero(weight: &f64) -> bool {
+    *weight == 0.0
 }
 
 /// The per-step distance term of the position and orientation parts of Eq. 13.
@@ -157,6 +176,8 @@ impl Default for TennisWeights {
             clamp_gradient: ClampGradient::Zero,
             gap: GapTerm::Keep,
             bat_point: BatPoint::Tip,
+            ball_contact: 0.0,
+            ball_velocity: 0.0,
         }
     }
 }

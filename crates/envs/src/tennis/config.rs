@@ -1,5 +1,5 @@
 //! Every constant of the Tennis task, with the calibrated defaults of
-//! a PPO feasibility run on these cores (the README's Tennis section has what was tuned since).
+//! a PPO feasibility run on these cores (docs/method.md, "Tennis: the expert and its datasets", has what was tuned since).
 
 use serde::{Deserialize, Serialize};
 

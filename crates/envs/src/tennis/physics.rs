@@ -32,7 +32,7 @@ pub(crate) struct Events {
 /// impulse is along `normal` alone (no friction), so the ball leaves with the same velocity from
 /// every bat whose surface touches it at `point` with that outward normal, the touching point
 /// moving along the normal at `normal_speed`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BatStrike {
     /// The touching point of the bat (its last link's segment), world frame.
     pub point: [f64; 2],
@@ -44,6 +44,14 @@ pub struct BatStrike {
     pub on_face: bool,
     /// The touching point's velocity along `normal`, m/s.
     pub normal_speed: f64,
+    /// The ball's centre at the contact (`point + radius * normal`).
+    pub centre: [f64; 2],
+    /// The ball's velocity just before and just after the contact, m/s.
+    pub ball_in: [f64; 2],
+    pub ball_out: [f64; 2],
+    /// When in its control step the contact happened (s from the step's start): the end of
+    /// the sub-step whose joints it saw. Set by the caller, which knows the sub-step.
+    pub time: f64,
 }
 
 /// The bat's pose and motion: last joint `a`, its velocity `va`, unit direction, angular speed.
@@ -183,12 +191,24 @@ pub(crate) fn substep(cfg: &TennisConfig, links: &[f64], q: &mut [f64], qd: &[f6
         let vp = [bat.va[0] - bat.omega * rel[1], bat.va[1] + bat.omega * rel[0]];
         let vn = (ball.v[0] - vp[0]) * n[0] + (ball.v[1] - vp[1]) * n[1];
         if vn < 0.0 {
+            let ball_in = ball.v;
             let k = (1.0 + cfg.bat_restitution) * vn;
             ball.v = [ball.v[0] - k * n[0], ball.v[1] - k * n[1]];
             ev.bat = true;
             ev.bat_towards_wall = ball.v[0] > 0.0;
             let normal_speed = vp[0] * n[0] + vp[1] * n[1];
-            ev.strike = Some(BatStrike { point: pt, normal: n, along, on_face, normal_speed });
+            let centre = [pt[0] + r * n[0], pt[1] + r * n[1]];
+            ev.strike = Some(BatStrike {
+                point: pt,
+                normal: n,
+                along,
+                on_face,
+                normal_speed,
+                centre,
+                ball_in,
+                ball_out: ball.v,
+                time: 0.0,
+            });
         }
         ball.p = [pt[0] + r * n[0], pt[1] + r * n[1]];
     }

@@ -32,6 +32,8 @@ pub struct RecordedStep {
     pub wall_contact: Option<f64>,
     /// The bat struck the ball during the step.
     pub bat_contact: bool,
+    /// The step's first bat strike, when `bat_contact`.
+    pub bat_strike: Option<super::BatStrike>,
 }
 
 /// Everything of one [`play_games`] call.
@@ -101,6 +103,7 @@ pub fn play_games(
                     after: TennisState::from_obs(&out.final_obs[g * od..(g + 1) * od], ad, score.steps, score.bounces),
                     wall_contact: info.wall_contact,
                     bat_contact: info.bat_contact,
+                    bat_strike: info.bat_strike,
                 });
             }
             if out.terminated[g] || out.truncated[g] {

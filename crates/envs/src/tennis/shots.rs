@@ -100,6 +100,7 @@ mod tests {
             after,
             wall_contact: wall,
             bat_contact: false,
+            bat_strike: None,
         }
     }
 

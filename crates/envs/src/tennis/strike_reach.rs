@@ -226,8 +226,14 @@ mod tests {
     #[test]
     fn a_face_strike_is_made_with_the_tip_where_no_face_reaches() {
         let third = 1.0 / 3.0;
-        let strike =
-            BatStrike { point: [0.7, 0.19], normal: [1.0, 0.0], along: 0.19, on_face: true, normal_speed: 0.5 };
+        let strike = BatStrike {
+            point: [0.7, 0.19],
+            normal: [1.0, 0.0],
+            along: 0.19,
+            on_face: true,
+            normal_speed: 0.5,
+            ..BatStrike::default()
+        };
         let faces = (0..=100).flat_map(|k| [0.19 - third * k as f64 / 100.0, 0.19 + third * k as f64 / 100.0]);
         assert!(faces.map(|y: f64| 0.7f64.hypot(y)).all(|r| r > 2.0 * third + 0.03));
         let dir = [0.7 / 0.7f64.hypot(0.19), 0.19 / 0.7f64.hypot(0.19)];
@@ -252,6 +258,7 @@ mod tests {
             along: 0.1,
             on_face: true,
             normal_speed: 0.0,
+            ..BatStrike::default()
         };
         let annulus = reach_annulus(&[third; 2]);
         let on_face_within_reach = placements(third, annulus, &strike)
@@ -302,7 +309,8 @@ mod tests {
                 // The contact law does not see which part of the striking bat touched: neither
                 // may the search.
                 for label in [on_face, !on_face] {
-                    let strike = BatStrike { point, normal, along, on_face: label, normal_speed };
+                    let strike =
+                        BatStrike { point, normal, along, on_face: label, normal_speed, ..BatStrike::default() };
                     let found = strike_reach(&links, limit, &strike);
                     assert_eq!(
                         found,

@@ -119,6 +119,13 @@ fn swinging_bat_gives_the_predicted_speed() {
         (v[0] - expected * n[0]).abs() < 1e-9 && (v[1] - expected * n[1]).abs() < 1e-9,
         "{v:?} vs {expected} {n:?}"
     );
+    // What the ball terms of the transfer read: the ball before and after, its centre at the
+    // contact, and the contact's sub-step (k counts sub-steps from the first step's start).
+    assert_eq!((strike.ball_in, strike.ball_out), ([0.0, 0.0], v));
+    let centre = [strike.point[0] + r * n[0], strike.point[1] + r * n[1]];
+    assert!((strike.centre[0] - centre[0]).abs() < 1e-9 && (strike.centre[1] - centre[1]).abs() < 1e-9);
+    let substep = (k - 1) % 5 + 1;
+    assert!((strike.time - substep as f64 * h).abs() < 1e-12, "{} vs sub-step {substep}", strike.time);
 }
 
 /// Bat geometry of game 0 now: last joint, unit direction, left normal.

@@ -119,20 +119,33 @@ fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, coun
             codes: codes[..steps.len()].to_vec(),
             joints: steps.iter().flat_map(|s| s.obs[..dof].iter().map(|&v| f64::from(v))).collect(),
             balls: steps.iter().flat_map(|s| s.obs[dof..dof + 4].iter().map(|&v| f64::from(v))).collect(),
+            // Only the ball terms read the strikes.
+            strikes: if cfg.loss.on_ball() { steps.iter().map(|s| s.bat_strike).collect() } else { vec![] },
         })
         .collect())
 }
 
 /// The visits of the pairs: every `pool.every`-th step of each game with `horizon` more steps.
 fn teacher_visits(games: &[TeacherGame], dof: usize, horizon: usize, every: usize) -> TeacherVisits {
-    let mut visits =
-        TeacherVisits { dof, latent_dim: 1, horizon, joints: vec![], balls: vec![], codes: vec![], follows: vec![] };
+    let mut visits = TeacherVisits {
+        dof,
+        latent_dim: 1,
+        horizon,
+        joints: vec![],
+        balls: vec![],
+        codes: vec![],
+        follows: vec![],
+        strikes: vec![],
+    };
     for game in games {
         for t in (0..game.steps().saturating_sub(horizon)).step_by(every) {
             visits.joints.extend(&game.joints[t * dof..(t + horizon + 1) * dof]);
             visits.balls.extend(&game.balls[t * 4..(t + horizon + 1) * 4]);
             visits.codes.push(game.codes[t]);
             visits.follows.push(t > 0 && every == 1);
+            if !game.strikes.is_empty() {
+                visits.strikes.extend(&game.strikes[t..t + horizon]);
+            }
         }
     }
     visits
