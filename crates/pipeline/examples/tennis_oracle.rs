@@ -65,7 +65,7 @@ fn main() -> Result<()> {
     let teacher_arm = cfg.teacher_robot()?.arm;
     let student_arm = if student == "teacher" { teacher_arm.clone() } else { cfg.student_robot(student)?.arm };
     let tolerance = 1e-4;
-    let point = cfg.loss.bat_point;
+    let point = cfg.student_loss(student).bat_point;
     let (nt, ns, dt) = (tc.dof(), sc.dof(), cfg.tennis.dt);
     let options = IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() };
     let teacher_start = cfg.teacher.start_posture.clone().unwrap_or_else(|| default_posture(nt));

@@ -131,7 +131,7 @@ impl TaskRun {
                             r.seconds,
                             r.training_seconds,
                             r.replay_seconds
-                        )
+                        ) + &r.warning.as_ref().map(|w| format!("\nwarning: {}/{student}: {w}", r.teacher)).unwrap_or_default()
                     })
                     .collect();
                 Ok(lines.join("\n"))

@@ -7,7 +7,9 @@ use tsl_assist::TremorConfig;
 use tsl_envs::Arm;
 use tsl_envs::tennis::{TennisEnv, default_posture};
 use tsl_kinematics::PlanarChain;
-use tsl_transfer::{BallPhysics, GradientKind, HandConfig, TennisPairConfig, TennisRobot, TennisTransfer};
+use tsl_transfer::{
+    BallPhysics, BatPoint, GradientKind, HandConfig, TennisPairConfig, TennisRobot, TennisTransfer, TennisWeights,
+};
 
 use crate::tennis_config::TennisRun;
 
@@ -18,6 +20,10 @@ pub struct TennisStudent {
     pub links: Vec<f64>,
     /// Joint speed (rad/s) of a full action, as `tennis.max_joint_speed` is the teacher's.
     pub max_joint_speed: f64,
+    /// The point of the bats this student's position term matches, instead of `[loss]
+    /// bat_point` (a bat longer than the teacher's covers its strikes with the tips matched).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bat_point: Option<BatPoint>,
 }
 
 /// `[pool]`: the teacher's visits the start pairs are made of. The frozen teacher plays `games`
@@ -196,13 +202,20 @@ impl TennisRun {
         Ok(TennisRobot { arm, max_joint_speed: s.max_joint_speed })
     }
 
+    /// The loss weights of student `name`: `[loss]`, with the student's own `bat_point` if it
+    /// has one.
+    pub fn student_loss(&self, name: &str) -> TennisWeights {
+        let own = self.students.get(name).and_then(|s| s.bat_point);
+        TennisWeights { bat_point: own.unwrap_or(self.loss.bat_point), ..self.loss.clone() }
+    }
+
     /// The TSL task (Eq. 13) from the teacher to student `name`.
     pub fn transfer_task(&self, name: &str) -> Result<TennisTransfer> {
         Ok(TennisTransfer::new(
             self.teacher_robot()?,
             self.student_robot(name)?,
             self.tennis.dt,
-            self.loss.clone(),
+            self.student_loss(name),
             self.pool.pairs.clone(),
         )?
         .with_ball_physics(BallPhysics { restitution: self.tennis.bat_restitution, radius: self.tennis.ball_radius }))

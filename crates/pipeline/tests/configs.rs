@@ -102,3 +102,26 @@ fn broken_ball_terms_are_refused_naming_the_field() {
         ],
     );
 }
+
+/// A student's own `bat_point` replaces `[loss] bat_point` for that student alone (the shipped
+/// 3R matches the tips, the 5R the config's wrists), moves the config's hash, and an unknown
+/// point is refused.
+#[test]
+fn a_students_own_bat_point_is_its_alone() {
+    use tsl_transfer::BatPoint;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tennis.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let parse = |text: &str| Loaded::<TennisRun>::parse(text, &path).unwrap();
+    let own = "\nbat_point = \"tip\" ";
+    assert!(text.contains(own), "configs/tennis.toml's 3R matches the tips");
+    let (shipped, without) = (parse(&text), parse(&text.replacen(own, "\n", 1)));
+    let point = |run: &Loaded<TennisRun>, name: &str| run.config.transfer_task(name).unwrap().weights.bat_point;
+    assert_eq!(shipped.config.loss.bat_point, BatPoint::Wrist);
+    assert_eq!((point(&shipped, "3r"), point(&shipped, "5r")), (BatPoint::Tip, BatPoint::Wrist));
+    assert_eq!((point(&without, "3r"), point(&without, "5r")), (BatPoint::Wrist, BatPoint::Wrist));
+    assert_ne!(shipped.hash, without.hash);
+    let bad = text.replacen(own, "\nbat_point = \"middle\" ", 1);
+    let Err(error) = Loaded::<TennisRun>::parse(&bad, &path) else { panic!("an unknown point was accepted") };
+    let error = format!("{error:#}");
+    assert!(error.contains("middle") && error.contains("tennis.toml") && !error.contains('\n'), "{error}");
+}

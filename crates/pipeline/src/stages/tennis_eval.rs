@@ -83,8 +83,8 @@ fn shadow(
     let tremor = PlayerConfig::Tremor(e.tremor);
     let mut player = Player::new(tremor, curve, &lead_env, ctx.seed_for("shadow tremor"));
     let seed = ctx.seed_for("assist games");
-    // The bat points the transfer matched (`[loss] bat_point`).
-    let point = cfg.loss.bat_point;
+    // The bat points the transfer matched (`[loss] bat_point`, or the student's own).
+    let point = cfg.student_loss(name).bat_point;
     let back = [point.back(&cfg.teacher_robot()?.arm), point.back(&cfg.student_robot(name)?.arm)];
     let path = replay_codes(&mut lead_env, teacher, &mut player, &mut follow_env, student, seed, 25, back);
     let length: f64 = cfg.teacher.links.iter().sum();

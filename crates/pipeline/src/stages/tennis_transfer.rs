@@ -56,6 +56,27 @@ pub struct TennisTransferRecord {
     /// states (`[own_states]`, beyond the paper) and after the last: one entry with no rounds.
     #[serde(default)]
     pub replays: Vec<OwnStateRound>,
+    /// Set when the last replay says the student will likely lose the rally ([`held_warning`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
+}
+
+/// Steps (1 s at 50 Hz) a student must keep, in the median game of its last replay, its bat
+/// point within `max_gap` of the teacher's. On the AVX2 EPYC's teachers (docs/results.md) every
+/// student that kept the rally held 75 steps or more, every one that lost it 32 or fewer.
+pub const HELD_WARNING_STEPS: f64 = 50.0;
+
+/// A warning when the trained student's last replay (`replays`' last) held the teacher for fewer
+/// than [`HELD_WARNING_STEPS`] steps in its median game: the stage's own measure of a failed
+/// transfer, without playing.
+pub fn held_warning(replays: &[OwnStateRound]) -> Option<String> {
+    let held = replays.last()?.stats.median_steps_held;
+    (held < HELD_WARNING_STEPS).then(|| {
+        format!(
+            "the student kept the teacher's bat only {held} steps in its median replayed game \
+             (under {HELD_WARNING_STEPS}): expect it to lose the rally"
+        )
+    })
 }
 
 /// One replay of the teacher's games on the student (`tsl_transfer::shadow_games`).
@@ -240,6 +261,7 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
         final_loss: history.last().map_or(f64::NAN, |r| r.loss),
         loss: history.iter().map(|r| r.loss).collect(),
         distance_ratio: history.iter().map(|r| r.part(tennis_parts::DISTANCE_RATIO)).collect(),
+        warning: held_warning(&rounds),
         replays: rounds,
     };
     ctx.save_record(&format!("transfer_{kind}_{name}"), &record)?;
@@ -252,4 +274,26 @@ pub(crate) fn load_student_agent(ctx: &Context<TennisRun>, kind: &str, name: &st
     let command = format!("transfer --config {} --student {name}", ctx.config.path.display());
     let path = ctx.dir.tennis_student(kind, name);
     Ok(load_agent(&path, &command, name, robot.arm.chain.links(), &ctx.device()?)?.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn round(held: f64) -> OwnStateRound {
+        OwnStateRound {
+            pairs: 10,
+            stats: ShadowStats { median_gap: 0.01, median_steps_held: held, resyncs_per_game: 1.0 },
+        }
+    }
+
+    /// Only the last replay counts, and only a short hold warns.
+    #[test]
+    fn a_student_that_loses_the_teacher_in_its_last_replay_is_flagged() {
+        assert_eq!(held_warning(&[]), None);
+        assert_eq!(held_warning(&[round(7.0), round(294.0)]), None);
+        let warning = held_warning(&[round(294.0), round(22.0)]).expect("22 steps held warns");
+        assert!(warning.contains("only 22 steps") && !warning.contains('\n'), "{warning}");
+        assert_eq!(held_warning(&[round(HELD_WARNING_STEPS)]), None);
+    }
 }
