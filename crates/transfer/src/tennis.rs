@@ -202,7 +202,9 @@ impl TennisTransfer {
                 return bad(&format!("robot `{}`: max_joint_speed must be positive", r.arm.name));
             }
         }
-        if ![weights.position, weights.orientation, weights.action].iter().all(|w| *w >= 0.0 && w.is_finite()) {
+        let terms =
+            [weights.position, weights.orientation, weights.action, weights.ball_contact, weights.ball_velocity];
+        if !terms.iter().all(|w| *w >= 0.0 && w.is_finite()) {
             return bad("the term weights must be finite and >= 0");
         }
         if !(pairs.posture_noise >= 0.0 && pairs.reach_tolerance > 0.0 && pairs.pose_offset >= 0.0) {
@@ -235,7 +237,7 @@ impl TennisTransfer {
 
     /// Where the ball terms' columns start in a step of the teacher's path, if the loss has them
     /// (after [`PATH_WIDTH`] and the middle links').
-    pub(crate) fn strike_columns(&self) -> Option<std::ops::Range<usize>> {
+    pub(crate) fn strike_range(&self) -> Option<std::ops::Range<usize>> {
         let start = PATH_WIDTH + self.middle_links();
         self.weights.on_ball().then_some(start..start + STRIKE_WIDTH)
     }
@@ -262,7 +264,7 @@ impl TransferTask for TennisTransfer {
     /// [`PATH_WIDTH`], then with posture correspondence the teacher's absolute angles of the
     /// links the student's middle links follow, then with the ball terms the teacher's strike.
     fn path_width(&self) -> usize {
-        PATH_WIDTH + self.middle_links() + self.strike_columns().map_or(0, |c| c.len())
+        PATH_WIDTH + self.middle_links() + self.strike_range().map_or(0, |c| c.len())
     }
 
     /// One pair per visit; see [`TeacherVisits`].
@@ -294,7 +296,7 @@ impl TransferTask for TennisTransfer {
             let theta = fk.link_angles(q.clone()).slice([0..batch, 2..2 + middle]);
             wrapped_angle_distance(theta, column(PATH_WIDTH..PATH_WIDTH + middle)).mean_dim(1)
         });
-        let ball = self.strike_columns().zip(action.clone()).map(|(columns, a)| {
+        let ball = self.strike_range().zip(action.clone()).map(|(columns, a)| {
             // The step's joint speed (rad/s): the executed action times the limit.
             let speed = self.student_motion.action_scale() / self.student_motion.dt();
             let qdot = self.weights.clamp_gradient.clamp(a).mul_scalar(speed);

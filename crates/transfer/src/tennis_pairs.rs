@@ -63,6 +63,11 @@ impl TeacherVisits {
         self.len() == 0
     }
 
+    /// The bat strike of step `i` after visit `v`, if recorded.
+    fn strike(&self, v: usize, i: usize) -> Option<&BatStrike> {
+        self.strikes.get(v * self.horizon + i).and_then(Option::as_ref)
+    }
+
     fn check(&self) -> Result<(), String> {
         let n = self.len();
         let steps = self.horizon + 1;
@@ -123,8 +128,7 @@ pub(crate) fn build_pairs(
         let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
         teacher_states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
         for i in 0..=horizon {
-            let strike =
-                (i > 0).then(|| visits.strikes.get(v * visits.horizon + i - 1)).flatten().and_then(Option::as_ref);
+            let strike = (i > 0).then(|| visits.strike(v, i - 1)).flatten();
             teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i), strike));
         }
         poses.push(point.carry(teacher, q(0), student));
@@ -209,7 +213,7 @@ pub(crate) fn path_row(
         let posture = lead_posture(&task.teacher, q, &task.student, bat_point).q;
         row.extend(&student.link_angles(&posture)[2..2 + middle]);
     }
-    if task.strike_columns().is_some() {
+    if task.strike_range().is_some() {
         row.extend(strike_columns(strike, task.teacher_motion.dt()));
     }
     row.into_iter().map(|v| v as f32).collect()

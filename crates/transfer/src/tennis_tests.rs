@@ -302,7 +302,9 @@ fn mismatched_visits_and_settings_are_refused() {
     let err = TennisTransfer::new(robot(5.0), robot(0.0), DT, TennisWeights::default(), pairs.clone()).unwrap_err();
     assert!(err.to_string().contains("max_joint_speed"), "{err}");
     let negative = TennisWeights { orientation: -1.0, ..TennisWeights::default() };
-    assert!(TennisTransfer::new(robot(5.0), robot(5.0), DT, negative, pairs).is_err());
+    assert!(TennisTransfer::new(robot(5.0), robot(5.0), DT, negative, pairs.clone()).is_err());
+    let not_a_weight = TennisWeights { ball_velocity: f64::NAN, ..TennisWeights::default() };
+    assert!(TennisTransfer::new(robot(5.0), robot(5.0), DT, not_a_weight, pairs).is_err());
 }
 
 #[test]
