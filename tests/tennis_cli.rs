@@ -80,6 +80,10 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     let out_s = out.to_str().unwrap();
     let o = tsl(&["run", "--config", &small_config(), "--out", out_s]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // `tsl run` runs CoachGAN beside every student; this barely trained expert gives it no
+    // contact to learn from, which the run says and goes on.
+    let line = "warning: coachgan 3r: [coachgan]: the expert made no bat contact after the ball crossed";
+    assert!(stderr(&o).contains(line), "{}", stderr(&o));
 
     // The same run again: the same models and datasets, byte for byte.
     let again = dir.join("again");
@@ -263,7 +267,7 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let before = std::fs::read(out.join("expert/policy.json")).unwrap();
 
     // CoachGAN: the small config's barely trained expert never meets the ball after the line,
-    // and says so in one line; its settings are checked; it needs a Tennis config.
+    // and says so in one line; its settings are checked; a task without it says so.
     let err = stderr(&tsl(&["coachgan", "--student", "3r", "--config", &cfg, "--out", out_s]));
     assert!(err.contains("[coachgan]: the expert made no bat contact after the ball crossed line_x = 1"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
@@ -272,7 +276,10 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     assert!(err.contains("edited.toml") && err.contains("[coachgan]: line_x must be > 0"), "{err}");
     let circle = root().join("configs/circle-small.toml").to_string_lossy().into_owned();
     let err = stderr(&tsl(&["coachgan", "--student", "4r", "--config", &circle]));
-    assert!(err.contains("`tsl coachgan` needs a Tennis config"), "{err}");
+    assert!(
+        err.contains("circle-small.toml: field `task`: the circle task has no `tsl coachgan`"),
+        "{err}"
+    );
 
     // A 3R teacher's config does not take the 4R expert.
     let three = edited_config(&dir, &cfg, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.3, 0.3]");
@@ -332,8 +339,8 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     let err = stderr(&tsl(&["transfer", "--student", "3r", "--config", &more, "--out", out_s]));
     assert!(err.contains("[own_states] `games`: 9 replayed games, but [pool] plays only 4"), "{err}");
 
-    // Each command says which task it needs.
+    // A command of another task is refused, naming the config and its task.
     let circle = root().join("configs/circle-small.toml");
     let err = stderr(&tsl(&["train-expert", "--config", circle.to_str().unwrap(), "--out", out_s]));
-    assert!(err.contains("circle-small.toml") && err.contains("Tennis config"), "{err}");
+    assert!(err.contains("circle-small.toml: field `task`: the circle task has no `tsl train-expert`"), "{err}");
 }

@@ -1,14 +1,13 @@
 //! A person steering an arm live, one control step at a time: the model behind `tsl play`.
 //!
-//! A [`LiveScene`] holds the agents one can switch between, the state of the one in control, and
-//! (Circle) a ghost: the teacher driven by the same z from the same effector. It knows nothing of
-//! terminals or files: it takes [`LiveInput`]s and shows its [`LiveState`], which is what a
-//! recording stores and a replay compares exactly.
+//! A [`LiveScene`] holds the agents one can switch between and the state of the one in control.
+//! It knows nothing of terminals or files: it takes [`LiveInput`]s, shows its state as text, which
+//! is what a recording stores and a replay compares exactly, and describes itself as a
+//! [`Picture`] that the terminal draws.
 
 use serde::{Deserialize, Serialize};
 
-use crate::live_circle::{CircleLive, CircleState};
-use crate::live_tennis::{TennisLive, TennisLiveState};
+use crate::picture::{Picture, Window};
 
 /// What a person (or a script, or a replay) can do to a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -19,19 +18,11 @@ pub enum LiveInput {
         #[serde(deserialize_with = "exact_floats")]
         z: Vec<f64>,
     },
-    /// A new start (Circle) or a new serve (Tennis); the game in play is abandoned.
+    /// A new start (a new game, where the scene plays games; the game in play is abandoned).
     Reset,
-    /// Hand control to the agent called `agent`, from where the arm is (Circle) or with a new
-    /// serve (Tennis).
+    /// Hand control to the agent called `agent` (from where the arm is, or with a new game, as
+    /// the scene does it).
     Switch { agent: String },
-}
-
-/// The full state of a scene after an input: recorded per step and compared by a replay.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LiveState {
-    Circle(CircleState),
-    Tennis(TennisLiveState),
 }
 
 /// What a recording says of the session it holds, checked before a replay.
@@ -45,7 +36,7 @@ pub struct SessionHeader {
     pub config_hash: String,
     /// The seed of the starts and serves.
     pub seed: u64,
-    /// The agent in control at the start, and the ghost's presence (Circle).
+    /// The agent in control at the start, and whether a ghost (the teacher beside it) is drawn.
     pub agent: String,
     pub ghost: bool,
 }
@@ -54,10 +45,10 @@ pub struct SessionHeader {
 pub const SESSION_FORMAT: u32 = 1;
 
 /// One line of a recording after the header: the input and the state it led to.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Tick {
     pub input: LiveInput,
-    pub state: LiveState,
+    pub state: Box<serde_json::value::RawValue>,
 }
 
 /// A [`Tick`] read back: the state stays the text that was written, because serde_json's float
@@ -71,9 +62,9 @@ pub struct RecordedTick {
 }
 
 impl RecordedTick {
-    /// Whether `state` is, bit for bit, the recorded one.
-    pub fn matches(&self, state: &LiveState) -> bool {
-        serde_json::to_string(state).is_ok_and(|text| text == self.state.get())
+    /// Whether `state` (a scene's [`LiveScene::state_text`]) is, bit for bit, the recorded one.
+    pub fn matches(&self, state: &str) -> bool {
+        state == self.state.get()
     }
 }
 
@@ -85,66 +76,51 @@ fn exact_floats<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vec
         .collect()
 }
 
-/// Either task's live scene.
-#[derive(Debug)]
-pub enum LiveScene {
-    Circle(CircleLive),
-    Tennis(TennisLive),
+/// A scene a person steers live: the agents one can switch between and the state of the one in
+/// control. Each task implements it; the terminal of `tsl play` draws its [`Picture`] and records
+/// its state.
+pub trait LiveScene: std::any::Any {
+    /// The config's `task` value.
+    fn task(&self) -> &'static str;
+    /// Size of z.
+    fn latent_dim(&self) -> usize;
+    /// The control period (s).
+    fn dt(&self) -> f64;
+    /// The names of the agents one can switch between, in switching order.
+    fn agents(&self) -> Vec<String>;
+    /// The agent in control.
+    fn agent(&self) -> &str;
+    /// Control steps taken since the session started.
+    fn steps(&self) -> usize;
+    /// Applies one input whose code has the scene's size; an unknown agent is refused.
+    fn apply_input(&mut self, input: &LiveInput) -> Result<(), String>;
+    /// The full state as recorded: the JSON text `{"TASK": STATE}` ([`tagged_state`]).
+    fn state_text(&self) -> String;
+    /// Which part of the world the scene is seen through.
+    fn window(&self) -> Window;
+    /// What the scene looks like now, in the world window `x` by `y` (the terminal's [`Window`]
+    /// once fitted to its cells).
+    fn picture(&self, x: [f64; 2], y: [f64; 2]) -> Picture;
+    /// The panel's numbers; `games_goal` is the games asked for (`--games`).
+    fn numbers(&self, z: &[f64], games_goal: Option<usize>) -> Vec<String>;
+    /// The games that ended, for scenes that play games (a session stops at `--games`).
+    fn games_ended(&self) -> Option<usize> {
+        None
+    }
+    /// A line said when the session ends (the games played), if the scene has one.
+    fn closing_line(&self) -> Option<String> {
+        None
+    }
+    /// The scene itself, for the task that made it (saving its games).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
-impl LiveScene {
-    pub fn task(&self) -> &'static str {
-        match self {
-            Self::Circle(_) => "circle",
-            Self::Tennis(_) => "tennis",
-        }
-    }
-
-    /// Size of z.
-    pub fn latent_dim(&self) -> usize {
-        match self {
-            Self::Circle(s) => s.latent_dim(),
-            Self::Tennis(s) => s.latent_dim(),
-        }
-    }
-
-    /// The control period (s): Circle's `dt`, Tennis's 20 ms (50 Hz).
-    pub fn dt(&self) -> f64 {
-        match self {
-            Self::Circle(s) => s.dt(),
-            Self::Tennis(s) => s.dt(),
-        }
-    }
-
-    /// The names of the agents one can switch between, in switching order.
-    pub fn agents(&self) -> Vec<String> {
-        match self {
-            Self::Circle(s) => s.agents(),
-            Self::Tennis(s) => s.agents(),
-        }
-    }
-
-    /// The agent in control.
-    pub fn agent(&self) -> &str {
-        match self {
-            Self::Circle(s) => s.agent(),
-            Self::Tennis(s) => s.agent(),
-        }
-    }
-
+impl dyn LiveScene {
     /// The agent after the one in control (wrapping around).
     pub fn next_agent(&self) -> String {
         let names = self.agents();
         let at = names.iter().position(|n| n == self.agent()).unwrap_or(0);
         names[(at + 1) % names.len()].clone()
-    }
-
-    /// Control steps taken since the session started.
-    pub fn steps(&self) -> usize {
-        match self {
-            Self::Circle(s) => s.steps(),
-            Self::Tennis(s) => s.steps(),
-        }
     }
 
     /// Applies one input; an unknown agent or a code of the wrong size is refused.
@@ -154,27 +130,29 @@ impl LiveScene {
         {
             return Err(format!("z has {} entries; this scene's decoders take {}", z.len(), self.latent_dim()));
         }
-        match self {
-            Self::Circle(s) => s.apply(input),
-            Self::Tennis(s) => s.apply(input),
-        }
-    }
-
-    pub fn state(&self) -> LiveState {
-        match self {
-            Self::Circle(s) => LiveState::Circle(s.state()),
-            Self::Tennis(s) => LiveState::Tennis(s.state()),
-        }
+        self.apply_input(input)
     }
 }
 
+impl std::fmt::Debug for dyn LiveScene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} scene ({} in control)", self.task(), self.agent())
+    }
+}
+
+/// A scene's state as a recording holds it: `{"TASK": STATE}`, the text compared by a replay.
+pub fn tagged_state<S: Serialize>(task: &str, state: &S) -> String {
+    let key = serde_json::to_string(task).expect("a task name serialises");
+    format!("{{{key}:{}}}", serde_json::to_string(state).expect("a live state serialises"))
+}
+
 /// A seeded stream for the `resets`-th start of a session seeded with `seed`.
-pub(crate) fn start_rng(seed: u64, resets: u64) -> tsl_rng::Rng {
+pub fn start_rng(seed: u64, resets: u64) -> tsl_rng::Rng {
     tsl_rng::Rng::seed_from(seed).fork(resets)
 }
 
 /// The index of agent `name` among `names`, or an error listing them.
-pub(crate) fn agent_index(names: &[&str], name: &str) -> Result<usize, String> {
+pub fn agent_index(names: &[&str], name: &str) -> Result<usize, String> {
     names
         .iter()
         .position(|n| *n == name)

@@ -1,6 +1,6 @@
-//! `tsl`: the command line of the Task-Specific Loss toolkit. It parses arguments, loads the
-//! config and calls one pipeline function per subcommand; all the work lives in the library
-//! crates (see `tsl-pipeline`).
+//! `tsl`: the command line of the Task-Specific Loss toolkit. It parses arguments, opens the
+//! config through the registry of tasks (`tsl_cli::open`) and calls one method of the task's run
+//! per subcommand; all the work lives in the task folders and the library crates.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context as _, Result};
 use clap::{Args, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{Context, TaskRun, TennisRun, stages};
+use tsl_pipeline::{Overrides, SceneRequest, StudentJobs, TaskRun};
 
 /// Burn's CPU backends allocate a fresh output buffer for every tensor operation; with glibc's
 /// allocator each 1 MB buffer of a 4096 x 64 batch is a new mmap, page-faulted and zeroed, then
@@ -168,10 +168,13 @@ fn play(args: PlayArgs) -> Result<()> {
     use std::io::IsTerminal;
     use tsl_play::{Driver, PlayOptions};
     let run = open(&args.common)?;
-    if let Some(player) = &args.player {
-        tsl_pipeline::people::check_player(player)?;
-    }
-    let mut setup = run.live_scene(&args.agent, args.ghost.is_some(), args.teacher.as_deref())?;
+    let request = SceneRequest {
+        agent: &args.agent,
+        ghost: args.ghost.is_some(),
+        teacher: args.teacher.as_deref(),
+        player: args.player.as_deref(),
+    };
+    let mut setup = run.live_scene(request)?;
     let driver = match (&args.script, &args.replay) {
         (Some(path), _) => Driver::Script(path.clone()),
         (_, Some(path)) => Driver::Replay(path.clone()),
@@ -179,7 +182,7 @@ fn play(args: PlayArgs) -> Result<()> {
     };
     let headless = args.headless || (driver != Driver::Keyboard && !std::io::stdout().is_terminal());
     let options = PlayOptions { driver, record: args.record, headless, seconds: args.seconds, games: args.games };
-    let outcome = tsl_play::play(&mut setup.scene, &setup.header, &options)?;
+    let outcome = tsl_play::play(setup.scene.as_mut(), &setup.header, &options)?;
     eprintln!(
         "{} steps in {:.1} s; {} frames ({:.1} frames/s)",
         outcome.steps,
@@ -193,26 +196,21 @@ fn play(args: PlayArgs) -> Result<()> {
     if let Some(path) = &outcome.recording {
         eprintln!("wrote {}", path.display());
     }
-    if let tsl_assist::LiveScene::Tennis(t) = &setup.scene {
-        let contacts: Vec<String> = t.finished().iter().map(|g| g.bounces.to_string()).collect();
-        eprintln!(
-            "games: {} ended (wall contacts {}), {} abandoned",
-            contacts.len(),
-            contacts.join(" "),
-            t.abandoned()
-        );
+    if let Some(line) = setup.scene.closing_line() {
+        eprintln!("{line}");
     }
     if let Some(player) = &args.player {
         let driver = options.driver.name();
         // The session only reads the run folder; saving the games writes into it.
         let _lock = run.lock(&format!("play --player {player}"))?;
-        eprintln!("wrote {}", run.save_played(player, &setup.scene, driver)?.display());
+        eprintln!("wrote {}", run.save_played(player, setup.scene.as_ref(), driver)?.display());
     }
     Ok(())
 }
 
-fn open(common: &Common) -> Result<TaskRun> {
-    TaskRun::open(&common.config, common.out.as_deref(), common.seed, common.device)
+fn open(common: &Common) -> Result<Box<dyn TaskRun>> {
+    let overrides = Overrides { out: common.out.as_deref(), seed: common.seed, device: common.device };
+    tsl_cli::open(&common.config, overrides)
 }
 
 fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
@@ -220,24 +218,8 @@ fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
     Ok(())
 }
 
-fn print_training(r: &stages::ExpertTrainingRecord) {
-    eprintln!(
-        "expert: {} env steps in {:.1} s ({:.0} env steps/s), training return {:.1}",
-        r.env_steps,
-        r.train_s,
-        r.env_steps_per_s,
-        r.final_training_return.unwrap_or(f64::NAN)
-    );
-}
-
-fn print_expert(ctx: &Context<TennisRun>, report: &stages::ExpertReport) -> Result<()> {
-    print_json(report)?;
-    eprintln!("wrote {} and {}", ctx.dir.expert_report().display(), ctx.dir.root().join("plots").display());
-    Ok(())
-}
-
 /// Opens the run and takes its folder's writer lock, named after the command line.
-fn open_writer(common: &Common) -> Result<(TaskRun, tsl_artifacts::FolderLock)> {
+fn open_writer(common: &Common) -> Result<(Box<dyn TaskRun>, tsl_artifacts::FolderLock)> {
     let run = open(common)?;
     let command: Vec<String> = std::env::args().skip(1).collect();
     let lock = run.lock(&command.join(" "))?;
@@ -246,11 +228,11 @@ fn open_writer(common: &Common) -> Result<(TaskRun, tsl_artifacts::FolderLock)> 
 
 fn main_result() -> Result<()> {
     // A student's transfer that `tsl run` started ends with it.
-    stages::exit_with_parent();
+    tsl_pipeline::exit_with_parent();
     match Cli::parse().command {
         Command::TrainExpert { common, restart } => {
             let (run, _lock) = open_writer(&common)?;
-            print_training(&stages::train_expert(run.tennis("train-expert")?, restart)?)
+            eprintln!("{}", run.train_expert(restart)?);
         }
         Command::GenExpert(c) => {
             let (run, _lock) = open_writer(&c)?;
@@ -275,8 +257,10 @@ fn main_result() -> Result<()> {
         Command::Eval { common, student, expert } => {
             let (run, _lock) = open_writer(&common)?;
             if expert {
-                let ctx = run.tennis("eval --expert")?;
-                return print_expert(ctx, &stages::eval_expert(ctx)?);
+                let (report, line) = run.eval_expert()?;
+                print_json(&report)?;
+                eprintln!("{line}");
+                return Ok(());
             }
             print_json(&run.eval(student.as_deref())?)?;
             eprintln!("wrote {}", run.report_path().display());
@@ -286,18 +270,18 @@ fn main_result() -> Result<()> {
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
             let at_once = jobs.map_or(cores, usize::from);
             let students = if at_once == 1 {
-                stages::StudentJobs::InTurn
+                StudentJobs::InTurn
             } else {
                 let (key, line) = lock.lend();
                 let exe = std::env::current_exe().context("the path of this tsl binary")?;
-                stages::StudentJobs::Processes { exe, env: vec![(key.to_string(), line)], at_once }
+                StudentJobs::Processes { exe, env: vec![(key.to_string(), line)], at_once }
             };
             print_json(&run.run(&students)?)?;
             eprintln!("wrote {}", run.report_path().display());
         }
         Command::Play(args) => play(args)?,
         Command::Bench { device, steps, threads, json } => {
-            let result = tsl_pipeline::bench::run(device, steps, threads)?;
+            let result = tsl_cli::bench::run(device, steps, threads)?;
             if json {
                 println!("{}", serde_json::to_string(&result)?);
             } else {

@@ -19,11 +19,11 @@ pub struct DatasetMeta {
     pub state_dim: usize,
     pub action_dim: usize,
     pub config_hash: String,
-    /// Lengths of trajectories of varying length, in order (Tennis: one shot each); empty when
+    /// Lengths of trajectories of varying length, in order (e.g. one shot each); empty when
     /// all have `steps_per_trajectory` steps.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub segments: Vec<usize>,
-    /// One number per segment saying what it is (Tennis: the shot's impact height on the wall).
+    /// One number per segment saying what it is (e.g. the impact height of a shot).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub segment_labels: Vec<f64>,
 }
@@ -94,7 +94,7 @@ mod tests {
     #[test]
     fn save_load_round_trip_and_robot_check() {
         let meta = DatasetMeta {
-            task: "circle".into(),
+            task: "reach".into(),
             robot: "5r".into(),
             links: vec![0.2; 5],
             dt: 0.05,

@@ -1,5 +1,5 @@
 //! Pendulum-v1 with gymnasium's dynamics, as a [`VecEnv`] of N games: the standard smoke test
-//! that a continuous-control learner (PPO) works before it meets the Tennis task.
+//! that a continuous-control learner (PPO) works before it meets a task.
 //!
 //! Swing a pendulum up and hold it: observation `[cos th, sin th, thdot]`, one action in [-1, 1]
 //! scaled to a torque in [-2, 2], reward `-(angle_normalize(th)^2 + 0.1 thdot^2 + 0.001 u^2)`,

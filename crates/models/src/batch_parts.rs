@@ -26,7 +26,7 @@ use burn::tensor::Tensor;
 use rayon::prelude::*;
 
 use crate::ModelError;
-use crate::train::{StepLoss, StepValues};
+use crate::step_loss::{StepLoss, StepValues};
 
 /// The rows of a step's batch that one loss call covers: part `index` of `count` equal parts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 //! Flex backend calls, here without a graph, an allocation per operation or a dispatch).
 //!
 //! For training steps whose loss gradient with respect to the network's output is written by
-//! hand (the Tennis TSL in `tsl-transfer`): the caller runs [`DenseMlp::forward_trace`], computes
+//! hand (a task's analytic TSL step, `tsl_transfer::AnalyticLoss`): the caller runs [`DenseMlp::forward_trace`], computes
 //! d loss / d output itself, and [`DenseMlp::backward`] gives every layer's weight and bias
 //! gradient, which [`Mlp::gradients`](crate::Mlp::gradients) hands to Burn's optimiser. The
 //! products sum in another order than Burn's, so results match its autodiff to rounding (tested

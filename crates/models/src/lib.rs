@@ -33,6 +33,7 @@ mod grad_clip;
 mod mlp;
 mod optimizer_state;
 mod param_ids;
+mod step_loss;
 mod tensors;
 mod train;
 mod vae_training;
@@ -52,9 +53,8 @@ pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};
 pub use param_ids::{param_ids, with_param_ids};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{
-    OptimConfig, Parts, Progress, Silent, StepLoss, StepRecord, StepValues, Trainer, fit, fit_with_gradients,
-};
+pub use step_loss::{StepLoss, StepValues};
+pub use train::{OptimConfig, Parts, Progress, Silent, StepRecord, Trainer, fit, fit_with_gradients};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]

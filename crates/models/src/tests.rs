@@ -141,7 +141,7 @@ fn lr_schedule_is_cosine_to_the_final_ratio() {
 
 fn meta(robot: &str, shape: CvaeShape) -> CheckpointMeta {
     CheckpointMeta {
-        task: "circle".into(),
+        task: "reach".into(),
         robot: robot.into(),
         links: vec![0.2; 5],
         latent_dim: shape.latent_dim,
@@ -167,7 +167,7 @@ fn checkpoint_round_trip_and_checks() {
     let z = matrix(lcg_values(2 * 8, 6), 8, 2, &device);
     let s = matrix(lcg_values(5 * 8, 7), 8, 5, &device);
     let before = to_vec(vae.decoder().forward(z.clone(), s.clone()));
-    let expect = Expectation { task: Some("circle"), robot: Some("5r"), links: Some(&[0.2; 5]) };
+    let expect = Expectation { task: Some("reach"), robot: Some("5r"), links: Some(&[0.2; 5]) };
     let (decoder, loaded_meta) = load_decoder(&path, &expect, &device).unwrap();
     assert_eq!(loaded_meta.robot, "5r");
     assert_eq!(to_vec(decoder.forward(z.clone(), s.clone())), before);

@@ -9,7 +9,8 @@ use crate::ModelError;
 use crate::batch_parts::BatchPart;
 use crate::cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
 use crate::tensors::{gather_rows, matrix};
-use crate::train::{OptimConfig, Progress, StepLoss, StepRecord, fit};
+use crate::step_loss::StepLoss;
+use crate::train::{OptimConfig, Progress, StepRecord, fit};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -75,8 +76,8 @@ pub fn train_vae(
 }
 
 /// A decoder whose code is given rather than inferred (a supervised latent): row `i` of `data`
-/// comes with its code `codes[i]` (`[len, latent]`, e.g. a Tennis shot's standardised impact
-/// height), and the decoder learns D(z, s) -> a with z = code + `code_std` * eps, eps ~ N(0, I)
+/// comes with its code `codes[i]` (`[len, latent]`, e.g. a shot's standardised impact height)
+///, and the decoder learns D(z, s) -> a with z = code + `code_std` * eps, eps ~ N(0, I)
 /// (the smoothing noise makes nearby codes mean nearby behaviour). The loss is Eq. 1 with the
 /// fixed posterior N(code, code_std^2): its KL term does not depend on the weights and is kept for
 /// the loss curves only. `shape` gives the decoder's widths (its encoder widths are unused).

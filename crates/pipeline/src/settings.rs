@@ -50,12 +50,12 @@ impl<T: RunSettings> Loaded<T> {
     }
 }
 
-pub(crate) fn read_config(path: &Path) -> Result<String> {
+pub fn read_config(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the config", path.display()))
 }
 
 /// Deserialises with the key path in the error: `file:line: key.path: message`.
-pub(crate) fn parse_toml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+pub fn parse_toml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
     let line_of =
         |span: Option<std::ops::Range<usize>>| span.map(|s| text[..s.start.min(text.len())].lines().count().max(1));
     let deserializer = toml::Deserializer::parse(text).map_err(|e| {

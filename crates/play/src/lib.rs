@@ -54,7 +54,7 @@ pub struct PlayOptions {
     pub headless: bool,
     /// Stop after this many seconds (terminal only).
     pub seconds: Option<f64>,
-    /// Tennis: stop once this many games have ended.
+    /// Scenes that play games: stop once this many games have ended.
     pub games: Option<usize>,
 }
 
@@ -79,14 +79,14 @@ impl PlayOutcome {
 
 /// The scene plus what every input must also do: the recording and the replay's check.
 pub(crate) struct Session<'a> {
-    pub scene: &'a mut LiveScene,
+    pub scene: &'a mut dyn LiveScene,
     recorder: Option<Recorder>,
     games_goal: Option<usize>,
     replayed: usize,
 }
 
 impl<'a> Session<'a> {
-    fn new(scene: &'a mut LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<Self> {
+    fn new(scene: &'a mut dyn LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<Self> {
         let recorder = options.record.as_deref().map(|p| Recorder::create(p, header)).transpose()?;
         Ok(Self { scene, recorder, games_goal: options.games, replayed: 0 })
     }
@@ -95,7 +95,8 @@ impl<'a> Session<'a> {
     pub fn apply(&mut self, input: &LiveInput) -> Result<()> {
         self.scene.apply(input).map_err(|e| anyhow!("{e}"))?;
         if let Some(r) = &mut self.recorder {
-            r.tick(&Tick { input: input.clone(), state: self.scene.state() })?;
+            let state = serde_json::value::RawValue::from_string(self.scene.state_text())?;
+            r.tick(&Tick { input: input.clone(), state })?;
         }
         Ok(())
     }
@@ -103,11 +104,11 @@ impl<'a> Session<'a> {
     /// Applies a recorded tick and checks that the scene reached the recorded state.
     pub fn replay(&mut self, path: &std::path::Path, line: usize, tick: &RecordedTick) -> Result<()> {
         self.apply(&tick.input)?;
-        if !tick.matches(&self.scene.state()) {
+        if !tick.matches(&self.scene.state_text()) {
             bail!(
                 "{}: line {line}: field `state`: the replay reached {} instead of the recorded {}",
                 path.display(),
-                serde_json::to_string(&self.scene.state())?,
+                self.scene.state_text(),
                 tick.state.get()
             );
         }
@@ -115,10 +116,10 @@ impl<'a> Session<'a> {
         Ok(())
     }
 
-    /// The Tennis games asked for have been played.
+    /// The games asked for have been played.
     pub fn done(&self) -> bool {
-        match (self.games_goal, &*self.scene) {
-            (Some(goal), LiveScene::Tennis(t)) => t.finished().len() >= goal,
+        match (self.games_goal, self.scene.games_ended()) {
+            (Some(goal), Some(ended)) => ended >= goal,
             _ => false,
         }
     }
@@ -143,7 +144,7 @@ pub(crate) enum Queue {
 }
 
 impl Queue {
-    fn open(driver: &Driver, scene: &LiveScene, header: &SessionHeader) -> Result<Option<Self>> {
+    fn open(driver: &Driver, scene: &dyn LiveScene, header: &SessionHeader) -> Result<Option<Self>> {
         Ok(match driver {
             Driver::Keyboard => None,
             Driver::Script(path) => Some(Self::Script(read_script(path, scene.latent_dim())?.into_iter())),
@@ -175,7 +176,7 @@ impl Queue {
 
 /// Runs one session on `scene`; `header` goes at the top of a recording and is checked against a
 /// replayed one.
-pub fn play(scene: &mut LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<PlayOutcome> {
+pub fn play(scene: &mut dyn LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<PlayOutcome> {
     let mut queue = Queue::open(&options.driver, scene, header)?;
     if options.headless && queue.is_none() {
         bail!("--headless needs --script FILE or --replay FILE: the keyboard needs a terminal");

@@ -110,7 +110,7 @@ impl Recording {
 /// ```text
 /// # steps  z...        hold z for that many control steps
 /// 40  0.5 -0.2
-/// reset                a new start (Circle) or serve (Tennis)
+/// reset                a new start (or a new game)
 /// switch teacher       hand control to another agent
 /// ```
 pub fn read_script(path: &Path, latent: usize) -> Result<Vec<LiveInput>> {
@@ -122,7 +122,7 @@ pub fn read_script(path: &Path, latent: usize) -> Result<Vec<LiveInput>> {
         match words.as_slice() {
             [] => {}
             ["reset"] => inputs.push(LiveInput::Reset),
-            // Tennis agents' names have spaces (`student aim/3r`): the rest of the line.
+            // Agents' names may have spaces (`student aim/3r`): the rest of the line.
             ["switch", agent @ ..] if !agent.is_empty() => inputs.push(LiveInput::Switch { agent: agent.join(" ") }),
             [steps, codes @ ..] => {
                 let steps: usize = steps.parse().with_context(|| format!("{}: `{steps}` is not a step count", at()))?;
@@ -144,7 +144,18 @@ pub fn read_script(path: &Path, latent: usize) -> Result<Vec<LiveInput>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tsl_assist::{CircleState, LiveState};
+    use tsl_assist::tagged_state;
+
+    /// A scene's state as the arm scenes record it.
+    #[derive(serde::Serialize)]
+    struct ArmState {
+        agent: String,
+        q: Vec<f64>,
+    }
+
+    fn state(q1: f64) -> String {
+        tagged_state("arm", &ArmState { agent: "4r".into(), q: vec![0.1, q1] })
+    }
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("tsl-play-{}-{name}", std::process::id()));
@@ -156,7 +167,7 @@ mod tests {
     fn header() -> SessionHeader {
         SessionHeader {
             tsl_play: SESSION_FORMAT,
-            task: "circle".into(),
+            task: "arm".into(),
             config_hash: "abc".into(),
             seed: 3,
             agent: "4r".into(),
@@ -196,8 +207,9 @@ mod tests {
         let dir = scratch("record");
         let path = dir.join("r.jsonl");
         let mut recorder = Recorder::create(&path, &header()).unwrap();
-        let state = LiveState::Circle(CircleState { agent: "4r".into(), q: vec![0.1, 1.0 / 3.0], ghost_q: None });
-        let tick = Tick { input: LiveInput::Step { z: vec![0.30000000000000004, -0.1] }, state: state.clone() };
+        let recorded = state(1.0 / 3.0);
+        let raw = serde_json::value::RawValue::from_string(recorded.clone()).unwrap();
+        let tick = Tick { input: LiveInput::Step { z: vec![0.30000000000000004, -0.1] }, state: raw };
         recorder.tick(&tick).unwrap();
         assert!(!path.exists() && dir.join("r.jsonl.partial").exists(), "only the partial file while recording");
         assert_eq!(recorder.finish().unwrap(), path);
@@ -208,10 +220,8 @@ mod tests {
         let (line, read) = &recording.ticks[0];
         assert_eq!(*line, 2);
         assert_eq!(read.input, tick.input, "codes are read back bit for bit");
-        assert!(read.matches(&state));
-        let other =
-            LiveState::Circle(CircleState { agent: "4r".into(), q: vec![0.1, 1.0 / 3.0 + 1e-16], ghost_q: None });
-        assert!(!read.matches(&other));
+        assert!(read.matches(&recorded));
+        assert!(!read.matches(&state(1.0 / 3.0 + 1e-16)));
 
         recording.check(&header()).unwrap();
         let e = recording.check(&SessionHeader { seed: 4, ..header() }).unwrap_err().to_string();

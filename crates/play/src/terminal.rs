@@ -50,7 +50,7 @@ struct Keys {
 }
 
 impl Keys {
-    fn handle(&mut self, key: KeyEvent, scene: &LiveScene, keyboard: bool) {
+    fn handle(&mut self, key: KeyEvent, scene: &dyn LiveScene, keyboard: bool) {
         if key.kind == KeyEventKind::Release {
             return;
         }
@@ -66,7 +66,7 @@ impl Keys {
             }
             KeyCode::Char('0') | KeyCode::Char('c') => self.z.iter_mut().for_each(|v| *v = 0.0),
             code => {
-                // Circle: left/right move z[0], up/down z[1]; Tennis's one code: up/down.
+                // A 2-D z: left/right move z[0], up/down z[1]; a 1-D z: up/down.
                 let two = self.z.len() == 2;
                 let (axis, sign) = match code {
                     KeyCode::Up | KeyCode::Char('w') => (usize::from(two), 1.0),

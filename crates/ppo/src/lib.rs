@@ -1,5 +1,5 @@
 //! Proximal Policy Optimisation (clipped surrogate, GAE, CleanRL's continuous-action recipe)
-//! over any [`tsl_envs::VecEnv`]: how the Tennis expert is trained.
+//! over any [`tsl_envs::VecEnv`]: how a task's learned expert is trained.
 //!
 //! - [`PpoConfig`]: every hyper-parameter, CleanRL defaults.
 //! - [`Policy`] / [`DensePolicy`]: Gaussian actor with learned log-std and a critic; the dense

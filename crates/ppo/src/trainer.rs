@@ -12,7 +12,6 @@ use tsl_models::{
     BatchPart, Mlp, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
     term_gradients,
 };
-use tsl_rng::Rng;
 
 use crate::PpoError;
 use crate::buffer::RolloutBuffer;
@@ -21,6 +20,9 @@ use crate::config::PpoConfig;
 use crate::loss::{ActorTerms, LossWeights, actor_terms, normalize_advantages, objective, value_loss};
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
+use rollout::Games;
+
+mod rollout;
 
 /// A PPO learner: the policy, its optimiser and the running statistics.
 pub struct Ppo {
@@ -232,6 +234,46 @@ impl Ppo {
         progress: &mut dyn Progress,
     ) -> Result<TrainSummary, PpoError> {
         let c = self.config.clone();
+        self.check_env(env)?;
+        let total_updates = c.num_updates(env.num_envs());
+        let stop = total_updates.min(stop_update);
+        let mut games = self.start_games(env);
+        let start = Instant::now();
+        let (mut rollout_seconds, mut update_seconds) = (0.0, 0.0);
+        let first_steps = self.env_steps;
+        let seconds_before = self.train_seconds;
+        progress.begin(&self.label, total_updates);
+        while self.updates < stop {
+            let rollout_start = Instant::now();
+            self.collect_rollout(env, &mut games);
+            rollout_seconds += rollout_start.elapsed().as_secs_f64();
+            let update_start = Instant::now();
+            let last = self.update_policy(&mut games, total_updates)?;
+            update_seconds += update_start.elapsed().as_secs_f64();
+            self.updates += 1;
+            self.train_seconds = seconds_before + start.elapsed().as_secs_f64();
+            self.record_update(&games, &last, first_steps, start, progress);
+            if let Some(path) = checkpoint
+                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == stop)
+            {
+                self.save(path)?;
+            }
+        }
+        progress.end();
+        let (mean_return, mean_length) = means(&games.recent);
+        Ok(TrainSummary {
+            env_steps: self.env_steps,
+            updates: self.updates,
+            seconds: start.elapsed().as_secs_f64(),
+            rollout_seconds,
+            update_seconds,
+            mean_return,
+            mean_length,
+        })
+    }
+
+    /// Refuses an environment whose widths or game count do not fit the policy and its scaler.
+    fn check_env<E: VecEnv>(&self, env: &E) -> Result<(), PpoError> {
         let (n, od, ad) = (env.num_envs(), env.obs_dim(), env.action_dim());
         if od != self.policy.obs_dim() || ad != self.policy.action_dim() {
             return Err(PpoError::Mismatch(format!(
@@ -245,137 +287,63 @@ impl Ppo {
         {
             return Err(PpoError::Mismatch(format!("{n} games, the reward scaler has {}", s.returns.len())));
         }
-        let total_updates = c.num_updates(n);
-        let stop = total_updates.min(stop_update);
-        let mb_size = c.minibatch_size(n);
+        Ok(())
+    }
+
+    /// `update_epochs` passes of minibatches over the rollout just collected, at the schedule's
+    /// learning rate (stopping early past `target_kl`); returns the last minibatch's numbers.
+    fn update_policy(&mut self, games: &mut Games, total_updates: usize) -> Result<MinibatchStats, PpoError> {
+        let c = self.config.clone();
         let weights = LossWeights {
             clip: c.clip_coef,
             clip_value: c.clip_value_loss,
             value_coef: c.value_coef,
             entropy_coef: c.entropy_coef,
         };
-        let stream = Rng::seed_from(c.seed).fork(self.env_steps as u64);
-        let mut rng = stream.fork(1);
-        let mut obs = vec![0.0; n * od];
-        env.reset(stream.fork(2).next_u64(), &mut obs);
-        let mut norm_obs = obs.clone();
-        self.observe(&mut norm_obs);
-        let mut out = StepOutput::new(n, od);
-        let mut buffer = RolloutBuffer::new(c.num_steps, n, od, ad);
-        let mut clipped = vec![0.0; n * ad];
-        let mut final_rows = Vec::new();
-        let (mut ep_return, mut ep_len) = (vec![0.0f64; n], vec![0usize; n]);
-        let mut recent: VecDeque<(f64, usize)> = VecDeque::with_capacity(100);
-        let mut order: Vec<usize> = (0..buffer.len()).collect();
-        let start = Instant::now();
-        let (mut rollout_seconds, mut update_seconds) = (0.0, 0.0);
-        let first_steps = self.env_steps;
-        let seconds_before = self.train_seconds;
-        progress.begin(&self.label, total_updates);
-        while self.updates < stop {
-            let rollout_start = Instant::now();
-            let dense = self.policy.dense();
-            for t in 0..c.num_steps {
-                let rows = buffer.rows(t);
-                buffer.obs[rows.start * od..rows.end * od].copy_from_slice(&norm_obs);
-                dense.sample(
-                    &norm_obs,
-                    &mut rng,
-                    &mut buffer.actions[rows.start * ad..rows.end * ad],
-                    &mut clipped,
-                    &mut buffer.log_probs[rows.clone()],
-                    &mut buffer.values[rows.clone()],
-                );
-                env.step(&clipped, &mut out);
-                self.env_steps += n;
-                for i in 0..n {
-                    ep_return[i] += f64::from(out.rewards[i]);
-                    ep_len[i] += 1;
-                    if out.terminated[i] || out.truncated[i] {
-                        if recent.len() == 100 {
-                            recent.pop_front();
-                        }
-                        recent.push_back((std::mem::take(&mut ep_return[i]), std::mem::take(&mut ep_len[i])));
-                    }
+        let mb_size = c.minibatch_size(games.num_envs);
+        let lr = c.lr_at(self.updates, total_updates);
+        let critic_only = self.updates < c.critic_warmup_updates;
+        let mut last = MinibatchStats::default();
+        'epochs: for _ in 0..c.update_epochs {
+            games.rng.shuffle(&mut games.order);
+            for mb in games.order.chunks_exact(mb_size) {
+                last = self.minibatch_step(&games.buffer, mb, &weights, lr, critic_only)?;
+                if c.target_kl.is_some_and(|k| f64::from(last.approx_kl) > k) {
+                    break 'epochs;
                 }
-                let rewards = &mut buffer.rewards[rows.clone()];
-                rewards.copy_from_slice(&out.rewards);
-                if let Some(s) = &mut self.reward_scaler {
-                    s.scale(rewards, |i| out.terminated[i] || out.truncated[i], c.gamma, c.reward_clip);
-                }
-                // Truncated games bootstrap from the value of their last observation.
-                final_rows.clear();
-                let cut: Vec<usize> = (0..n).filter(|&i| out.truncated[i] && !out.terminated[i]).collect();
-                if !cut.is_empty() {
-                    final_rows.extend_from_slice(&gather_rows(&out.final_obs, od, &cut));
-                    if let Some(norm) = &self.obs_norm {
-                        norm.normalize(&mut final_rows, c.obs_clip);
-                    }
-                    for (&i, v) in cut.iter().zip(dense.values(&final_rows)) {
-                        rewards[i] += (c.gamma * f64::from(v)) as f32;
-                    }
-                }
-                for (d, i) in buffer.dones[rows].iter_mut().zip(0..n) {
-                    *d = out.terminated[i] || out.truncated[i];
-                }
-                norm_obs.copy_from_slice(&out.obs);
-                self.observe(&mut norm_obs);
-            }
-            buffer.compute_gae(&dense.values(&norm_obs), c.gamma, c.gae_lambda);
-
-            rollout_seconds += rollout_start.elapsed().as_secs_f64();
-            let update_start = Instant::now();
-            let lr = c.lr_at(self.updates, total_updates);
-            let critic_only = self.updates < c.critic_warmup_updates;
-            let mut last = MinibatchStats::default();
-            'epochs: for _ in 0..c.update_epochs {
-                rng.shuffle(&mut order);
-                for mb in order.chunks_exact(mb_size) {
-                    last = self.minibatch_step(&buffer, mb, &weights, lr, critic_only)?;
-                    if c.target_kl.is_some_and(|k| f64::from(last.approx_kl) > k) {
-                        break 'epochs;
-                    }
-                }
-            }
-            update_seconds += update_start.elapsed().as_secs_f64();
-            self.updates += 1;
-            self.train_seconds = seconds_before + start.elapsed().as_secs_f64();
-            let (mean_return, mean_length) = means(&recent);
-            let finite = |v: f64| v.is_finite().then_some(v);
-            self.history.push(UpdateRecord {
-                update: self.updates,
-                env_steps: self.env_steps,
-                seconds: self.train_seconds,
-                mean_return: finite(mean_return),
-                mean_length: finite(mean_length),
-                policy_loss: f64::from(last.policy),
-                value_loss: f64::from(last.value),
-                entropy: f64::from(last.entropy),
-                approx_kl: f64::from(last.approx_kl),
-            });
-            let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
-            progress.message(&format!(
-                "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s)",
-                self.env_steps, last.entropy, last.approx_kl
-            ));
-            progress.step(self.updates - 1, f64::from(last.total));
-            if let Some(path) = checkpoint
-                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == stop)
-            {
-                self.save(path)?;
             }
         }
-        progress.end();
-        let (mean_return, mean_length) = means(&recent);
-        Ok(TrainSummary {
+        Ok(last)
+    }
+
+    /// Keeps the update's numbers in the history and reports them.
+    fn record_update(
+        &mut self,
+        games: &Games,
+        last: &MinibatchStats,
+        first_steps: usize,
+        start: Instant,
+        progress: &mut dyn Progress,
+    ) {
+        let (mean_return, mean_length) = means(&games.recent);
+        let finite = |v: f64| v.is_finite().then_some(v);
+        self.history.push(UpdateRecord {
+            update: self.updates,
             env_steps: self.env_steps,
-            updates: self.updates,
-            seconds: start.elapsed().as_secs_f64(),
-            rollout_seconds,
-            update_seconds,
-            mean_return,
-            mean_length,
-        })
+            seconds: self.train_seconds,
+            mean_return: finite(mean_return),
+            mean_length: finite(mean_length),
+            policy_loss: f64::from(last.policy),
+            value_loss: f64::from(last.value),
+            entropy: f64::from(last.entropy),
+            approx_kl: f64::from(last.approx_kl),
+        });
+        let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        progress.message(&format!(
+            "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s)",
+            self.env_steps, last.entropy, last.approx_kl
+        ));
+        progress.step(self.updates - 1, f64::from(last.total));
     }
 
     /// Updates the observation statistics with raw `obs` (unless frozen) and normalises it in place.

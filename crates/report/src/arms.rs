@@ -12,7 +12,7 @@ use crate::frame::{Area, Axes, Chart, MARGIN, TITLE_H, chart_frame, colour, svg_
 
 mod geometry;
 mod legend;
-pub(crate) use geometry::clip_polyline;
+pub use geometry::clip_polyline;
 use geometry::validate;
 use legend::{LEGEND_ROW_H, draw_legend_strip, layout_legend, legend_entries};
 

@@ -15,6 +15,6 @@ pub enum ReportError {
 }
 
 /// Maps any displayable backend error to [`ReportError::Draw`] for `what`.
-pub(crate) fn draw_err<E: std::fmt::Display>(what: &str) -> impl Fn(E) -> ReportError + '_ {
+pub fn draw_err<E: std::fmt::Display>(what: &str) -> impl Fn(E) -> ReportError + '_ {
     move |e| ReportError::Draw { what: what.to_string(), reason: e.to_string() }
 }

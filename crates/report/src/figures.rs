@@ -1,6 +1,5 @@
 //! Charts as SVG documents (640x420): line charts, scatter plots, histograms, bar charts,
-//! curves with bands, grouped box plots, heat maps and the Tennis task's impact distribution, all drawn
-//! on the common chart frame (`frame.rs`).
+//! curves with bands, grouped box plots, heat maps, all drawn on the common chart frame (`frame.rs`).
 
 use plotters::coord::ranged1d::{Ranged, SegmentValue};
 use plotters::coord::types::RangedCoordf64;
@@ -15,15 +14,13 @@ use crate::frame::{
 
 mod bands;
 pub use bands::{Band, curves_with_bands};
-mod boxes;
+pub mod boxes;
 mod grouped;
 pub use grouped::{BoxGroup, grouped_box_plot};
 mod heat;
 pub use heat::{HeatGrid, Overlay, heat_map};
 mod histogram;
 pub use histogram::{HistogramSeries, bin_counts, histogram};
-mod tennis;
-pub use tennis::{ImpactSet, impact_distribution};
 
 /// Charts of this module placed side by side in one SVG document (each keeps its own size; the
 /// document is as wide as their sum and as high as the highest). Anything but this module's

@@ -12,17 +12,17 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::error::{ReportError, draw_err};
 
 /// Size of every chart.
-pub(crate) const SIZE: (u32, u32) = (640, 420);
+pub const SIZE: (u32, u32) = (640, 420);
 /// Height of the title strip above a chart frame.
-pub(crate) const TITLE_H: u32 = 30;
+pub const TITLE_H: u32 = 30;
 /// Margin around the plotting area of a frame.
-pub(crate) const MARGIN: u32 = 10;
+pub const MARGIN: u32 = 10;
 
-pub(crate) type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
-pub(crate) type Chart<'b, X, Y> = ChartContext<'b, SVGBackend<'b>, Cartesian2d<X, Y>>;
+pub type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+pub type Chart<'b, X, Y> = ChartContext<'b, SVGBackend<'b>, Cartesian2d<X, Y>>;
 
 /// A fixed palette (Tableau 10): index `i` gives the same colour in every figure.
-pub(crate) fn colour(i: usize) -> RGBColor {
+pub fn colour(i: usize) -> RGBColor {
     const PALETTE: [(u8, u8, u8); 10] = [
         (31, 119, 180),
         (255, 127, 14),
@@ -41,7 +41,7 @@ pub(crate) fn colour(i: usize) -> RGBColor {
 
 /// A compact number for tick labels: at most four significant digits, exponent form for
 /// very small or large magnitudes.
-pub(crate) fn fmt_num(v: f64) -> String {
+pub fn fmt_num(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 || !v.is_finite() {
         return if v.is_finite() { "0".into() } else { v.to_string() };
@@ -55,12 +55,12 @@ pub(crate) fn fmt_num(v: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
-pub(crate) fn fmt_tick(v: &f64) -> String {
+pub fn fmt_tick(v: &f64) -> String {
     fmt_num(*v)
 }
 
 /// Axis labels, tick formatters and label-area sizes of a frame.
-pub(crate) struct Axes<'f, XV, YV> {
+pub struct Axes<'f, XV, YV> {
     pub x_label: &'f str,
     pub y_label: &'f str,
     pub x_fmt: &'f dyn Fn(&XV) -> String,
@@ -75,7 +75,7 @@ pub(crate) struct Axes<'f, XV, YV> {
 
 impl<'f, XV, YV> Axes<'f, XV, YV> {
     /// Axes with the given labels and tick formatters and the default sizes.
-    pub(crate) fn new(
+    pub fn new(
         x_label: &'f str,
         y_label: &'f str,
         x_fmt: &'f dyn Fn(&XV) -> String,
@@ -87,14 +87,14 @@ impl<'f, XV, YV> Axes<'f, XV, YV> {
 
 impl<'f> Axes<'f, f64, f64> {
     /// Two numeric axes with the default sizes.
-    pub(crate) fn numeric(x_label: &'f str, y_label: &'f str) -> Self {
+    pub fn numeric(x_label: &'f str, y_label: &'f str) -> Self {
         Axes::new(x_label, y_label, &fmt_tick, &fmt_tick)
     }
 }
 
 /// The common frame of every chart: a title strip on top of `area`, then axes with tick
 /// labels, axis descriptions and a light mesh. Returns the chart to draw series on.
-pub(crate) fn chart_frame<'b, X, Y>(
+pub fn chart_frame<'b, X, Y>(
     area: &Area<'b>,
     title: &str,
     axes: &Axes<'_, X::Value, Y::Value>,
@@ -141,7 +141,7 @@ where
 }
 
 /// Runs `draw` on a white SVG canvas of `size` and returns the document.
-pub(crate) fn svg_document(
+pub fn svg_document(
     what: &str,
     size: (u32, u32),
     draw: impl FnOnce(&Area) -> Result<(), ReportError>,
@@ -157,7 +157,7 @@ pub(crate) fn svg_document(
 }
 
 /// The range of `values` widened by `pad` of its span on each side (or by a unit if flat).
-pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> Range<f64> {
+pub fn padded(lo: f64, hi: f64, pad: f64) -> Range<f64> {
     let span = hi - lo;
     if span > 0.0 {
         lo - pad * span..hi + pad * span
@@ -167,19 +167,19 @@ pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> Range<f64> {
     }
 }
 
-pub(crate) fn min_max(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub fn min_max(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     values.fold(None, |acc, v| match acc {
         None => Some((v, v)),
         Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
     })
 }
 
-pub(crate) fn draw_legend<X: Ranged, Y: Ranged>(chart: &mut Chart<'_, X, Y>, what: &str) -> Result<(), ReportError> {
+pub fn draw_legend<X: Ranged, Y: Ranged>(chart: &mut Chart<'_, X, Y>, what: &str) -> Result<(), ReportError> {
     draw_legend_at(chart, SeriesLabelPosition::UpperRight, what)
 }
 
 /// The legend of every chart, at `position` (where the chart's data leaves room).
-pub(crate) fn draw_legend_at<X: Ranged, Y: Ranged>(
+pub fn draw_legend_at<X: Ranged, Y: Ranged>(
     chart: &mut Chart<'_, X, Y>,
     position: SeriesLabelPosition,
     what: &str,
@@ -194,37 +194,37 @@ pub(crate) fn draw_legend_at<X: Ranged, Y: Ranged>(
         .map_err(draw_err(what))
 }
 
-/// Helpers shared by the figure tests.
-#[cfg(test)]
-pub(crate) mod testing {
+/// Helpers shared by the figure tests (of this crate and of the tasks' figures).
+#[doc(hidden)]
+pub mod testing {
     use plotters::style::RGBColor;
 
     /// Writes a figure the tests drew under the temp dir's `report-examples/`, to look at.
-    pub(crate) fn save_example(name: &str, svg: &str) {
+    pub fn save_example(name: &str, svg: &str) {
         let dir = std::env::temp_dir().join("report-examples");
         std::fs::create_dir_all(&dir).expect("create the examples folder");
         std::fs::write(dir.join(name), svg).expect("write example");
     }
 
     /// The SVG attributes of a fill of colour `c` at `opacity`.
-    pub(crate) fn fill(c: RGBColor, opacity: &str) -> String {
+    pub fn fill(c: RGBColor, opacity: &str) -> String {
         format!("opacity=\"{opacity}\" fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2)
     }
 
     /// The `tag` elements whose attributes contain `attrs`.
-    pub(crate) fn count(svg: &str, tag: &str, attrs: &str) -> usize {
+    pub fn count(svg: &str, tag: &str, attrs: &str) -> usize {
         svg.split(tag).skip(1).filter(|t| t.split('>').next().unwrap().contains(attrs)).count()
     }
 
     /// The text contents of the SVG's <text> elements.
-    pub(crate) fn texts(svg: &str) -> Vec<String> {
+    pub fn texts(svg: &str) -> Vec<String> {
         svg.split("<text")
             .skip(1)
             .filter_map(|t| Some(t.split_once('>')?.1.split_once("</text>")?.0.to_string()))
             .collect()
     }
 
-    pub(crate) fn assert_svg_with(svg: &str, words: &[&str]) {
+    pub fn assert_svg_with(svg: &str, words: &[&str]) {
         assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{}", &svg[..80.min(svg.len())]);
         let texts = texts(svg);
         for w in words {

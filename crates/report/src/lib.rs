@@ -4,13 +4,10 @@
 //! - [`figures`]: line charts (optionally log-y), scatter plots, overlaid histograms with
 //!   marker lines, bar charts with error bars, curves with translucent bands (such as a mean
 //!   with its p25-p75 band against z), grouped box plots with a box per series side by side in
-//!   each category (Fig. 13 of the paper: contacts per game of each agent against each player),
-//!   and the Tennis task's impact heights against target heights (box plots over jittered
-//!   shots, Fig. 11 right of the paper), all 640x420 SVG;
+//!   each category (e.g. a score per game of each agent against each player), all 640x420 SVG
+//!   on the common chart frame ([`frame`], which the tasks' own figures draw on too);
 //! - [`arms`]: grids of planar robot arm drawings with a shared, equal-aspect world window
 //!   (teacher and student configurations, Fig. 10 of the paper);
-//! - [`tennis`]: one drawn game of the Tennis task (arm poses with the bat, ball path, wall,
-//!   target and impacts) in equal-aspect world coordinates;
 //! - [`html`]: a self-contained HTML report page referring to the SVG files.
 //!
 //! The crate depends on nothing else of the project: callers pass plain numbers and get
@@ -21,17 +18,15 @@
 pub mod arms;
 pub mod error;
 pub mod figures;
-mod frame;
+pub mod frame;
 pub mod html;
 pub mod stats;
-pub mod tennis;
 
 pub use arms::{Arc, ArmDrawing, ArmPanel, arm_grid, arm_grid_with_arcs};
 pub use error::ReportError;
 pub use figures::{
-    Band, BoxGroup, HeatGrid, HistogramSeries, ImpactSet, Overlay, Series, bar_chart, bin_counts, curves_with_bands,
-    grouped_box_plot, heat_map, histogram, impact_distribution, line_chart, scatter, side_by_side,
+    Band, BoxGroup, HeatGrid, HistogramSeries, Overlay, Series, bar_chart, bin_counts, curves_with_bands,
+    grouped_box_plot, heat_map, histogram, line_chart, scatter, side_by_side,
 };
 pub use html::{Report, escape_html};
 pub use stats::{Percentiles, mean, median, percentiles, quantile, spearman};
-pub use tennis::{TennisDrawing, tennis_game};

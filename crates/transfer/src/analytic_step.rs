@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use tsl_models::{BatchPart, Decoder, DenseMlp, LayerWeights, ModelError, StepValues, add_layer_gradients};
 
-use crate::task::StartPool;
+use crate::start_pool::StartPool;
 
 /// How a transfer step's gradient is taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -1,8 +1,9 @@
-//! How joint angles move under an action: the step of both tasks, in plain Rust (rollouts of the
-//! frozen teacher, the drift evaluation) and on tensors (the student's differentiable step).
+//! How joint angles move under an action, in plain Rust (rollouts of the frozen teacher, the
+//! evaluations) and on tensors (the student's differentiable step).
 //!
-//! Circle commands joint speeds directly: q' = q + dt a. Tennis clamps each action to [-1, 1] and
-//! scales it by the robot's joint-speed limit, as its environment does:
+//! A robot either takes its actions as joint speeds directly: q' = q + dt a, or, as an
+//! environment with speed limits does, clamps each action to [-1, 1] and scales it by the
+//! robot's joint-speed limit:
 //! q' = q + dt * clamp(a, -1, 1) * max_joint_speed. The tensor version uses Burn's `clamp`,
 //! whose gradient is zero outside [-1, 1] (a saturated command does not move the arm, so a
 //! small change of it does not either).
@@ -29,7 +30,7 @@ impl JointMotion {
     pub fn apply(&self, q: &mut [f64], action: &[f32]) {
         assert_eq!(q.len(), action.len(), "one action per joint");
         match *self {
-            // Written as before the enum existed, so Circle rollouts keep their exact values.
+            // Written as before the enum existed, so velocity rollouts keep their exact values.
             Self::Velocity { dt } => q.iter_mut().zip(action).for_each(|(q, a)| *q += dt * f64::from(*a)),
             Self::Limited { dt, max_joint_speed } => {
                 q.iter_mut().zip(action).for_each(|(q, a)| *q += dt * (f64::from(a.clamp(-1.0, 1.0)) * max_joint_speed))

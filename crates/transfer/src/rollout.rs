@@ -66,7 +66,7 @@ fn decode_with<'a>(
 }
 
 /// [`decode_rollout`] split over the cores by rows.
-pub(crate) fn parallel_rollout(
+pub fn parallel_rollout(
     decoder: &DenseMlp,
     starts: &[f64],
     codes: &[f32],
@@ -81,7 +81,7 @@ pub(crate) fn parallel_rollout(
 }
 
 /// [`decode_steered`] split over the cores by rows.
-pub(crate) fn parallel_steered(
+pub fn parallel_steered(
     decoder: &DenseMlp,
     starts: &[f64],
     codes: &[Vec<f32>],
@@ -115,7 +115,7 @@ fn parallel_rows(
 }
 
 /// Maps `f` over `items` on every core, keeping order; the first error wins.
-pub(crate) fn parallel_map<T: Sync, R: Send, E: Send>(
+pub fn parallel_map<T: Sync, R: Send, E: Send>(
     items: &[T],
     f: impl Fn(usize, &T) -> Result<R, E> + Sync,
 ) -> Result<Vec<R>, E> {

@@ -11,7 +11,8 @@ use tsl_rng::Rng;
 
 use crate::TransferError;
 use crate::analytic_step::{AnalyticLoss, GradientKind, analytic_gradients};
-use crate::task::{StartPool, TransferTask};
+use crate::start_pool::StartPool;
+use crate::task::TransferTask;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -61,7 +61,7 @@ fn clip_segment(a: (f64, f64), b: (f64, f64), w: [f64; 4]) -> Option<(f64, f64)>
 }
 
 /// The pieces of a polyline that lie inside the window `[x0, x1, y0, y1]`.
-pub(crate) fn clip_polyline(points: &[(f64, f64)], w: [f64; 4]) -> Vec<Vec<(f64, f64)>> {
+pub fn clip_polyline(points: &[(f64, f64)], w: [f64; 4]) -> Vec<Vec<(f64, f64)>> {
     let lerp = |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
     let (mut pieces, mut piece) = (Vec::new(), Vec::new());
     for seg in points.windows(2) {

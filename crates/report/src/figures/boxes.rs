@@ -1,6 +1,6 @@
 //! What the box plots of the crate share: the box statistics, the deterministic jitter of
-//! the dots and the drawing of one box over its dots, so that the Tennis impact boxes and the
-//! grouped box plot read the same way.
+//! the dots and the drawing of one box over its dots, so that every box plot of the
+//! workspace (the grouped one here, a task's own) reads the same way.
 
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
@@ -11,18 +11,18 @@ use crate::frame::Chart;
 use crate::stats::quantile;
 
 /// Opacity of the box fill: light enough for the dots to show through.
-pub(super) const BOX_FILL: f64 = 0.15;
+pub const BOX_FILL: f64 = 0.15;
 /// Opacity of the dots of the individual values.
-pub(super) const DOT: f64 = 0.35;
+pub const DOT: f64 = 0.35;
 
 /// p10, p25, p50, p75 and p90 of a slice sorted ascending.
-pub(super) fn box_stats(sorted: &[f64]) -> [f64; 5] {
+pub fn box_stats(sorted: &[f64]) -> [f64; 5] {
     [0.1, 0.25, 0.5, 0.75, 0.9].map(|q| quantile(sorted, q))
 }
 
 /// A deterministic jitter in [-1, 1) for the `i`-th point (the golden-ratio sequence, so that
 /// any prefix of the points spreads evenly).
-pub(super) fn jitter(i: usize) -> f64 {
+pub fn jitter(i: usize) -> f64 {
     let u = (0.5 + i as f64 * 0.618_033_988_749_895).fract();
     2.0 * u - 1.0
 }
@@ -31,7 +31,7 @@ pub(super) fn jitter(i: usize) -> f64 {
 /// colour `c`: a light fill from p25 to p75, the values as dots jittered across 80 % of the
 /// box, the box outline, a dark median line and whiskers from p10 to p90 with caps. The dots
 /// come before the outline and the median so that a crowd of dots cannot hide them.
-pub(super) fn draw_box<X: Ranged<ValueType = f64>>(
+pub fn draw_box<X: Ranged<ValueType = f64>>(
     chart: &mut Chart<'_, X, RangedCoordf64>,
     centre: f64,
     half: f64,
@@ -61,7 +61,7 @@ pub(super) fn draw_box<X: Ranged<ValueType = f64>>(
 
 /// A legend entry without anything drawn on the chart: plotters attaches legend entries to
 /// series, and an empty series lets a figure list its entries in the order it wants.
-pub(super) fn legend_entry<'b, X, E, F>(
+pub fn legend_entry<'b, X, E, F>(
     chart: &mut Chart<'b, X, RangedCoordf64>,
     label: &str,
     sample: F,

@@ -1,0 +1,58 @@
+//! What a live scene looks like, in world coordinates: lines, points, discs and labels in layers,
+//! and the window they are seen through. The terminal of `tsl play` draws it; the scene never
+//! meets a terminal.
+
+/// The colours a picture uses (the terminal's named ones).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Colour {
+    Yellow,
+    Red,
+    Green,
+    Magenta,
+    Cyan,
+    White,
+    Gray,
+    DarkGray,
+    LightRed,
+    LightGreen,
+    LightYellow,
+}
+
+/// One thing drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A polyline through the points.
+    Line { points: Vec<[f64; 2]>, colour: Colour },
+    /// Single points.
+    Points { points: Vec<[f64; 2]>, colour: Colour },
+    /// A round outline.
+    Disc { centre: [f64; 2], radius: f64, colour: Colour },
+    /// Text whose left end is at `at`.
+    Label { at: [f64; 2], text: String, colour: Colour },
+    /// What follows is drawn over what came before.
+    Layer,
+}
+
+/// Which part of the world the window shows: its height (world units) and either its centre or,
+/// for scenes with a wall at one side, its right edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Window {
+    Centred { centre: [f64; 2], height: f64 },
+    RightEdge { right: f64, centre_y: f64, height: f64 },
+}
+
+/// A scene's frame: title, shapes, and the keys that move z (for the help line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Picture {
+    pub title: String,
+    pub shapes: Vec<Shape>,
+    pub keys: &'static str,
+}
+
+impl Picture {
+    /// An arm: its links as a polyline through `joints`, the joints as points.
+    pub fn arm(shapes: &mut Vec<Shape>, joints: &[[f64; 2]], link: Colour, joint: Colour) {
+        shapes.push(Shape::Line { points: joints.to_vec(), colour: link });
+        shapes.push(Shape::Points { points: joints.to_vec(), colour: joint });
+    }
+}

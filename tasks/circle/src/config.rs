@@ -1,0 +1,237 @@
+//! The Circle run's TOML configuration (`task = "circle"`): every setting of the run. How configs
+//! are read and checked is in [`crate::settings`].
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use serde::{Deserialize, Serialize};
+use tsl_envs::Arm;
+use crate::env::{CircleExpert, CircleTask};
+use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
+use tsl_transfer::{HandConfig, TransferConfig};
+use crate::transfer::{PoolConfig, PoolSteering};
+
+use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// "circle" (a Tennis run has its own config, [`TennisRun`]).
+    pub task: String,
+    pub seed: u64,
+    #[serde(default)]
+    pub device: DeviceKind,
+    /// Default output folder of the run.
+    pub out: PathBuf,
+    pub circle: CircleTask,
+    pub teacher: TeacherRobot,
+    pub expert: CircleExpert,
+    pub teacher_training: VaeTrainingConfig,
+    pub transfer: TransferConfig,
+    pub pool: PoolConfig,
+    pub eval: EvalConfig,
+    /// Students by name: `[students.4r] links = [...]`.
+    pub students: BTreeMap<String, RobotConfig>,
+    #[serde(default)]
+    pub direct: DirectConfig,
+    /// Steering for seconds (beyond the paper); absent: not measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering: Option<SteeringEval>,
+    /// A second training phase for steering (beyond the paper); absent: the paper's TSL only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_training: Option<SteeringTraining>,
+}
+
+/// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a moving z, from pairs
+/// that start together on IK postures as the steering evaluation's do (beyond the paper). The
+/// student goes on from the one-step one with a fresh optimiser.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringTraining {
+    pub steps: usize,
+    pub batch: usize,
+    pub horizon: usize,
+    /// Start pairs (each with its own code sequence).
+    pub pool_size: usize,
+    /// Pairs start after up to this many steered steps of the teacher (0: on the IK starts).
+    #[serde(default)]
+    pub max_steps: usize,
+    /// Share of the pool that holds one z over the horizon, made as the first phase's pairs
+    /// (its `burn_in_steps`, no posture noise); the rest are steered.
+    #[serde(default)]
+    pub held_share: f64,
+    #[serde(default)]
+    pub hand: HandConfig,
+    pub optim: OptimConfig,
+}
+
+impl SteeringTraining {
+    /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
+    /// student's widths are the first phase's) and its pool.
+    pub fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
+        let training = TransferConfig {
+            steps: self.steps,
+            batch: self.batch,
+            horizon: self.horizon,
+            optim: self.optim.clone(),
+            ..first.clone()
+        };
+        let steering =
+            PoolSteering { share: 1.0 - self.held_share, max_steps: self.max_steps, hand: self.hand.clone() };
+        // Every pair starts on IK postures, as the evaluations' do.
+        let pool =
+            PoolConfig { size: self.pool_size, posture_noise: 0.0, steering: Some(steering), ..first_pool.clone() };
+        (training, pool)
+    }
+}
+
+/// The steering evaluation: `samples` code sequences of `steps` actions from a simulated hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringEval {
+    pub samples: usize,
+    pub steps: usize,
+    #[serde(default)]
+    pub hand: HandConfig,
+}
+
+/// A Circle run's config.
+pub type LoadedConfig = Loaded<Config>;
+
+/// A robot body: link lengths and the posture its IK keeps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    pub links: Vec<f64>,
+    /// Rest angle of the non-base joints; absent: the bend that reaches the task's middle radius.
+    #[serde(default)]
+    pub posture_bend: Option<f64>,
+    #[serde(default = "default_posture_gain")]
+    pub posture_gain: f64,
+}
+
+fn default_posture_gain() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TeacherRobot {
+    pub robot: String,
+    pub links: Vec<f64>,
+    #[serde(default)]
+    pub posture_bend: Option<f64>,
+    #[serde(default = "default_posture_gain")]
+    pub posture_gain: f64,
+}
+
+impl TeacherRobot {
+    pub fn body(&self) -> RobotConfig {
+        RobotConfig { links: self.links.clone(), posture_bend: self.posture_bend, posture_gain: self.posture_gain }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalConfig {
+    pub samples: usize,
+    /// Successive actions with the same z (10 in the paper).
+    pub steps: usize,
+    /// Drawn teacher/student pairs in the figure.
+    pub examples: usize,
+}
+
+/// The "no transfer" comparison: the student's own VAE trained on its own IK expert data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectConfig {
+    pub enabled: bool,
+}
+
+impl Default for DirectConfig {
+    fn default() -> Self {
+        Self { enabled: true }
+    }
+}
+
+impl RunSettings for Config {
+    fn validate(&self) -> Result<()> {
+        if self.task != "circle" {
+            bail!("field `task`: `{}` is not a Circle config (expected task = \"circle\")", self.task);
+        }
+        self.circle.validate().map_err(|e| anyhow::anyhow!("[circle]: {e}"))?;
+        self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
+        self.transfer.validate().map_err(|e| anyhow::anyhow!("[transfer]: {e}"))?;
+        if self.transfer.gradient == tsl_transfer::GradientKind::Analytic {
+            bail!("[transfer] `gradient`: \"analytic\" is written for the Tennis loss only; Circle takes \"autodiff\"");
+        }
+        if self.students.is_empty() {
+            bail!("[students]: name at least one student, e.g. [students.4r] links = [0.25, 0.25, 0.25, 0.25]");
+        }
+        if self.teacher_training.latent_dim == 0 || self.teacher_training.epochs == 0 {
+            bail!("[teacher_training]: latent_dim and epochs must be at least 1");
+        }
+        if self.eval.samples == 0 || self.eval.steps == 0 {
+            bail!("[eval]: samples and steps must be at least 1");
+        }
+        if let Some(steering) = &self.steering {
+            if steering.samples == 0 || steering.steps == 0 {
+                bail!("[steering]: samples and steps must be at least 1");
+            }
+            steering.hand.validate().map_err(|e| anyhow::anyhow!("[steering.hand]: {e}"))?;
+        }
+        if let Some(t) = &self.steering_training {
+            if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
+                bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");
+            }
+            t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training.hand]: {e}"))?;
+            if !(0.0..=1.0).contains(&t.held_share) {
+                bail!("[steering_training]: held_share must lie in [0, 1]");
+            }
+        }
+        if let Some(s) = &self.pool.steering {
+            if !(0.0..=1.0).contains(&s.share) {
+                bail!("[pool] `steering.share` must lie in [0, 1]");
+            }
+            s.hand.validate().map_err(|e| anyhow::anyhow!("[pool] `steering.hand`: {e}"))?;
+        }
+        if self.pool.size == 0 {
+            bail!("[pool]: size must be at least 1");
+        }
+        self.teacher_arm()?;
+        for name in self.students.keys() {
+            self.student_arm(name)?;
+        }
+        Ok(())
+    }
+
+    fn header(&self) -> RunHeader<'_> {
+        RunHeader { out: &self.out, seed: self.seed, device: self.device }
+    }
+}
+
+impl Config {
+    fn arm(&self, name: &str, body: &RobotConfig, table: &str) -> Result<Arm> {
+        Arm::new(
+            name,
+            body.links.clone(),
+            body.posture_bend,
+            self.circle.middle_radius() * body.links.iter().sum::<f64>(),
+            body.posture_gain,
+        )
+        .map_err(|e| anyhow::anyhow!("[{table}] `links`: {e}"))
+    }
+
+    pub fn teacher_arm(&self) -> Result<Arm> {
+        self.arm(&self.teacher.robot, &self.teacher.body(), "teacher")
+    }
+
+    pub fn student_arm(&self, name: &str) -> Result<Arm> {
+        let Some(body) = self.students.get(name) else {
+            let known: Vec<_> = self.students.keys().map(String::as_str).collect();
+            bail!("no student `{name}` in the config (it has: {})", known.join(", "));
+        };
+        self.arm(name, body, &format!("students.{name}"))
+    }
+}

@@ -1,0 +1,113 @@
+//! The Fig. 10 measurement: teacher and student effectors start at the same place, both decode
+//! the same z for `steps` successive actions with no correction, and the distance between the
+//! effectors at the end is reported as a fraction of the body length L.
+
+use tsl_envs::Arm;
+use tsl_models::DenseMlp;
+use tsl_rng::Rng;
+
+use tsl_transfer::TransferError;
+use crate::transfer::CircleTransfer;
+use tsl_transfer::decode_rollout;
+
+/// One evaluated pair, kept for drawing: joint angles at every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftExample {
+    pub teacher: Vec<Vec<f64>>,
+    pub student: Vec<Vec<f64>>,
+    pub code: Vec<f32>,
+    pub distance_ratio: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftReport {
+    /// Effector distance after the last action, / L, one per sample.
+    pub distance_ratio: Vec<f64>,
+    /// Path length of the teacher's effector over the actions, / L, one per sample.
+    pub travel_ratio: Vec<f64>,
+    /// The first few samples in full.
+    pub examples: Vec<DriftExample>,
+}
+
+/// Evaluates `student` (a decoder for `task.student`) against `teacher` (for `task.teacher`) on
+/// `samples` starts in `task.region`, `steps` actions each, codes z ~ N(0, I). The same `seed`
+/// gives the same starts and codes for every student, so students are compared on identical cases.
+pub fn evaluate_drift(
+    task: &CircleTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    samples: usize,
+    steps: usize,
+    seed: u64,
+    keep_examples: usize,
+) -> Result<DriftReport, TransferError> {
+    let (teacher_starts, student_starts, mut rng) = coinciding_starts(task, teacher, student, samples, seed)?;
+    let (teacher_arm, student_arm) = (&task.teacher, &task.student);
+    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
+    let latent = teacher.input_dim() - nt;
+    let codes = rng.normals_f32(samples * latent);
+    let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.motion());
+    let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.motion());
+    let length = teacher_arm.total_length();
+    let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| {
+        arm.chain.effector(&path[step][b * n..(b + 1) * n])
+    };
+    let mut report = DriftReport { distance_ratio: Vec::new(), travel_ratio: Vec::new(), examples: Vec::new() };
+    for b in 0..samples {
+        let teacher_path: Vec<[f64; 2]> = (0..=steps).map(|i| effector(teacher_arm, &tp, nt, i, b)).collect();
+        let (et, es) = (teacher_path[steps], effector(student_arm, &sp, ns, steps, b));
+        let distance = (et[0] - es[0]).hypot(et[1] - es[1]) / length;
+        let travel: f64 = teacher_path.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+        report.distance_ratio.push(distance);
+        report.travel_ratio.push(travel / length);
+        if b < keep_examples {
+            report.examples.push(DriftExample {
+                teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),
+                student: sp.iter().map(|s| s[b * ns..(b + 1) * ns].to_vec()).collect(),
+                code: codes[b * latent..(b + 1) * latent].to_vec(),
+                distance_ratio: distance,
+            });
+        }
+    }
+    Ok(report)
+}
+
+/// Refuses a student decoder whose widths do not fit `task.student` and the teacher's code.
+fn check_student(task: &CircleTransfer, teacher: &DenseMlp, student: &DenseMlp) -> Result<(), TransferError> {
+    let ns = task.student.dof();
+    let latent = teacher.input_dim().saturating_sub(task.teacher.dof());
+    if student.input_dim() != latent + ns || student.output_dim() != ns {
+        return Err(TransferError::Config(format!(
+            "the student decoder takes {} inputs and gives {}; robot `{}` needs {} and {}",
+            student.input_dim(),
+            student.output_dim(),
+            task.student.name,
+            latent + ns,
+            ns
+        )));
+    }
+    Ok(())
+}
+
+/// Checks the student's widths, then draws `samples` teacher starts in the task region from
+/// `seed` and the student's IK posture on each one's effector point (row-major `[samples, dof]`
+/// each); returns them with the random stream, which goes on to draw the codes.
+pub(crate) fn coinciding_starts(
+    task: &CircleTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    samples: usize,
+    seed: u64,
+) -> Result<(Vec<f64>, Vec<f64>, Rng), TransferError> {
+    check_student(task, teacher, student)?;
+    let (teacher_arm, student_arm) = (&task.teacher, &task.student);
+    let mut rng = Rng::seed_from(seed);
+    let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
+    let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
+    for _ in 0..samples {
+        let q = task.region.sample_start(teacher_arm, &mut rng)?;
+        student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
+        teacher_starts.extend(q);
+    }
+    Ok((teacher_starts, student_starts, rng))
+}

@@ -1,0 +1,270 @@
+//! The Circle task (Sect. 5.1 of the paper, Fig. 5): the effector moves along and between two
+//! quarter circles of different radii centred on the base.
+//!
+//! The expert is inverse kinematics: from a start sampled in the region it commands an effector
+//! velocity that mixes radial motion (between the circles) and tangential motion (along them),
+//! turns it into joint speeds with resolved-rate IK (whose null-space posture term keeps a
+//! redundant arm's posture consistent), and integrates s' = s + dt * a. State = joint angles,
+//! action = joint speeds.
+
+use serde::{Deserialize, Serialize};
+use tsl_rng::Rng;
+
+use tsl_envs::{Arm, ArmError};
+use tsl_envs::{Dataset, DatasetMeta};
+
+/// The task region and motion; lengths are fractions of the arm's total length L.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleTask {
+    pub inner_radius: f64,
+    pub outer_radius: f64,
+    /// Angular extent of the quarter circles (radians).
+    pub angle_min: f64,
+    pub angle_max: f64,
+    /// Control period (s).
+    pub dt: f64,
+}
+
+impl CircleTask {
+    /// The paper's setting: radii 0.5 L and 0.8 L, angle 0 to pi/2, dt 0.05 s.
+    pub fn paper() -> Self {
+        Self { inner_radius: 0.5, outer_radius: 0.8, angle_min: 0.0, angle_max: std::f64::consts::FRAC_PI_2, dt: 0.05 }
+    }
+
+    /// A description of the first thing wrong, naming the field.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.inner_radius > 0.0 && self.inner_radius < self.outer_radius && self.outer_radius < 1.0) {
+            return Err("inner_radius and outer_radius must satisfy 0 < inner_radius < outer_radius < 1".into());
+        }
+        if !(self.angle_min < self.angle_max) {
+            return Err("angle_min must be below angle_max".into());
+        }
+        if !(self.dt > 0.0 && self.dt.is_finite()) {
+            return Err("dt must be a positive number of seconds".into());
+        }
+        Ok(())
+    }
+
+    /// The radius half-way between the circles, in units of L: where rest postures should reach.
+    pub fn middle_radius(&self) -> f64 {
+        0.5 * (self.inner_radius + self.outer_radius)
+    }
+
+    /// A point drawn uniformly (by area) in the region between the circles, for an arm of length `l`.
+    pub fn sample_point(&self, l: f64, rng: &mut Rng) -> [f64; 2] {
+        let (r1, r2) = (self.inner_radius * l, self.outer_radius * l);
+        let r = rng.uniform(r1 * r1, r2 * r2).sqrt();
+        let a = rng.uniform(self.angle_min, self.angle_max);
+        [r * a.cos(), r * a.sin()]
+    }
+
+    /// Whether `p` lies in the region (boundary included), for an arm of length `l`.
+    pub fn contains(&self, p: [f64; 2], l: f64) -> bool {
+        let (r, a) = (p[0].hypot(p[1]), p[1].atan2(p[0]));
+        (self.inner_radius * l..=self.outer_radius * l).contains(&r) && (self.angle_min..=self.angle_max).contains(&a)
+    }
+
+    /// A start configuration of `arm`: a sampled point reached with the posture term.
+    pub fn sample_start(&self, arm: &Arm, rng: &mut Rng) -> Result<Vec<f64>, ArmError> {
+        arm.reach(self.sample_point(arm.total_length(), rng))
+    }
+}
+
+/// The IK expert's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleExpert {
+    /// Effector speed in L/s (0.3 L/s at dt 0.05 s moves 0.15 L in 10 actions).
+    pub speed: f64,
+    pub trajectories: usize,
+    pub steps_per_trajectory: usize,
+    /// A motion keeps its direction for this many steps (drawn uniformly in the range) unless it
+    /// meets the region's border, where it reflects.
+    pub segment_steps: [usize; 2],
+    /// Fraction of segments that move purely along or between the circles; the rest mix the two
+    /// at a uniformly drawn angle.
+    pub pure_fraction: f64,
+    /// Damping of the resolved-rate IK.
+    pub damping: f64,
+}
+
+impl Default for CircleExpert {
+    fn default() -> Self {
+        Self {
+            speed: 0.3,
+            trajectories: 400,
+            steps_per_trajectory: 128,
+            segment_steps: [10, 40],
+            pure_fraction: 0.5,
+            damping: 1e-3,
+        }
+    }
+}
+
+impl CircleExpert {
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.speed > 0.0 && self.speed.is_finite()) {
+            return Err("speed must be a positive number of L/s".into());
+        }
+        if self.trajectories == 0 || self.steps_per_trajectory == 0 {
+            return Err("trajectories and steps_per_trajectory must be at least 1".into());
+        }
+        if self.segment_steps[0] == 0 || self.segment_steps[0] > self.segment_steps[1] {
+            return Err("segment_steps must be [min, max] with 1 <= min <= max".into());
+        }
+        if !(0.0..=1.0).contains(&self.pure_fraction) {
+            return Err("pure_fraction must lie in [0, 1]".into());
+        }
+        Ok(())
+    }
+
+    fn draw_direction(&self, rng: &mut Rng) -> f64 {
+        use std::f64::consts::FRAC_PI_2;
+        if rng.next_f64() < self.pure_fraction {
+            rng.below(4) as f64 * FRAC_PI_2
+        } else {
+            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+        }
+    }
+
+    /// One trajectory: states (joint angles) and actions (joint speeds), row-major.
+    pub fn rollout(&self, task: &CircleTask, arm: &Arm, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>), ArmError> {
+        let l = arm.total_length();
+        let (r_lo, r_hi) = (task.inner_radius * l, task.outer_radius * l);
+        let mut q = task.sample_start(arm, rng)?;
+        let mut states = Vec::with_capacity(self.steps_per_trajectory * arm.dof());
+        let mut actions = Vec::with_capacity(states.capacity());
+        // Direction of motion as an angle in the (radial, tangential) frame of the effector.
+        let mut direction = self.draw_direction(rng);
+        let mut left = 0;
+        for _ in 0..self.steps_per_trajectory {
+            if left == 0 {
+                direction = self.draw_direction(rng);
+                left = self.segment_steps[0] + rng.below(self.segment_steps[1] - self.segment_steps[0] + 1);
+            }
+            left -= 1;
+            let e = arm.chain.effector(&q);
+            let (r, a) = (e[0].hypot(e[1]), e[1].atan2(e[0]));
+            let step = self.speed * l * task.dt;
+            // Reflect off the border: radial part at the circles, tangential part at the ends.
+            let (mut radial, mut tangential) = (direction.cos(), direction.sin());
+            let next_r = r + step * radial;
+            if (next_r > r_hi && radial > 0.0) || (next_r < r_lo && radial < 0.0) {
+                radial = -radial;
+            }
+            let next_a = a + step * tangential / r;
+            if (next_a > task.angle_max && tangential > 0.0) || (next_a < task.angle_min && tangential < 0.0) {
+                tangential = -tangential;
+            }
+            direction = tangential.atan2(radial);
+            let (ur, ut) = ([e[0] / r, e[1] / r], [-e[1] / r, e[0] / r]);
+            let v = [
+                self.speed * l * (radial * ur[0] + tangential * ut[0]),
+                self.speed * l * (radial * ur[1] + tangential * ut[1]),
+            ];
+            let qdot = arm.chain.joint_velocity(&q, &v, Some(&arm.posture), self.damping);
+            states.extend_from_slice(&q);
+            actions.extend_from_slice(&qdot);
+            for (qi, vi) in q.iter_mut().zip(&qdot) {
+                *qi += task.dt * vi;
+            }
+        }
+        Ok((states, actions))
+    }
+
+    /// The expert dataset of `arm` on `task`: `trajectories` rollouts from seed `seed`.
+    pub fn dataset(&self, task: &CircleTask, arm: &Arm, seed: u64, config_hash: &str) -> Result<Dataset, ArmError> {
+        let root = Rng::seed_from(seed);
+        let mut states = Vec::new();
+        let mut actions = Vec::new();
+        for t in 0..self.trajectories {
+            let (s, a) = self.rollout(task, arm, &mut root.fork(t as u64))?;
+            states.extend(s.into_iter().map(|v| v as f32));
+            actions.extend(a.into_iter().map(|v| v as f32));
+        }
+        let meta = DatasetMeta {
+            task: "circle".into(),
+            robot: arm.name.clone(),
+            links: arm.chain.links().to_vec(),
+            dt: task.dt,
+            seed,
+            trajectories: self.trajectories,
+            steps_per_trajectory: self.steps_per_trajectory,
+            state_dim: arm.dof(),
+            action_dim: arm.dof(),
+            config_hash: config_hash.to_string(),
+            segments: Vec::new(),
+            segment_labels: Vec::new(),
+        };
+        Ok(Dataset { meta, states, actions })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn teacher() -> Arm {
+        Arm::new("5r", vec![0.2; 5], None, CircleTask::paper().middle_radius(), 1.0).unwrap()
+    }
+
+    #[test]
+    fn sampled_points_fill_the_region() {
+        let task = CircleTask::paper();
+        let mut rng = Rng::seed_from(1);
+        let pts: Vec<_> = (0..2000).map(|_| task.sample_point(1.0, &mut rng)).collect();
+        for p in &pts {
+            let r = p[0].hypot(p[1]);
+            assert!((0.5..=0.8).contains(&r) && p[0] >= 0.0 && p[1] >= 0.0);
+            assert!(task.contains(*p, 1.0));
+        }
+        // Outside: too close, too far, below the x axis, beyond the angle; scaled with L.
+        for p in [[0.3, 0.3], [0.7, 0.7], [0.6, -0.05], [-0.05, 0.6]] {
+            assert!(!task.contains(p, 1.0), "{p:?}");
+        }
+        assert!(task.contains([1.3, 0.0], 2.0) && !task.contains([1.3, 0.0], 1.0));
+        // Area-uniform: the outer half of the annulus by area holds about half the points.
+        let r_mid = ((0.25f64 + 0.64) / 2.0).sqrt();
+        let outer = pts.iter().filter(|p| p[0].hypot(p[1]) > r_mid).count();
+        assert!((900..1100).contains(&outer), "{outer}");
+    }
+
+    #[test]
+    fn expert_moves_at_the_commanded_speed_and_stays_near_the_region() {
+        let task = CircleTask::paper();
+        let expert = CircleExpert { trajectories: 1, steps_per_trajectory: 200, ..Default::default() };
+        let arm = teacher();
+        let (states, actions) = expert.rollout(&task, &arm, &mut Rng::seed_from(2)).unwrap();
+        let n = arm.dof();
+        let mut travelled = 0.0;
+        for t in 0..199 {
+            let e0 = arm.chain.effector(&states[t * n..(t + 1) * n]);
+            let e1 = arm.chain.effector(&states[(t + 1) * n..(t + 2) * n]);
+            travelled += (e1[0] - e0[0]).hypot(e1[1] - e0[1]);
+            let r = e1[0].hypot(e1[1]);
+            assert!((0.48..=0.82).contains(&r), "left the region: r = {r}");
+            // The next state is the Euler step of the recorded action.
+            for j in 0..n {
+                let expected = states[t * n + j] + task.dt * actions[t * n + j];
+                assert!((states[(t + 1) * n + j] - expected).abs() < 1e-12);
+            }
+        }
+        let mean_step = travelled / 199.0;
+        assert!((mean_step - 0.015).abs() < 0.0015, "mean step {mean_step} L, expected 0.3 L/s * 0.05 s");
+    }
+
+    #[test]
+    fn datasets_are_reproducible_from_the_seed() {
+        let task = CircleTask::paper();
+        let expert = CircleExpert { trajectories: 3, steps_per_trajectory: 20, ..Default::default() };
+        let a = expert.dataset(&task, &teacher(), 9, "h").unwrap();
+        let b = expert.dataset(&task, &teacher(), 9, "h").unwrap();
+        let c = expert.dataset(&task, &teacher(), 10, "h").unwrap();
+        assert_eq!(a.states, b.states);
+        assert_eq!(a.actions, b.actions);
+        assert_ne!(a.states, c.states);
+        assert_eq!(a.len(), 60);
+    }
+}

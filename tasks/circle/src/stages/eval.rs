@@ -1,0 +1,140 @@
+//! `tsl eval`: the Fig. 10 measurement for every student, its baselines, and the run's summary,
+//! figures and report.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
+use tsl_report::percentiles;
+use crate::drift::{DriftReport, evaluate_drift};
+use crate::steering::evaluate_steering;
+
+use super::teacher::{ExpertRecord, VaeRecord};
+use super::transfer::{TransferRecord, circle_transfer, load_teacher};
+use tsl_pipeline::require;
+use super::{Context, seconds};
+use crate::steering_summary::{SteeringEvals, SteeringSummary};
+use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
+
+/// The drift of one student and of its baselines, on identical starts and codes.
+pub struct StudentEval {
+    pub name: String,
+    pub tsl: DriftReport,
+    pub random_init: DriftReport,
+    pub direct: Option<DriftReport>,
+    /// The steering evaluation, when the config has `[steering]`.
+    pub steering: Option<SteeringEvals>,
+}
+
+fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEval>> {
+    let cfg = &ctx.config.config;
+    let device = ctx.device()?;
+    let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
+    let eval_seed = ctx.seed_for("eval");
+    let bar = ctx.bars.task("eval", students.len() as u64);
+    let mut out = Vec::new();
+    for name in students {
+        let task = circle_transfer(cfg, name)?;
+        let expect = Expectation { task: Some(&cfg.task), robot: Some(name), links: Some(task.student.chain.links()) };
+        let drift = |student: &DenseMlp, keep: usize| {
+            evaluate_drift(&task, &teacher, student, cfg.eval.samples, cfg.eval.steps, eval_seed, keep)
+        };
+        let steer = |student: &DenseMlp| {
+            cfg.steering
+                .as_ref()
+                .map(|st| {
+                    let seed = ctx.seed_for("steering");
+                    evaluate_steering(&task, &teacher, student, &st.hand, st.samples, st.steps, seed)
+                })
+                .transpose()
+        };
+        let path = ctx.dir.student(name);
+        require(&path, &format!("transfer --student {name}"))?;
+        let (decoder, _) = load_decoder(&path, &expect, &device)?;
+        let student = DenseMlp::from_mlp(decoder.mlp());
+        let tsl = drift(&student, cfg.eval.examples)?;
+        let steered = steer(&student)?;
+        let seed = ctx.seed_for(&format!("random init {name}"));
+        let random =
+            DenseMlp::from_mlp(tsl_models::seeded(&device, seed, || Decoder::new(&decoder.shape(), &device)).mlp());
+        let random_init = drift(&random, cfg.eval.examples)?;
+        let random_steered = steer(&random)?;
+        let direct_path = ctx.dir.direct(name);
+        let (direct, direct_steered) = if direct_path.exists() {
+            let (direct, _) = load_decoder(&direct_path, &expect, &device)?;
+            let direct = DenseMlp::from_mlp(direct.mlp());
+            (Some(drift(&direct, 0)?), steer(&direct)?)
+        } else {
+            (None, None)
+        };
+        let steering = match (steered, random_steered) {
+            (Some(tsl), Some(random_init)) => Some(SteeringEvals { tsl, random_init, direct: direct_steered }),
+            _ => None,
+        };
+        out.push(StudentEval { name: name.clone(), tsl, random_init, direct, steering });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(out)
+}
+
+/// Evaluates `students`, then writes summary.json, the figures and report.html from the
+/// records of the earlier stages.
+pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
+    let start = Instant::now();
+    let evals = evaluate_students(ctx, students)?;
+    let eval_seconds = seconds(start);
+    let expert: ExpertRecord = ctx.load_record("expert", "gen-expert")?;
+    let teacher: VaeRecord = ctx.load_record("teacher", "train-teacher")?;
+    let mut transfer_times = BTreeMap::new();
+    let mut summaries = BTreeMap::new();
+    let mut transfers = BTreeMap::new();
+    let mut directs = BTreeMap::new();
+    for e in &evals {
+        let record: TransferRecord =
+            ctx.load_record(&format!("transfer_{}", e.name), &format!("transfer --student {}", e.name))?;
+        let direct: Option<VaeRecord> = ctx.load_record(&format!("direct_{}", e.name), "run").ok();
+        transfer_times.insert(e.name.clone(), record.seconds);
+        let stats =
+            |r: &DriftReport| percentiles(&r.distance_ratio).with_context(|| format!("evaluating student {}", e.name));
+        summaries.insert(
+            e.name.clone(),
+            StudentSummary {
+                distance_ratio: stats(&e.tsl)?,
+                random_init_distance_ratio: stats(&e.random_init)?,
+                direct_vae_distance_ratio: e.direct.as_ref().map(stats).transpose()?,
+                direct_vae_train_s: direct.as_ref().filter(|_| e.direct.is_some()).map(|d| d.seconds),
+                mean_travel_ratio: tsl_report::mean(&e.tsl.travel_ratio),
+                samples: e.tsl.distance_ratio.len(),
+                steps: ctx.config.config.eval.steps,
+                horizon: record.horizon,
+                steering: e.steering.as_ref().map(SteeringSummary::new).transpose()?,
+            },
+        );
+        transfers.insert(e.name.clone(), record);
+        if let Some(d) = direct {
+            directs.insert(e.name.clone(), d);
+        }
+    }
+    let summary = Summary {
+        task: ctx.config.config.task.clone(),
+        device: ctx.device_kind.to_string(),
+        seed: ctx.seed,
+        timings_s: Timings {
+            expert: expert.seconds,
+            teacher: teacher.seconds,
+            transfer: transfer_times,
+            eval: eval_seconds,
+        },
+        teacher: TeacherSummary {
+            final_reconstruction_loss: teacher.final_reconstruction_loss,
+            final_kl: teacher.final_kl,
+        },
+        students: summaries,
+    };
+    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+    let written = crate::figures::write_all(ctx, &teacher, &transfers, &directs, &evals)?;
+    crate::report::write(ctx, &summary, &written)?;
+    Ok(summary)
+}

@@ -1,0 +1,63 @@
+//! The stages of a Circle run, in the paper's order: IK expert -> teacher VAE -> each student's
+//! transfer (and, for Sect. 6.3's comparison, its direct VAE) -> evaluation. Each reads what the
+//! stage before it wrote in the run folder and writes its own files and a record of what it
+//! measured.
+
+mod eval;
+mod teacher;
+pub(crate) mod transfer;
+
+use anyhow::Result;
+use tsl_pipeline::{StudentJobs, StudentProcess};
+
+pub use eval::{StudentEval, eval};
+pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
+pub use transfer::{TransferRecord, transfer};
+
+use crate::summary::Summary;
+
+/// The stages' context: a Circle run's.
+pub type Context = tsl_pipeline::Context<crate::config::Config>;
+pub(crate) use tsl_pipeline::seconds;
+
+/// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
+/// enabled), then the evaluation, which writes summary.json, the figures and report.html.
+///
+/// With [`StudentJobs::Processes`] the students train side by side in child processes while
+/// this one trains the direct VAEs: one transfer's small steps keep about one core busy. Each
+/// child's weights are those of `tsl transfer` alone (see `tsl_pipeline::student_jobs`).
+pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
+    gen_expert(ctx)?;
+    train_teacher(ctx)?;
+    let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
+    let direct = ctx.config.config.direct.enabled;
+    match jobs {
+        StudentJobs::InTurn => {
+            for name in &students {
+                transfer(ctx, name)?;
+                if direct {
+                    direct_vae(ctx, name)?;
+                }
+            }
+        }
+        StudentJobs::Processes { exe, env, at_once } => {
+            for (i, group) in students.chunks((*at_once).max(1)).enumerate() {
+                let children = group
+                    .iter()
+                    .map(|name| StudentProcess::spawn(ctx, exe, env, name))
+                    .collect::<Result<Vec<_>>>()?;
+                // The parent trains the direct VAEs while the first students train. An error
+                // drops (kills) the children: their files are written whole or not at all.
+                if i == 0 && direct {
+                    for name in &students {
+                        direct_vae(ctx, name)?;
+                    }
+                }
+                for child in children {
+                    child.wait()?;
+                }
+            }
+        }
+    }
+    eval(ctx, &students)
+}

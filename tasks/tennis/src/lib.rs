@@ -1,0 +1,49 @@
+//! The Tennis task of the paper (Sect. 5.1, 6.2), whole: an nR planar arm whose last link is a
+//! bat keeps a ball bouncing against a wall, aiming each impact at a target height, and a person
+//! steers it with a 1-D code z.
+//!
+//! - [`env`]: the ball, the wall and the bat; whole games with any policy, cut into shots.
+//! - The expert is trained with PPO ([`stages::expert_training`]) and evaluated (Fig. 11,
+//!   [`stages::expert_eval`]); [`stages::dataset`] cuts its games into datasets
+//!   balanced over impact heights; [`stages::teacher`] trains the teacher VAEs.
+//! - [`transfer`]: the [`tsl_transfer::TransferTask`] of Tennis: the pairs of the teacher's
+//!   recorded games ([`transfer::pairs`]), the Eq. 13 loss ([`transfer::loss`]), the ball terms
+//!   ([`transfer::ball`]), its written-out gradient ([`transfer::gradient`]) and the own-state
+//!   rounds ([`transfer::own_states`]); the stage is [`stages::transfer`].
+//! - [`coachgan`]: the CoachGAN baseline of Sect. 3; [`stages::boost`]: PPO from a TSL student
+//!   against PPO from scratch.
+//! - [`agent`], [`players`], [`hand_players`], [`games`], [`z_curve`]: decoders as controllers and
+//!   the players that steer them; [`stages::eval`] plays the assistive games (Fig. 12, 13); [`people`] keeps
+//!   the games people played.
+//! - [`live`]: the scene of `tsl play`; [`summary`], [`report`] and [`drawing`] write what a run
+//!   shows.
+//! - [`Tennis`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
+//!
+//! Depends on the task-independent crates: `envs`, `kinematics`, `models`, `ppo`, `transfer`,
+//! `report`, `assist`, `pipeline`, `artifacts` and `rng`.
+
+pub mod agent;
+pub mod boost_summary;
+pub mod coachgan;
+pub mod config;
+pub mod drawing;
+pub mod env;
+pub mod games;
+pub mod hand_players;
+pub mod impact_figure;
+pub mod live;
+#[cfg(test)]
+mod live_tests;
+pub mod paths;
+pub mod people;
+pub mod players;
+mod report;
+mod scene;
+pub mod stages;
+pub mod summary;
+mod task;
+pub mod transfer;
+pub mod z_curve;
+
+pub use config::TennisRun;
+pub use task::Tennis;

@@ -1,0 +1,67 @@
+//! The stages of a Tennis run, in order: PPO expert -> its evaluation -> the balanced datasets ->
+//! the teacher VAEs -> the students (TSL) -> PPO boosted from the students -> the assistive games
+//! with scripted players -> CoachGAN beside the students ([`run`]). Each reads what the stage before it
+//! wrote in the run folder and writes its own files and a record of what it measured.
+
+pub mod agents;
+pub mod boost;
+pub mod coachgan;
+pub mod dataset;
+pub mod eval;
+pub mod expert_eval;
+pub mod expert_training;
+pub mod played;
+pub mod teacher;
+pub mod transfer;
+
+pub use boost::{BoostRecord, BoostRun, CurvePoint, boost};
+pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
+pub use dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
+pub use agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
+pub use coachgan::NoContacts;
+pub use eval::eval_tennis;
+pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
+pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
+pub use played::{AgentGames, TennisEvalRecord};
+pub use teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
+pub use transfer::{TennisTransferRecord, transfer_tennis};
+
+use anyhow::Result;
+pub use tsl_pipeline::Context;
+pub(crate) use tsl_pipeline::seconds;
+
+use crate::config::TennisRun;
+use crate::summary::TennisSummary;
+
+/// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
+/// teachers, transfer the students, boost them if `[boost]` is enabled, play the assistive games,
+/// run CoachGAN beside each student if `[coachgan]` is set (its comparison with the TSL students
+/// reads the games), then write the summary, figures and report of them all.
+pub fn run(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
+    let cfg = &ctx.config.config;
+    train_expert(ctx, false)?;
+    eval_expert(ctx)?;
+    gen_tennis_datasets(ctx)?;
+    train_tennis_teachers(ctx)?;
+    for name in cfg.students.keys() {
+        transfer_tennis(ctx, name)?;
+    }
+    if let Some(b) = cfg.boost.as_ref().filter(|b| b.enabled) {
+        for name in &b.students {
+            boost(ctx, name)?;
+        }
+    }
+    let played = eval::play_all(ctx)?;
+    if cfg.coachgan.is_some() {
+        for name in cfg.students.keys() {
+            match coachgan(ctx, name) {
+                Ok(_) => {}
+                // An expert that never meets the ball beyond the line leaves CoachGAN nothing to
+                // learn from: the run goes on, and its summary has no CoachGAN row.
+                Err(e) if e.is::<NoContacts>() => ctx.bars.note(&format!("warning: coachgan {name}: {e}")),
+                Err(e) => return Err(e),
+            }
+        }
+    }
+    eval::write_summary(ctx, &played)
+}

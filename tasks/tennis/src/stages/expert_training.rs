@@ -1,0 +1,114 @@
+//! `tsl train-expert`: the Tennis task's RL expert, a PPO policy for the 4R teacher (Sect. 6.2).
+//! Checkpoints land in `expert/policy.json` every few updates; a run that stopped resumes from
+//! its last checkpoint when started again with the same training settings.
+
+use std::path::Path;
+
+use anyhow::{Context as _, Result, bail};
+use serde::{Deserialize, Serialize};
+use tsl_envs::VecEnv;
+use tsl_ppo::{Agent, Ppo, PpoCheckpointMeta, load_policy};
+
+use super::Context;
+use crate::config::TennisRun;
+use crate::paths::TennisPaths;
+
+/// What `train-expert` measured (also in `records/expert_training.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ExpertTrainingRecord {
+    pub robot: String,
+    pub env_steps: usize,
+    pub updates: usize,
+    /// Wall-clock training seconds, summed over resumed sessions.
+    pub train_s: f64,
+    pub env_steps_per_s: f64,
+    /// Mean training return (paper reward plus the training-only hit bonus, games cut at
+    /// `episode_steps`) and length of the last 100 training games.
+    pub final_training_return: Option<f64>,
+    pub final_training_length: Option<f64>,
+}
+
+/// The fingerprint of what shapes the policy: the task, the body and the training settings.
+/// Left out, so that changing them keeps a checkpoint usable: the evaluation and dataset
+/// settings, the training budget (a larger `total_env_steps` resumes and trains on; the
+/// learning-rate annealing then follows the new total), the checkpoint interval and the threads of
+/// a minibatch step (they change only the order of sums).
+pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
+    let c = &ctx.config.config;
+    let mut training = c.expert_training.clone();
+    training.ppo = training.ppo.policy_shaping();
+    let what = serde_json::to_string(&(&c.tennis, &c.teacher, &training, ctx.seed))?;
+    Ok(format!("tennis/{}/{}", c.teacher.robot, tsl_artifacts::content_hash(what.as_bytes())))
+}
+
+/// Trains (or resumes training of) the expert; `restart` ignores an existing checkpoint.
+pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTrainingRecord> {
+    let cfg = &ctx.config.config;
+    let training = &cfg.expert_training;
+    let mut env = cfg.teacher_env(training.num_envs, training.episode_steps)?;
+    let device = ctx.device()?.autodiff();
+    let path = ctx.dir.expert_policy();
+    let label = training_label(ctx)?;
+    let mut ppo_config = training.ppo.clone();
+    ppo_config.seed = ctx.seed_for("expert ppo");
+    let mut ppo = match (restart, path.exists()) {
+        (false, true) => {
+            let mut ppo = Ppo::resume(&path, &device).with_context(|| format!("{}: cannot resume", path.display()))?;
+            if ppo.label != label {
+                bail!(
+                    "{}: field `label`: the checkpoint was trained with other settings ({} vs {label}); \
+                     pass --restart to train anew",
+                    path.display(),
+                    ppo.label
+                );
+            }
+            ppo.config.total_env_steps = ppo_config.total_env_steps;
+            ppo.config.checkpoint_every = ppo_config.checkpoint_every;
+            ctx.bars.note(&format!("resuming {} at {} env steps", path.display(), ppo.env_steps));
+            ppo
+        }
+        _ => {
+            let mut ppo = Ppo::new(ppo_config, env.obs_dim(), env.action_dim(), env.num_envs(), &device);
+            ppo.label = label;
+            ppo
+        }
+    };
+    let mut bars = ctx.bars.clone();
+    ppo.train(&mut env, Some(&path), &mut bars).with_context(|| format!("training the expert ({})", path.display()))?;
+    let last = ppo.history.last();
+    let record = ExpertTrainingRecord {
+        robot: cfg.teacher.robot.clone(),
+        env_steps: ppo.env_steps,
+        updates: ppo.updates,
+        train_s: ppo.train_seconds,
+        env_steps_per_s: ppo.env_steps as f64 / ppo.train_seconds.max(1e-9),
+        final_training_return: last.and_then(|r| r.mean_return),
+        final_training_length: last.and_then(|r| r.mean_length),
+    };
+    ctx.save_record("expert_training", &record)?;
+    Ok(record)
+}
+
+/// The trained expert, checked against the run's teacher and training settings.
+pub fn load_expert(ctx: &Context<TennisRun>) -> Result<(Agent, PpoCheckpointMeta)> {
+    let path = ctx.dir.expert_policy();
+    if !path.exists() {
+        bail!(
+            "{}: no expert policy; run `tsl train-expert --config {}` first",
+            path.display(),
+            ctx.config.path.display()
+        );
+    }
+    let device = ctx.device()?;
+    let (policy, meta) = load_policy(&path, &device).with_context(|| format!("{}", path.display()))?;
+    check_expert(&path, &meta, &training_label(ctx)?, ctx.config.config.teacher.links.len())?;
+    let agent = Agent { policy: policy.dense(), obs_norm: meta.obs_norm.clone(), obs_clip: meta.config.obs_clip };
+    Ok((agent, meta))
+}
+
+fn check_expert(path: &Path, meta: &PpoCheckpointMeta, label: &str, dof: usize) -> Result<()> {
+    tsl_artifacts::check_field(path, "action_dim", &meta.action_dim, &dof)?;
+    tsl_artifacts::check_field(path, "obs_dim", &meta.obs_dim, &(dof + 5))?;
+    tsl_artifacts::check_field(path, "label", &meta.label.as_str(), &label)?;
+    Ok(())
+}
