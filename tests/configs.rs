@@ -32,7 +32,10 @@ fn assert_edits_refused(name: &str, edits: &[(&str, &str, &str)]) {
         assert!(base.contains(from), "{name} has `{from}`");
         let path = dir.join("broken.toml");
         std::fs::write(&path, base.replacen(from, to, 1)).unwrap();
-        let error = format!("{:#}", tsl_cli::open(&path, Overrides::default()).err().unwrap_or_else(|| panic!("`{to}` was accepted")));
+        let error = format!(
+            "{:#}",
+            tsl_cli::open(&path, Overrides::default()).err().unwrap_or_else(|| panic!("`{to}` was accepted"))
+        );
         assert!(error.contains(expected) && !error.contains('\n'), "`{to}`: {error}");
     }
     std::fs::remove_dir_all(&dir).ok();

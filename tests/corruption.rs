@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use tsl_envs::pendulum::Pendulum;
 use tsl_circle::env::{CircleExpert, CircleTask};
+use tsl_envs::pendulum::Pendulum;
 use tsl_envs::{Arm, Dataset, VecEnv};
 use tsl_models::{
     Architecture, CheckpointMeta, Decoder, DeviceKind, Expectation, MlpShape, Silent, load_decoder, save_checkpoint,

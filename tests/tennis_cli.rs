@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::path::Path;
+
 use common::{edited_config, read_json, root, scratch, stderr, tsl};
 
 fn small_config() -> String {
@@ -96,6 +98,25 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         common::assert_same_file(f, &out, &again);
     }
 
+    check_expert_report(&out);
+    check_datasets(&out);
+    let summary = read_json(&out.join("summary.json"));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    check_teachers(&out, &summary, &html);
+    check_students(&out, &summary, &html);
+    check_boost(&out, &summary, &html);
+
+    // Training again with a larger budget resumes from the checkpoint and extends its curve.
+    let longer = edited_config(&dir, &small_config(), "total_env_steps = 1024", "total_env_steps = 1536");
+    let o = tsl(&["train-expert", "--config", &longer, "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("resuming"), "{}", stderr(&o));
+    let meta = read_json(&out.join("expert/policy.json"));
+    assert_eq!((meta["env_steps"].as_u64(), meta["history"].as_array().unwrap().len()), (Some(1536), 6));
+}
+
+/// The expert's evaluation contract (`expert.json`) and its figures.
+fn check_expert_report(out: &Path) {
     let report = read_json(&out.join("expert.json"));
     assert_eq!(report["task"], "tennis");
     assert_eq!(report["robot"], "4r");
@@ -122,8 +143,10 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         let svg = std::fs::read_to_string(out.join(format!("plots/{plot}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{plot}");
     }
+}
 
-    // The dataset: one segment per shot, as many shots in each impact-height bin.
+/// The dataset: one segment per shot, as many shots in each impact-height bin; and the DART one.
+fn check_datasets(out: &Path) {
     let data = read_json(&out.join("expert/4r_dataset.json"));
     let meta = &data["meta"];
     assert_eq!(
@@ -143,9 +166,10 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
     assert_eq!(dart["meta"]["state_dim"].as_u64(), Some(9));
     assert_eq!(record["dart"]["games"], record["clean"]["games"]);
     assert_ne!(dart["states"], data["states"], "the noise changed the games");
+}
 
-    // The teachers and the assistive games: the summary.json contract.
-    let summary = read_json(&out.join("summary.json"));
+/// The teachers and the assistive games: the summary.json contract and the report's figures.
+fn check_teachers(out: &Path, summary: &serde_json::Value, html: &str) {
     assert_eq!(summary["task"], "tennis");
     let t = &summary["timings_s"];
     for key in ["expert_training", "dataset", "eval"] {
@@ -178,12 +202,15 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!(tip > 0.1 && tip < 3.0, "{kind}: tip noise {tip} cm");
         assert_eq!(row["z_curve"].as_array().unwrap().len(), 3);
     }
-    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     for plot in ["teacher_loss_paper", "teacher_latent_aim", "assist_bounces", "assist_impact_vs_z", "assist_noise"] {
         assert!(out.join(format!("plots/{plot}.svg")).exists(), "{plot}");
         assert!(html.contains(&format!("plots/{plot}.svg")), "report.html shows {plot}");
     }
-    // Every teacher's 3R student, distilled and playing the same games.
+}
+
+/// Every teacher's 3R student, distilled and playing the same games.
+fn check_students(out: &Path, summary: &serde_json::Value, html: &str) {
+    let t = &summary["timings_s"];
     assert!(t["transfer"]["aim/3r"].as_f64().unwrap() > 0.0);
     for kind in ["paper", "aim"] {
         let s = &summary["teachers"][kind]["students"]["3r"];
@@ -205,9 +232,13 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         assert!(s["replay_gap"].as_f64().is_some(), "{kind}: replay_gap");
     }
     assert!(html.contains("The TSL students") && html.contains("student aim/3r"), "report.html lists the students");
+}
 
-    // Boost (`[boost]` enabled, so `tsl run` did it): two seeds of each kind, their curves from
-    // update 0 on the same serves, the summary's contract computed from them.
+/// Boost (`[boost]` enabled, so `tsl run` did it): two seeds of each kind, their curves from
+/// update 0 on the same serves, the summary's contract computed from them; a finished boost
+/// resumes from its checkpoints and changes nothing.
+fn check_boost(out: &Path, summary: &serde_json::Value, html: &str) {
+    let out_s = out.to_str().unwrap();
     let b = &summary["boost"]["3r"];
     assert_eq!(b["seeds"].as_u64(), Some(2), "{b}");
     assert_eq!(b["budget_env_steps"].as_u64(), Some(1024));
@@ -235,20 +266,11 @@ fn tennis_run_writes_the_expert_contract_and_a_balanced_dataset() {
         [&runs[1], &runs[3]].iter().map(|r| r["curve"][2]["mean_bounces"].as_f64().unwrap()).collect();
     assert!((b["final_mean_bounces"]["scratch"].as_f64().unwrap() - (finals[0] + finals[1]) / 2.0).abs() < 1e-12);
     assert!(html.contains("Boost: PPO from the transferred students") && html.contains("plots/boost_curves.svg"));
-    // A finished boost resumes from its checkpoints and changes nothing.
     let o = tsl(&["boost", "--student", "3r", "--config", &small_config(), "--out", out_s]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(read_json(&out.join("records/boost_3r.json"))["runs"][0]["curve"], runs[0]["curve"]);
     let teacher = read_json(&out.join("teachers/aim/teacher.json"));
     assert_eq!((teacher["task"].as_str(), teacher["latent_dim"].as_u64()), (Some("tennis"), Some(1)));
-
-    // Training again with a larger budget resumes from the checkpoint and extends its curve.
-    let longer = edited_config(&dir, &small_config(), "total_env_steps = 1024", "total_env_steps = 1536");
-    let o = tsl(&["train-expert", "--config", &longer, "--out", out_s]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("resuming"), "{}", stderr(&o));
-    let meta = read_json(&out.join("expert/policy.json"));
-    assert_eq!((meta["env_steps"].as_u64(), meta["history"].as_array().unwrap().len()), (Some(1536), 6));
 }
 
 #[test]
@@ -276,10 +298,7 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     assert!(err.contains("edited.toml") && err.contains("[coachgan]: line_x must be > 0"), "{err}");
     let circle = root().join("configs/circle-small.toml").to_string_lossy().into_owned();
     let err = stderr(&tsl(&["coachgan", "--student", "4r", "--config", &circle]));
-    assert!(
-        err.contains("circle-small.toml: field `task`: the circle task has no `tsl coachgan`"),
-        "{err}"
-    );
+    assert!(err.contains("circle-small.toml: field `task`: the circle task has no `tsl coachgan`"), "{err}");
 
     // A 3R teacher's config does not take the 4R expert.
     let three = edited_config(&dir, &cfg, "links = [0.25, 0.25, 0.25, 0.25]", "links = [0.4, 0.3, 0.3]");
@@ -294,6 +313,12 @@ fn tennis_refuses_wrong_inputs_in_one_line() {
     assert!(err.contains("policy.json") && err.contains("`label`") && err.contains("--restart"), "{err}");
     assert_eq!(std::fs::read(out.join("expert/policy.json")).unwrap(), before);
 
+    refuses_config_mistakes_and_missing_inputs(&dir, &cfg, out_s);
+}
+
+/// Config mistakes name the file, the line and the key; missing inputs name the command that
+/// makes them.
+fn refuses_config_mistakes_and_missing_inputs(dir: &Path, cfg: &str, out_s: &str) {
     // Config mistakes name the file, the line and the key.
     let typo = edited_config(&dir, &cfg, "gravity = 9.81", "gravty = 9.81");
     let err = stderr(&tsl(&["train-expert", "--config", &typo, "--out", out_s]));

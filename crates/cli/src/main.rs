@@ -97,7 +97,8 @@ enum Command {
         expert: bool,
     },
     /// Every stage in order (Circle: expert, teacher, transfers, direct VAEs, evaluation;
-    /// Tennis: expert training, its evaluation, its datasets, the teachers, the assistive games).
+    /// Tennis: expert training, its evaluation, its datasets, the teachers, the students, boost,
+    /// the assistive games, CoachGAN).
     Run {
         #[command(flatten)]
         common: Common,

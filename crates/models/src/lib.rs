@@ -52,8 +52,8 @@ pub use error::ModelError;
 pub use grad_clip::{clip_global_norm, global_grad_norm};
 pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};
 pub use param_ids::{param_ids, with_param_ids};
-pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use step_loss::{StepLoss, StepValues};
+pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{OptimConfig, Parts, Progress, Silent, StepRecord, Trainer, fit, fit_with_gradients};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 

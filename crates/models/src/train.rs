@@ -21,8 +21,8 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::ModelError;
 use crate::batch_parts::{BatchPart, batch_gradients};
-use crate::step_loss::{StepLoss, StepValues};
 use crate::grad_clip::clip_global_norm;
+use crate::step_loss::{StepLoss, StepValues};
 
 /// Optimiser settings shared by every trainer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

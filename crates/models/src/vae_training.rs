@@ -8,8 +8,8 @@ use tsl_rng::Rng;
 use crate::ModelError;
 use crate::batch_parts::BatchPart;
 use crate::cvae::{ConditionalVae, CvaeOutput, CvaeShape, Decoder, VaeLoss, vae_loss};
-use crate::tensors::{gather_rows, matrix};
 use crate::step_loss::StepLoss;
+use crate::tensors::{gather_rows, matrix};
 use crate::train::{OptimConfig, Progress, StepRecord, fit};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -6,11 +6,11 @@ use std::time::Instant;
 use anyhow::{Context as _, Result, bail};
 use burn::tensor::Device;
 use serde::{Serialize, de::DeserializeOwned};
+use tsl_models::DeviceKind;
 
 use crate::layout::RunDir;
 use crate::progress::Bars;
 use crate::settings::{Loaded, RunSettings};
-use tsl_models::DeviceKind;
 
 /// Everything a stage needs: the task's config, the run folder, the device and the seed.
 pub struct Context<C> {
@@ -54,7 +54,6 @@ impl<C: RunSettings> Context<C> {
 pub fn seconds(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
 }
-
 
 /// A clear error for a missing input file, naming the command that makes it.
 pub fn require(path: &Path, command: &str) -> Result<()> {

@@ -29,4 +29,3 @@ impl<'a> FigureWriter<'a> {
         Ok(())
     }
 }
-

@@ -109,12 +109,9 @@ fn draw_picture(f: &mut Frame, area: Rect, picture: &Picture, x: [f64; 2], y: [f
                         let coords: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
                         ctx.draw(&Points { coords: &coords, color: color(*colour) });
                     }
-                    Shape::Disc { centre, radius, colour } => ctx.draw(&canvas::Circle {
-                        x: centre[0],
-                        y: centre[1],
-                        radius: *radius,
-                        color: color(*colour),
-                    }),
+                    Shape::Disc { centre, radius, colour } => {
+                        ctx.draw(&canvas::Circle { x: centre[0], y: centre[1], radius: *radius, color: color(*colour) })
+                    }
                     Shape::Label { at, text, colour } => {
                         ctx.print(at[0], at[1], TextLine::styled(text.clone(), Style::new().fg(color(*colour))))
                     }

@@ -35,8 +35,8 @@ pub use analytic_step::{AnalyticLoss, GradientKind};
 pub use hand::HandConfig;
 pub use motion::JointMotion;
 pub use rollout::{decode_rollout, decode_steered, parallel_map, parallel_rollout, parallel_steered};
-pub use student::{TransferConfig, refine_student, train_student};
 pub use start_pool::StartPool;
+pub use student::{TransferConfig, refine_student, train_student};
 pub use task::TransferTask;
 pub use tsl_loss::{effector_distance, tsl_loss};
 

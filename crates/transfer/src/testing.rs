@@ -24,4 +24,3 @@ pub fn small_transfer() -> TransferConfig {
         gradient: GradientKind::Autodiff,
     }
 }
-

@@ -31,19 +31,6 @@ pub fn tsl_loss(distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
     Tensor::cat(terms, 0).sum().div_scalar(steps as f64)
 }
 
-
-
-
-
-
-
-
-
-
-
-
-
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -69,7 +56,6 @@ mod tests {
         let loss2 = to_vec(tsl_loss(&[d0, d1, d2], 2.0))[0] as f64;
         assert!((loss2 - expected / 2.0).abs() < 1e-6);
     }
-
 
     #[test]
     fn distance_is_euclidean() {
@@ -109,7 +95,4 @@ mod tests {
             assert!((fd - g[j] as f64).abs() < 2e-3, "coordinate {j}: autodiff {} vs finite difference {fd}", g[j]);
         }
     }
-
-
-
 }

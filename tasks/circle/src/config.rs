@@ -7,12 +7,12 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
-use crate::env::{CircleExpert, CircleTask};
 use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
-use tsl_transfer::{HandConfig, TransferConfig};
-use crate::transfer::{PoolConfig, PoolSteering};
-
 use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
+use tsl_transfer::{HandConfig, TransferConfig};
+
+use crate::env::{CircleExpert, CircleTask};
+use crate::transfer::{PoolConfig, PoolSteering};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

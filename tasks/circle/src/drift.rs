@@ -5,10 +5,10 @@
 use tsl_envs::Arm;
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
-
 use tsl_transfer::TransferError;
-use crate::transfer::CircleTransfer;
 use tsl_transfer::decode_rollout;
+
+use crate::transfer::CircleTransfer;
 
 /// One evaluated pair, kept for drawing: joint angles at every step.
 #[derive(Debug, Clone, PartialEq)]

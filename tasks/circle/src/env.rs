@@ -8,10 +8,9 @@
 //! action = joint speeds.
 
 use serde::{Deserialize, Serialize};
-use tsl_rng::Rng;
-
 use tsl_envs::{Arm, ArmError};
 use tsl_envs::{Dataset, DatasetMeta};
+use tsl_rng::Rng;
 
 /// The task region and motion; lengths are fractions of the arm's total length L.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

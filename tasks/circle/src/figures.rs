@@ -4,12 +4,13 @@ use std::collections::BTreeMap;
 
 use anyhow::Result;
 use tsl_envs::Arm;
+use tsl_pipeline::{Figure, FigureWriter};
 use tsl_report::{
     Arc, ArmDrawing, ArmPanel, HistogramSeries, Series, arm_grid_with_arcs, bar_chart, histogram, line_chart,
     percentiles, scatter,
 };
 
-use tsl_pipeline::{Figure, FigureWriter};
+use crate::config::Config;
 use crate::stages::{Context, StudentEval, TransferRecord, VaeRecord};
 
 fn curve(name: &str, ys: &[f64]) -> Series {
@@ -26,7 +27,21 @@ pub fn write_all(
 ) -> Result<Vec<Figure>> {
     let cfg = &ctx.config.config;
     let mut out = FigureWriter::new(&ctx.dir);
-    let mut save = |name: &str, svg: String, caption: String| out.save(name, svg, caption);
+    teacher_figures(&mut out, cfg, teacher, directs)?;
+    let teacher_arm = cfg.teacher_arm()?;
+    for e in evals {
+        student_figures(&mut out, cfg, &teacher_arm, transfers.get(&e.name), e)?;
+    }
+    Ok(out.figures)
+}
+
+/// Fig. 9: the VAEs' losses per epoch and the teacher's codes of a batch.
+fn teacher_figures(
+    out: &mut FigureWriter,
+    cfg: &Config,
+    teacher: &VaeRecord,
+    directs: &BTreeMap<String, VaeRecord>,
+) -> Result<()> {
     let teacher_name = &cfg.teacher.robot;
     let mut losses = vec![
         curve(&format!("reconstruction ({teacher_name} teacher)"), &teacher.epochs.reconstruction),
@@ -35,92 +50,99 @@ pub fn write_all(
     for (name, d) in directs {
         losses.push(curve(&format!("reconstruction ({name} direct VAE)"), &d.epochs.reconstruction));
     }
-    save(
+    out.save(
         "teacher_loss",
         line_chart("VAE training losses per epoch", "epoch", "loss", &losses, true)?,
         "Fig. 9 (left): reconstruction loss (Eq. 4) and KL (Eq. 3) per epoch.".into(),
     )?;
     let points: Vec<(f64, f64)> =
         teacher.latent_means.iter().map(|z| (z[0] as f64, z.get(1).copied().unwrap_or(0.0) as f64)).collect();
-    save(
+    out.save(
         "teacher_latent",
         scatter("Code z of a batch (encoder means)", "z1", "z2", &points)?,
         format!("Fig. 9 (right): the code z of {} random expert samples.", points.len()),
     )?;
+    Ok(())
+}
 
-    let teacher_arm = cfg.teacher_arm()?;
-    for e in evals {
-        let name = &e.name;
-        if let Some(t) = transfers.get(name) {
-            let series = [
-                curve("TSL loss (Eq. 12)", &t.loss),
-                curve("mean effector distance after the horizon / L", &t.distance_ratio),
-            ];
-            save(
-                &format!("tsl_loss_{name}"),
-                line_chart(&format!("TSL transfer to {name}"), "step", "value", &series, true)?,
-                format!("TSL loss per step of the {name} student (horizon {}).", t.horizon),
-            )?;
-        }
-        let p = percentiles(&e.tsl.distance_ratio)?;
-        let markers = vec![("p50".to_string(), p.p50), ("p90".to_string(), p.p90), ("p99".to_string(), p.p99)];
-        let series = [HistogramSeries { name: format!("TSL student {name}"), values: e.tsl.distance_ratio.clone() }];
-        save(
-            &format!("distance_{name}"),
-            histogram(
-                &format!("Effector distance after {} actions ({name})", cfg.eval.steps),
-                "distance / L",
-                &series,
-                40,
-                &markers,
-            )?,
-            format!(
-                "Fig. 10: distance between teacher and {name} effectors after {} actions with the same z, {} samples.",
-                cfg.eval.steps,
-                e.tsl.distance_ratio.len()
-            ),
+/// One student's figures: its TSL curve, Fig. 10's distances and arms, the baselines, steering.
+fn student_figures(
+    out: &mut FigureWriter,
+    cfg: &Config,
+    teacher_arm: &Arm,
+    transfer: Option<&TransferRecord>,
+    e: &StudentEval,
+) -> Result<()> {
+    let name = &e.name;
+    if let Some(t) = transfer {
+        let series = [
+            curve("TSL loss (Eq. 12)", &t.loss),
+            curve("mean effector distance after the horizon / L", &t.distance_ratio),
+        ];
+        out.save(
+            &format!("tsl_loss_{name}"),
+            line_chart(&format!("TSL transfer to {name}"), "step", "value", &series, true)?,
+            format!("TSL loss per step of the {name} student (horizon {}).", t.horizon),
         )?;
-        let mut bars = Vec::new();
-        for (label, report) in
-            [("TSL", Some(&e.tsl)), ("random init", Some(&e.random_init)), ("direct VAE", e.direct.as_ref())]
-        {
-            if let Some(r) = report {
-                let q = percentiles(&r.distance_ratio)?;
-                bars.push((format!("{label} p50"), q.p50, None));
-                bars.push((format!("{label} p99"), q.p99, None));
-            }
+    }
+    let p = percentiles(&e.tsl.distance_ratio)?;
+    let markers = vec![("p50".to_string(), p.p50), ("p90".to_string(), p.p90), ("p99".to_string(), p.p99)];
+    let series = [HistogramSeries { name: format!("TSL student {name}"), values: e.tsl.distance_ratio.clone() }];
+    out.save(
+        &format!("distance_{name}"),
+        histogram(
+            &format!("Effector distance after {} actions ({name})", cfg.eval.steps),
+            "distance / L",
+            &series,
+            40,
+            &markers,
+        )?,
+        format!(
+            "Fig. 10: distance between teacher and {name} effectors after {} actions with the same z, {} samples.",
+            cfg.eval.steps,
+            e.tsl.distance_ratio.len()
+        ),
+    )?;
+    let mut bars = Vec::new();
+    for (label, report) in
+        [("TSL", Some(&e.tsl)), ("random init", Some(&e.random_init)), ("direct VAE", e.direct.as_ref())]
+    {
+        if let Some(r) = report {
+            let q = percentiles(&r.distance_ratio)?;
+            bars.push((format!("{label} p50"), q.p50, None));
+            bars.push((format!("{label} p99"), q.p99, None));
         }
-        save(
-            &format!("baselines_{name}"),
-            bar_chart(&format!("{name}: distance / L after {} actions", cfg.eval.steps), "distance / L", &bars)?,
+    }
+    out.save(
+        &format!("baselines_{name}"),
+        bar_chart(&format!("{name}: distance / L after {} actions", cfg.eval.steps), "distance / L", &bars)?,
+        format!(
+            "The {name} TSL student against a randomly initialised student and the robot's own directly trained VAE (whose code means something else)."
+        ),
+    )?;
+    if let Some(steering) = &e.steering {
+        let steps = steering.tsl.distance_ratio.len();
+        out.save(
+            &format!("steering_{name}"),
+            crate::steering_summary::steering_chart(name, steering, cfg.circle.dt)?,
             format!(
-                "The {name} TSL student against a randomly initialised student and the robot's own directly trained VAE (whose code means something else)."
-            ),
-        )?;
-        if let Some(steering) = &e.steering {
-            let steps = steering.tsl.distance_ratio.len();
-            save(
-                &format!("steering_{name}"),
-                crate::steering_summary::steering_chart(name, steering, cfg.circle.dt)?,
-                format!(
-                    "Steering for seconds (beyond the paper): distance between teacher and {name} effectors while a simulated hand moves z every step, {steps} actions, in-region paths; TSL student against a random initialisation and the direct VAE."
-                ),
-            )?;
-        }
-        let student_arm = cfg.student_arm(name)?;
-        save(
-            &format!("arms_{name}"),
-            arm_figure(cfg, &teacher_arm, &student_arm, e)?,
-            format!(
-                "Fig. 10 (right): teacher and {name} configurations at the start (faded) and after {} actions, with effector paths.",
-                cfg.eval.steps
+                "Steering for seconds (beyond the paper): distance between teacher and {name} effectors while a simulated hand moves z every step, {steps} actions, in-region paths; TSL student against a random initialisation and the direct VAE."
             ),
         )?;
     }
-    Ok(out.figures)
+    let student_arm = cfg.student_arm(name)?;
+    out.save(
+        &format!("arms_{name}"),
+        arm_figure(cfg, teacher_arm, &student_arm, e)?,
+        format!(
+            "Fig. 10 (right): teacher and {name} configurations at the start (faded) and after {} actions, with effector paths.",
+            cfg.eval.steps
+        ),
+    )?;
+    Ok(())
 }
 
-fn arm_figure(cfg: &crate::config::Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {
+fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {
     let panels: Vec<ArmPanel> = e
         .tsl
         .examples

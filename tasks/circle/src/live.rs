@@ -2,12 +2,11 @@
 //! holds a 2-D z; the teacher can follow as a ghost from the same effector with the same z.
 
 use serde::{Deserialize, Serialize};
+use tsl_assist::{Colour, LiveInput, LiveScene, Picture, Shape, Window, agent_index, start_rng, tagged_state};
 use tsl_envs::Arm;
-
-use crate::env::CircleTask;
 use tsl_models::DenseMlp;
 
-use tsl_assist::{Colour, LiveInput, LiveScene, Picture, Shape, Window, agent_index, start_rng, tagged_state};
+use crate::env::CircleTask;
 
 /// Effector positions kept for the drawn trace.
 pub const TRACE_LEN: usize = 400;
@@ -287,8 +286,10 @@ impl LiveScene for CircleLive {
     fn numbers(&self, z: &[f64], _games_goal: Option<usize>) -> Vec<String> {
         let codes: Vec<String> = z.iter().map(|v| format!("{v:+.2}")).collect();
         let steps = CircleLive::steps(self);
-        let mut lines =
-            vec![format!("step {steps}  {:.1} s", steps as f64 * CircleLive::dt(self)), format!("z {}", codes.join(" "))];
+        let mut lines = vec![
+            format!("step {steps}  {:.1} s", steps as f64 * CircleLive::dt(self)),
+            format!("z {}", codes.join(" ")),
+        ];
         if let Some(d) = self.ghost_distance() {
             lines.push(format!("to teacher {:.2} % L", 100.0 * d));
         }

@@ -1,9 +1,9 @@
 //! `report.html`: every figure of the run and its numbers on one page.
 
 use anyhow::Result;
+use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
-use tsl_pipeline::Figure;
 use crate::stages::Context;
 use crate::summary::Summary;
 

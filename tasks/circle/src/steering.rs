@@ -15,13 +15,13 @@
 
 use tsl_kinematics::PlanarChain;
 use tsl_models::DenseMlp;
-
-use tsl_transfer::TransferError;
-use crate::transfer::CircleTransfer;
-use crate::drift::coinciding_starts;
 use tsl_transfer::HandConfig;
 use tsl_transfer::JointMotion;
+use tsl_transfer::TransferError;
 use tsl_transfer::parallel_steered;
+
+use crate::drift::coinciding_starts;
+use crate::transfer::CircleTransfer;
 
 /// What [`evaluate_steering`] measured.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,6 +4,7 @@
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_report::{Percentiles, Series, line_chart, percentiles};
+
 use crate::steering::SteeringReport;
 
 /// One student's steering reports and its baselines', on identical starts and code sequences.

@@ -2,7 +2,6 @@
 
 use tsl_models::{DenseMlp, Silent};
 use tsl_rng::Rng;
-
 use tsl_transfer::testing::{device_rng, small_transfer};
 use tsl_transfer::{HandConfig, JointMotion, TransferTask, decode_steered, train_student};
 

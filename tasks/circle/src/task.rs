@@ -46,7 +46,10 @@ impl TaskRun for CircleRun {
 
     fn train_teacher(&self) -> Result<String> {
         let r = stages::train_teacher(&self.0)?;
-        Ok(format!("teacher: reconstruction {:.4}, KL {:.4}, {:.1} s", r.final_reconstruction_loss, r.final_kl, r.seconds))
+        Ok(format!(
+            "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
+            r.final_reconstruction_loss, r.final_kl, r.seconds
+        ))
     }
 
     fn transfer(&self, student: &str) -> Result<String> {

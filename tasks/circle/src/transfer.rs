@@ -18,17 +18,17 @@
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
-use crate::env::CircleTask;
 use tsl_kinematics::TensorChain;
 use tsl_models::{DenseMlp, StepLoss};
 use tsl_rng::Rng;
-
-use tsl_transfer::TransferError;
 use tsl_transfer::HandConfig;
 use tsl_transfer::JointMotion;
-use tsl_transfer::{parallel_map, parallel_rollout, parallel_steered};
+use tsl_transfer::TransferError;
 use tsl_transfer::{StartPool, TransferTask};
 use tsl_transfer::{effector_distance, tsl_loss};
+use tsl_transfer::{parallel_map, parallel_rollout, parallel_steered};
+
+use crate::env::CircleTask;
 
 /// The name of the recorded part: the mean effector distance after the horizon, / L.
 pub const DISTANCE_RATIO: &str = "distance_ratio";

@@ -1,13 +1,12 @@
 use burn::tensor::Device;
 use tsl_envs::Arm;
-use crate::env::CircleTask;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, OptimConfig, Silent};
 use tsl_rng::Rng;
-
 use tsl_transfer::testing::{device_rng, small_transfer};
 use tsl_transfer::{GradientKind, StartPool, TransferConfig, TransferTask, train_student};
 
 use crate::drift::evaluate_drift;
+use crate::env::CircleTask;
 use crate::transfer::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
 
 pub(crate) fn cpu() -> Device {

@@ -23,14 +23,15 @@
 use std::path::Path;
 
 use anyhow::Result;
-use tsl_tennis::players::{Player, PlayerConfig};
-use tsl_tennis::games::sweep_z;
-use tsl_tennis::env::{TennisEnv, default_posture};
-use tsl_envs::{StepOutput, VecEnv};
+use tsl_envs::{Arm, StepOutput, VecEnv};
 use tsl_kinematics::{IkOptions, IkTarget, PlanarChain};
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::env::{TennisEnv, default_posture};
+use tsl_tennis::games::sweep_z;
+use tsl_tennis::players::{Player, PlayerConfig};
 use tsl_tennis::stages::agents::run_teacher_agent;
+use tsl_tennis::transfer::BatPoint;
 use tsl_tennis::transfer::pairs::{lay_along, lead_posture};
 
 fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
@@ -41,16 +42,94 @@ fn pose_target(chain: &PlanarChain, q: &[f64]) -> IkTarget {
     }
 }
 
-fn main() -> Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let (config, run, kind, student, mode) = match &args[1..] {
+/// How the teacher's copy and the student follow each other's bat.
+struct Copy {
+    teacher: Arm,
+    student: Arm,
+    point: BatPoint,
+    /// `--lead`: the postures in one-to-one correspondence; `--shape`: laid along each other.
+    lead: bool,
+    shape: bool,
+}
+
+impl Copy {
+    const TOLERANCE: f64 = 1e-4;
+
+    fn options() -> IkOptions {
+        IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() }
+    }
+
+    /// The teacher's copy at the student's bat pose (student joints `q`), from `previous`.
+    fn teacher_at(&self, q: &[f64], previous: &[f64]) -> Result<Vec<f64>> {
+        self.place(&self.student, q, &self.teacher, previous)
+    }
+
+    /// The student's joints at the copy's next bat pose (copy joints `next`), from its joints `q`.
+    fn student_at(&self, next: &[f64], q: &[f64]) -> Result<Vec<f64>> {
+        self.place(&self.teacher, next, &self.student, q)
+    }
+
+    /// Arm `to` holding its bat as `from` at `from_q` does (IK from `to_start`); with `--shape`
+    /// only what `from`'s own posture shows: `to` laid along its arm.
+    fn place(&self, from: &Arm, from_q: &[f64], to: &Arm, to_start: &[f64]) -> Result<Vec<f64>> {
+        Ok(if self.lead {
+            lead_posture(from, from_q, to, self.point).q
+        } else if self.shape {
+            lay_along(from, from_q, to, self.point, Self::TOLERANCE)?.q
+        } else {
+            to.chain.solve_ik_closest(pose_target(&from.chain, from_q), to_start, None, &Self::options())?.q
+        })
+    }
+}
+
+/// The command line: CONFIG RUN_DIR KIND STUDENT and at most one flag.
+struct Args<'a> {
+    config: &'a str,
+    run: &'a str,
+    kind: &'a str,
+    student: &'a str,
+    reattach: bool,
+    shape: bool,
+    lead: bool,
+}
+
+fn parse(args: &[String]) -> Result<Args<'_>> {
+    let (config, run, kind, student, mode) = match args {
         [c, r, k, s] => (c, r, k, s, ""),
         [c, r, k, s, flag] if ["--reattach", "--shape", "--lead"].contains(&flag.as_str()) => {
             (c, r, k, s, flag.as_str())
         }
         _ => anyhow::bail!("usage: oracle CONFIG RUN_DIR KIND STUDENT [--reattach | --shape | --lead]"),
     };
-    let (reattach, shape, lead) = (mode == "--reattach", mode == "--shape", mode == "--lead");
+    Ok(Args {
+        config,
+        run,
+        kind,
+        student,
+        reattach: mode == "--reattach",
+        shape: mode == "--shape",
+        lead: mode == "--lead",
+    })
+}
+
+/// Adds the step's wall contacts of the games still in play, and marks those that ended.
+fn count_contacts(env: &TennisEnv, out: &StepOutput, bounces: &mut [usize], done: &mut [bool]) {
+    for g in 0..bounces.len() {
+        if done[g] {
+            continue;
+        }
+        if env.info()[g].wall_contact.is_some() {
+            bounces[g] += 1;
+        }
+        if out.terminated[g] || out.truncated[g] {
+            done[g] = true;
+        }
+    }
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let Args { config, run, kind, student, reattach, shape, lead } = parse(&args[1..])?;
     let loaded: Loaded<TennisRun> = Loaded::load(Path::new(config))?;
     let cfg = &loaded.config;
     let teacher = run_teacher_agent(&loaded, Path::new(run), kind)?;
@@ -64,13 +143,11 @@ fn main() -> Result<()> {
     let mut sweep_env = cfg.teacher_env(cfg.eval.games_per_z, max_steps)?;
     let curve = sweep_z(&mut sweep_env, &teacher, &cfg.eval.z_grid(), 1);
     let mut player = Player::new(PlayerConfig::Const, curve, &cfg.teacher_env(games, max_steps)?, 2);
-    let (tc, sc) = (cfg.teacher_chain()?, PlanarChain::new(env.links().to_vec())?);
     let teacher_arm = cfg.teacher_robot()?.arm;
     let student_arm = if student == "teacher" { teacher_arm.clone() } else { cfg.student_robot(student)?.arm };
-    let tolerance = 1e-4;
-    let point = cfg.student_loss(student).bat_point;
-    let (nt, ns, dt) = (tc.dof(), sc.dof(), cfg.tennis.dt);
-    let options = IkOptions { max_iterations: 100, tolerance: 1e-7, ..IkOptions::default() };
+    let copy =
+        Copy { teacher: teacher_arm, student: student_arm, point: cfg.student_loss(student).bat_point, lead, shape };
+    let (nt, ns, dt) = (copy.teacher.dof(), copy.student.dof(), cfg.tennis.dt);
     let teacher_start = cfg.teacher.start_posture.clone().unwrap_or_else(|| default_posture(nt));
     let mut copies: Vec<Vec<f64>> = vec![teacher_start.clone(); games];
     let (od, tod) = (env.obs_dim(), nt + 5);
@@ -83,14 +160,7 @@ fn main() -> Result<()> {
         for g in 0..games {
             let row = &obs[g * od..(g + 1) * od];
             let q: Vec<f64> = row[..ns].iter().map(|&v| f64::from(v)).collect();
-            copies[g] = if lead {
-                lead_posture(&student_arm, &q, &teacher_arm, point).q
-            } else if shape {
-                // Only what the student's own posture shows: the teacher laid along its arm.
-                lay_along(&student_arm, &q, &teacher_arm, point, tolerance)?.q
-            } else {
-                tc.solve_ik_closest(pose_target(&sc, &q), &copies[g], None, &options)?.q
-            };
+            copies[g] = copy.teacher_at(&q, &copies[g])?;
             let c = &mut copy_obs[g * tod..(g + 1) * tod];
             c[..nt].iter_mut().zip(&copies[g]).for_each(|(o, v)| *o = *v as f32);
             c[nt..].copy_from_slice(&row[ns..]);
@@ -106,13 +176,7 @@ fn main() -> Result<()> {
                 .map(|(q, a)| q + dt * speed * f64::from(a.clamp(-1.0, 1.0)))
                 .collect();
             let q: Vec<f64> = obs[g * od..g * od + ns].iter().map(|&v| f64::from(v)).collect();
-            let target = if lead {
-                lead_posture(&teacher_arm, &next, &student_arm, point).q
-            } else if shape {
-                lay_along(&teacher_arm, &next, &student_arm, point, tolerance)?.q
-            } else {
-                sc.solve_ik_closest(pose_target(&tc, &next), &q, None, &options)?.q
-            };
+            let target = copy.student_at(&next, &q)?;
             // The copy moves as the teacher moves, null space included; the next step's IK only
             // corrects it by what the student's bat missed. With --reattach the copy is put back at
             // the student's bat pose from where it was, losing the teacher's null-space motion.
@@ -124,17 +188,7 @@ fn main() -> Result<()> {
             }
         }
         env.step(&actions, &mut out);
-        for g in 0..games {
-            if done[g] {
-                continue;
-            }
-            if env.info()[g].wall_contact.is_some() {
-                bounces[g] += 1;
-            }
-            if out.terminated[g] || out.truncated[g] {
-                done[g] = true;
-            }
-        }
+        count_contacts(&env, &out, &mut bounces, &mut done);
         for (g, copy) in copies.iter_mut().enumerate() {
             if out.terminated[g] || out.truncated[g] {
                 *copy = teacher_start.clone();

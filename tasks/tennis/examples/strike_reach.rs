@@ -17,13 +17,13 @@
 use std::path::Path;
 
 use anyhow::Result;
-use tsl_tennis::agent::DecoderAgent;
-use tsl_tennis::players::{Player, PlayerConfig};
-use tsl_tennis::games::sweep_z;
-use tsl_tennis::env::{BatStrike, StrikeReach, strike_reach};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::agent::DecoderAgent;
+use tsl_tennis::env::{BatStrike, StrikeReach, strike_reach};
+use tsl_tennis::games::sweep_z;
+use tsl_tennis::players::{Player, PlayerConfig};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
 /// An arm as the search needs it: its links and joint-speed limit.

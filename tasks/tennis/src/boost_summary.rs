@@ -5,13 +5,13 @@ use std::collections::BTreeMap;
 
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
+use tsl_pipeline::Context;
+use tsl_pipeline::FigureWriter;
+use tsl_report::Report;
 use tsl_report::{Band, curves_with_bands, side_by_side};
 
-use tsl_pipeline::FigureWriter;
-use crate::stages::boost::{BoostRecord, BoostRun, CurvePoint};
-use tsl_pipeline::Context;
 use crate::config::TennisRun;
-use tsl_report::Report;
+use crate::stages::boost::{BoostRecord, BoostRun, CurvePoint};
 
 /// One student's boost against scratch (`summary.json` `boost.NAME`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -28,7 +28,6 @@ use tsl_models::{
     gather_rows, matrix, to_vec,
 };
 use tsl_rng::Rng;
-
 use tsl_transfer::TransferError;
 
 /// The `[coachgan]` table of a Tennis config.

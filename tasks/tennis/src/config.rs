@@ -10,16 +10,16 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use crate::hand_players::{HandKind, HandPlayersConfig};
-use crate::players::{LookaheadConfig, PlayerConfig, TremorConfig};
-use crate::env::{TennisConfig, TennisEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_models::{DeviceKind, VaeTrainingConfig};
+use tsl_pipeline::settings::{RunHeader, RunSettings};
 use tsl_ppo::PpoConfig;
 use tsl_transfer::TransferConfig;
-use crate::transfer::loss::TennisWeights;
 
-use tsl_pipeline::settings::{RunHeader, RunSettings};
+use crate::env::{TennisConfig, TennisEnv};
+use crate::hand_players::{HandKind, HandPlayersConfig};
+use crate::players::{LookaheadConfig, PlayerConfig, TremorConfig};
+use crate::transfer::loss::TennisWeights;
 use students::{OwnStates, TennisPool, TennisStudent};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

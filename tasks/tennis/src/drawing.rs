@@ -9,10 +9,11 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-
 use tsl_report::arms::clip_polyline;
 use tsl_report::error::{ReportError, draw_err};
-use tsl_report::frame::{Area, Axes, Chart, MARGIN, TITLE_H, chart_frame, colour, fmt_num, min_max, padded, svg_document};
+use tsl_report::frame::{
+    Area, Axes, Chart, MARGIN, TITLE_H, chart_frame, colour, fmt_num, min_max, padded, svg_document,
+};
 
 /// One game of the Tennis task in world coordinates (y up), for [`tennis_game`].
 #[derive(Debug, Clone, Default, PartialEq)]

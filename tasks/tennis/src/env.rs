@@ -26,8 +26,8 @@ pub use play::{GameScore, Played, RecordedStep, play_games};
 pub use shots::{Balanced, Shot, balance_shots, height_bin, split_shots};
 pub use strike_reach::{StrikeReach, strike_reach};
 
-use tsl_envs::{StepOutput, VecEnv};
 use physics::Ball;
+use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_rng::Rng;
 

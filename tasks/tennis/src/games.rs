@@ -1,10 +1,10 @@
 //! Seeded whole games of an agent steered by a player, and the z sweep that tells what z does.
 
-use crate::env::{Played, TennisEnv, play_games};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 
 use crate::agent::DecoderAgent;
+use crate::env::{Played, TennisEnv, play_games};
 use crate::players::Player;
 use crate::z_curve::{ZCurve, ZPoint};
 
@@ -103,8 +103,8 @@ mod tests {
     use crate::env::TennisConfig;
 
     use super::*;
-    use crate::players::PlayerConfig;
     use crate::live_tests::decoder;
+    use crate::players::PlayerConfig;
 
     fn point(z: f64, impacts: &[f64]) -> ZPoint {
         ZPoint { z, impacts: impacts.to_vec(), bounces: vec![impacts.len()] }

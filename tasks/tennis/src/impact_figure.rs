@@ -3,10 +3,11 @@
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
-
-use tsl_report::figures::boxes::{draw_box, legend_entry};
 use tsl_report::error::{ReportError, draw_err};
-use tsl_report::frame::{Axes, MARGIN, SIZE, TITLE_H, chart_frame, colour, draw_legend_at, min_max, padded, svg_document};
+use tsl_report::figures::boxes::{draw_box, legend_entry};
+use tsl_report::frame::{
+    Axes, MARGIN, SIZE, TITLE_H, chart_frame, colour, draw_legend_at, min_max, padded, svg_document,
+};
 
 /// The wall impact heights of the shots aimed at one target height, for
 /// [`impact_distribution`].

@@ -2,11 +2,11 @@
 //! each game that ends (the ball dropped, or the 30 s limit) is kept with its wall contacts.
 
 use serde::{Deserialize, Serialize};
-use crate::env::{TennisConfig, TennisEnv, TennisState};
+use tsl_assist::{Colour, LiveInput, LiveScene, Picture, Shape, Window, agent_index, start_rng, tagged_state};
 use tsl_envs::{StepOutput, VecEnv};
 
 use crate::agent::DecoderAgent;
-use tsl_assist::{Colour, LiveInput, LiveScene, Picture, Shape, Window, agent_index, start_rng, tagged_state};
+use crate::env::{TennisConfig, TennisEnv, TennisState};
 
 /// A decoder and the one-game simulation of its arm.
 pub struct TennisSeat {
@@ -264,7 +264,10 @@ impl LiveScene for TennisLive {
         let mut shapes = vec![
             Shape::Line { points: vec![[c.wall_x, c.fail_height], [c.wall_x, y[1]]], colour: Colour::Yellow },
             Shape::Line { points: vec![[x[0], c.fail_height], [c.wall_x, c.fail_height]], colour: Colour::DarkGray },
-            Shape::Line { points: vec![[c.wall_x - 0.12, state.target], [c.wall_x, state.target]], colour: Colour::Red },
+            Shape::Line {
+                points: vec![[c.wall_x - 0.12, state.target], [c.wall_x, state.target]],
+                colour: Colour::Red,
+            },
             Shape::Label { at: [c.wall_x - 0.55, state.target], text: "target".into(), colour: Colour::Red },
         ];
         if let Some(&h) = self.impacts().last() {

@@ -11,11 +11,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
-use crate::live::LiveGame;
-
-use tsl_pipeline::settings::RunSettings;
 use tsl_pipeline::Context;
+use tsl_pipeline::settings::RunSettings;
+
 use crate::config::TennisRun;
+use crate::live::LiveGame;
 use crate::paths::TennisPaths;
 
 /// Everything one person played.

@@ -4,17 +4,17 @@
 use std::collections::BTreeMap;
 
 use anyhow::Result;
+use tsl_pipeline::Context;
+use tsl_pipeline::{Figure, FigureWriter};
 use tsl_report::{
     Band, BoxGroup, HistogramSeries, Report, Series, curves_with_bands, grouped_box_plot, histogram, line_chart,
     quantile,
 };
 
-use tsl_pipeline::{Figure, FigureWriter};
+use crate::config::TennisRun;
 use crate::stages::agents::{RANDOM_INIT, agent_name};
 use crate::stages::played::TennisEvalRecord;
 use crate::stages::teacher::TennisTeacherRecord;
-use tsl_pipeline::Context;
-use crate::config::TennisRun;
 use crate::summary::TennisSummary;
 
 /// A curve of `ys` against 1, 2, ... (epochs or steps).
@@ -33,6 +33,15 @@ fn write_figures(
     teachers: &BTreeMap<String, TennisTeacherRecord>,
 ) -> Result<Vec<Figure>> {
     let mut out = FigureWriter::new(&ctx.dir);
+    teacher_figures(&mut out, teachers)?;
+    contacts_figure(&mut out, record)?;
+    impact_figure(&mut out, record)?;
+    noise_figure(&mut out, record, teachers)?;
+    Ok(out.figures)
+}
+
+/// Fig. 12: each teacher's losses per epoch and the codes z of a batch.
+fn teacher_figures(out: &mut FigureWriter, teachers: &BTreeMap<String, TennisTeacherRecord>) -> Result<()> {
     for (kind, t) in teachers {
         let curves = [epochs("reconstruction (Eq. 4)", &t.epochs.reconstruction), epochs("KL (Eq. 3)", &t.epochs.kl)];
         out.save(
@@ -57,8 +66,11 @@ fn write_figures(
             format!("Fig. 12 (right), teacher `{kind}`: the code z of {} random rows ({what}).", z.len()),
         )?;
     }
+    Ok(())
+}
 
-    // Fig. 13: contacts per game, one group per player, one box per agent.
+/// Fig. 13: contacts per game, one group per player, one box per agent.
+fn contacts_figure(out: &mut FigureWriter, record: &TennisEvalRecord) -> Result<()> {
     let mut groups: Vec<BoxGroup> = record
         .players
         .iter()
@@ -87,7 +99,11 @@ fn write_figures(
             record.expert_bounces.len()
         ),
     )?;
+    Ok(())
+}
 
+/// The impact height against a z held for the whole game, per agent.
+fn impact_figure(out: &mut FigureWriter, record: &TennisEvalRecord) -> Result<()> {
     let bands: Vec<Band> = record
         .agents
         .iter()
@@ -113,7 +129,15 @@ fn write_figures(
             record.agents.values().next().and_then(|g| g.z_sweep.first()).map_or(0, |p| p.bounces.len())
         ),
     )?;
+    Ok(())
+}
 
+/// The teachers' contacts under actuator noise, when more than one level was played.
+fn noise_figure(
+    out: &mut FigureWriter,
+    record: &TennisEvalRecord,
+    teachers: &BTreeMap<String, TennisTeacherRecord>,
+) -> Result<()> {
     let noise: Vec<Series> = teachers
         .keys()
         .filter_map(|kind| {
@@ -139,7 +163,7 @@ fn write_figures(
                 .into(),
         )?;
     }
-    Ok(out.figures)
+    Ok(())
 }
 
 /// Writes the figures and `report.html` of a Tennis run.
@@ -151,6 +175,26 @@ pub fn write(
 ) -> Result<()> {
     let figures = write_figures(ctx, record, teachers)?;
     let mut page = Report::new("tsl run: Tennis task, 4R teacher");
+    intro(&mut page, ctx, summary);
+    let players: Vec<&str> = record.players.iter().map(String::as_str).collect();
+    contacts_table(&mut page, summary, &players);
+    student_table(&mut page, summary, &players);
+    coachgan_table(&mut page, summary);
+    let boost_figures = crate::boost_summary::write_figures(ctx, &crate::boost_summary::records(ctx)?)?;
+    crate::boost_summary::section(&mut page, &summary.boost, &boost_figures);
+    z_table(&mut page, summary);
+    figure_list(&mut page, ctx, summary, &figures);
+    page.json("summary.json", &serde_json::to_value(summary)?);
+    tsl_artifacts::write_atomic(&ctx.dir.report(), page.render().as_bytes())?;
+    Ok(())
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// What ran, and each stage's time.
+fn intro(page: &mut Report, ctx: &Context<TennisRun>, summary: &TennisSummary) {
     page.paragraph(&format!(
         "Config {} (hash {}), device {}, seed {}. A PPO expert learned the Tennis task with the 4R arm; each \
          teacher VAE learned its balanced shots; scripted players steer each teacher's decoder with a 1-D z \
@@ -169,10 +213,13 @@ pub fn write(
     times.extend(t.teacher.iter().map(|(k, s)| vec![format!("teacher {k}"), format!("{s:.1}")]));
     times.push(vec!["eval".into(), format!("{:.1}", t.eval)]);
     page.heading("Timings (s)").table(&["stage", "seconds"], &times);
+}
 
-    let players: Vec<&str> = record.players.iter().map(String::as_str).collect();
+/// Fig. 13's numbers: each teacher's (and the random decoder's) mean contacts per player, and the
+/// expert's.
+fn contacts_table(page: &mut Report, summary: &TennisSummary, players: &[&str]) {
     let mut header = vec!["agent"];
-    header.extend(&players);
+    header.extend(players);
     let mut rows = Vec::new();
     for (kind, row) in &summary.teachers {
         let mut r = vec![agent_name(kind)];
@@ -191,20 +238,10 @@ pub fn write(
         "The PPO expert, given the target P_wall, on the same serves: {:.1}.",
         summary.expert.mean_bounces
     ));
-    let opt = |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
-    let z_rows: Vec<Vec<String>> = summary
-        .teachers
-        .iter()
-        .map(|(kind, r)| {
-            vec![
-                agent_name(kind),
-                opt(r.z_impact_spearman, 3),
-                opt(r.z_impact_range_m, 3),
-                format!("{:.4}", r.final_reconstruction_loss),
-                format!("{:.3}", r.final_kl),
-            ]
-        })
-        .collect();
+}
+
+/// Each student's contacts and retention per player, its bat-point gap and unreachable pairs.
+fn student_table(page: &mut Report, summary: &TennisSummary, players: &[&str]) {
     let mut student_rows = Vec::new();
     for (kind, row) in &summary.teachers {
         for (name, st) in &row.students {
@@ -224,13 +261,31 @@ pub fn write(
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
     }
-    coachgan_table(&mut page, summary);
-    let boost_figures = crate::boost_summary::write_figures(ctx, &crate::boost_summary::records(ctx)?)?;
-    crate::boost_summary::section(&mut page, &summary.boost, &boost_figures);
+}
+
+/// What z does to each teacher.
+fn z_table(page: &mut Report, summary: &TennisSummary) {
+    let z_rows: Vec<Vec<String>> = summary
+        .teachers
+        .iter()
+        .map(|(kind, r)| {
+            vec![
+                agent_name(kind),
+                opt(r.z_impact_spearman, 3),
+                opt(r.z_impact_range_m, 3),
+                format!("{:.4}", r.final_reconstruction_loss),
+                format!("{:.3}", r.final_kl),
+            ]
+        })
+        .collect();
     page.heading("What z does")
         .table(&["teacher", "Spearman(z, impact)", "impact range (m)", "reconstruction", "KL"], &z_rows);
+}
+
+/// Every figure of the run in report order, with CoachGAN's and the expert's where they exist.
+fn figure_list(page: &mut Report, ctx: &Context<TennisRun>, summary: &TennisSummary, figures: &[Figure]) {
     page.heading("Figures");
-    for f in &figures {
+    for f in figures {
         page.figure(&f.path, &f.caption);
     }
     for name in summary.coachgan.keys() {
@@ -257,9 +312,6 @@ pub fn write(
             page.figure(&format!("plots/{name}.svg"), &format!("The PPO expert ({name}); see expert.json."));
         }
     }
-    page.json("summary.json", &serde_json::to_value(summary)?);
-    tsl_artifacts::write_atomic(&ctx.dir.report(), page.render().as_bytes())?;
-    Ok(())
 }
 
 /// CoachGAN beside the TSL on the same serves (`tsl coachgan`).

@@ -4,15 +4,15 @@
 
 use anyhow::{Result, anyhow, bail};
 use tsl_assist::{SESSION_FORMAT, SessionHeader};
+use tsl_pipeline::Context;
 use tsl_pipeline::{PlaySetup, SceneRequest};
 
 use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
-use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 use crate::stages::agents::{agent_name, random_student_name, student_name};
-use tsl_pipeline::Context;
+use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 
 /// The scene with `request.agent` in control, and its recording's header.
 pub(crate) fn play_setup(ctx: &Context<TennisRun>, request: SceneRequest) -> Result<PlaySetup> {

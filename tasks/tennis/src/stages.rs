@@ -14,11 +14,11 @@ pub mod played;
 pub mod teacher;
 pub mod transfer;
 
+pub use agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
 pub use boost::{BoostRecord, BoostRun, CurvePoint, boost};
+pub use coachgan::NoContacts;
 pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
-pub use agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
-pub use coachgan::NoContacts;
 pub use eval::eval_tennis;
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};

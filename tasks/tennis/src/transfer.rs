@@ -18,7 +18,6 @@ use tsl_envs::Arm;
 use tsl_kinematics::TensorChain;
 use tsl_models::StepLoss;
 use tsl_rng::Rng;
-
 use tsl_transfer::{AnalyticLoss, JointMotion, StartPool, TransferError, TransferTask, effector_distance};
 
 use ball::{BallPhysics, BallTerms, STRIKE_WIDTH, ball_loss, ball_terms};

@@ -6,14 +6,14 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
+use tsl_pipeline::require;
 use tsl_report::percentiles;
-use crate::drift::{DriftReport, evaluate_drift};
-use crate::steering::evaluate_steering;
 
 use super::teacher::{ExpertRecord, VaeRecord};
 use super::transfer::{TransferRecord, circle_transfer, load_teacher};
-use tsl_pipeline::require;
 use super::{Context, seconds};
+use crate::drift::{DriftReport, evaluate_drift};
+use crate::steering::evaluate_steering;
 use crate::steering_summary::{SteeringEvals, SteeringSummary};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
 

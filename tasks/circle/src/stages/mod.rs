@@ -42,10 +42,8 @@ pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
         }
         StudentJobs::Processes { exe, env, at_once } => {
             for (i, group) in students.chunks((*at_once).max(1)).enumerate() {
-                let children = group
-                    .iter()
-                    .map(|name| StudentProcess::spawn(ctx, exe, env, name))
-                    .collect::<Result<Vec<_>>>()?;
+                let children =
+                    group.iter().map(|name| StudentProcess::spawn(ctx, exe, env, name)).collect::<Result<Vec<_>>>()?;
                 // The parent trains the direct VAEs while the first students train. An error
                 // drops (kills) the children: their files are written whole or not at all.
                 if i == 0 && direct {

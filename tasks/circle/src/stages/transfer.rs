@@ -3,15 +3,15 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use tsl_pipeline::require;
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
+use tsl_pipeline::require;
 use tsl_transfer::{TransferTask, refine_student, train_student};
-use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
 
 use super::{Context, seconds};
 use crate::config::Config;
+use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TransferRecord {

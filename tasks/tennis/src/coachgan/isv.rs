@@ -1,12 +1,12 @@
 //! CoachGAN's data and its test in the game: the ISV samples of recorded expert games, and the
 //! interception test of a generator's proposals.
 
-use crate::env::{RecordedStep, TennisEnv};
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::{PlanarChain, wrap_angle};
 use tsl_rng::Rng;
 
 use crate::coachgan::Proposer;
+use crate::env::{RecordedStep, TennisEnv};
 
 /// One bat contact of the expert: the incoming ball's configuration `[x, y, vx, vy]` when it
 /// crossed the line, and the ISV, the bat tip's position at the contact.

@@ -1,14 +1,14 @@
 //! CoachGAN: the ISV samples of recorded games, and a teacher pair and a student generator that
 //! learn a known contact map.
 
-use crate::env::{RecordedStep, TennisState};
 use tsl_kinematics::PlanarChain;
 use tsl_models::{DeviceKind, OptimConfig, Silent};
 use tsl_rng::Rng;
+use tsl_transfer::testing::device_rng;
 
 use super::*;
 use crate::coachgan::isv::{IsvSample, isv_samples};
-use tsl_transfer::testing::device_rng;
+use crate::env::{RecordedStep, TennisState};
 
 fn step(before_x: f32, ball: [f64; 4], q: Vec<f64>, wall: bool, bat: bool) -> RecordedStep {
     let mut obs = vec![0.0f32; q.len() + 5];

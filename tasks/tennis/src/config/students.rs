@@ -3,16 +3,16 @@
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use crate::players::TremorConfig;
 use tsl_envs::Arm;
-use crate::env::{TennisEnv, default_posture};
 use tsl_kinematics::PlanarChain;
 use tsl_transfer::{GradientKind, HandConfig};
-use crate::transfer::ball::BallPhysics;
-use crate::transfer::{BatPoint, TennisPairConfig, TennisRobot, TennisTransfer};
-use crate::transfer::loss::TennisWeights;
 
 use crate::config::TennisRun;
+use crate::env::{TennisEnv, default_posture};
+use crate::players::TremorConfig;
+use crate::transfer::ball::BallPhysics;
+use crate::transfer::loss::TennisWeights;
+use crate::transfer::{BatPoint, TennisPairConfig, TennisRobot, TennisTransfer};
 
 /// A student robot: `[students.3r] links = [...], max_joint_speed = 5.0`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,8 +1,9 @@
 //! Playing whole games with any policy: the scores evaluation reports (paper reward only) and
 //! the step-by-step record that the expert's dataset and the game drawing are made of.
 
-use super::{TennisEnv, TennisState};
 use tsl_envs::{StepOutput, VecEnv};
+
+use super::{TennisEnv, TennisState};
 
 /// One finished game.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,8 +2,9 @@
 //! serve) to the next, labelled by where that next impact lands. Keeping as many shots in every
 //! impact-height bin balances the data over impact points, as the paper does.
 
-use super::RecordedStep;
 use tsl_rng::Rng;
+
+use super::RecordedStep;
 
 /// The steps leading to one wall impact.
 #[derive(Debug, Clone, PartialEq)]

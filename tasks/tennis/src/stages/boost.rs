@@ -19,17 +19,18 @@
 //! serves (deterministic means, the paper's reward): the learning curves of the report.
 //! Checkpoints and curves land in `OUT/boost/NAME/MODE-SEED/`; a stopped run resumes.
 
+use std::path::PathBuf;
+
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
 use tsl_envs::VecEnv;
-use crate::env::play_games;
 use tsl_models::{DenseMlp, LayerWeights, Mlp, compose_affine_input};
 use tsl_ppo::{Agent, Ppo, RunningNorm};
 
 use super::agents::load_agent;
 use super::{Context, ExpertReport};
 use crate::config::{BoostConfig, TennisRun};
+use crate::env::{TennisEnv, play_games};
 use crate::paths::TennisPaths;
 
 /// One point of a learning curve: the policy after `updates` updates on the same serves (no
@@ -186,7 +187,7 @@ fn run_one(
     let cfg = &ctx.config.config;
     let mode = if from.is_some() { "boost" } else { "scratch" };
     let dir = run_dir(ctx, student, mode, index);
-    let (policy_path, curve_path) = (dir.join("policy.json"), dir.join("curve.json"));
+    let policy_path = dir.join("policy.json");
     let training = &cfg.expert_training;
     let (mut env, _) = cfg.student_env(student, training.num_envs, training.episode_steps)?;
     let (n, od) = (env.num_envs(), env.obs_dim());
@@ -227,25 +228,7 @@ fn run_one(
         ppo.label = label;
         ppo
     };
-    let mut curve: Vec<CurvePoint> =
-        if resumed && curve_path.exists() { tsl_artifacts::read_json(&curve_path)? } else { Vec::new() };
-    curve.retain(|p| p.updates <= ppo.updates);
-    let (mut eval_env, _) = cfg.student_env(student, b.eval_games, cfg.tennis.max_steps)?;
-    let eval_seed = ctx.seed_for("boost eval");
-    let total = ppo.config.num_updates(n);
-    let mut bars = ctx.bars.clone();
-    loop {
-        if curve.last().is_none_or(|p| p.updates < ppo.updates) {
-            curve.push(curve_point(&ppo.agent(), &mut eval_env, eval_seed, &ppo));
-            tsl_artifacts::write_json_atomic(&curve_path, &curve)?;
-        }
-        if ppo.updates >= total {
-            break;
-        }
-        let next = (ppo.updates / b.eval_every + 1) * b.eval_every;
-        ppo.train_until(&mut env, next, Some(&policy_path), &mut bars)
-            .with_context(|| format!("{mode} {student} seed {index} ({})", policy_path.display()))?;
-    }
+    let curve = train_measured(ctx, b, student, (mode, index), &mut ppo, &mut env, resumed)?;
     let first_at = |goal: f64| curve.iter().find(|p| p.mean_bounces >= goal).map(|p| p.env_steps);
     Ok(BoostRun {
         mode: mode.to_string(),
@@ -255,6 +238,43 @@ fn run_one(
         train_s: ppo.train_seconds,
         curve,
     })
+}
+
+/// Trains `ppo` to the end of its budget, measuring its contacts every `eval_every` updates into
+/// the run's `curve.json` (kept across a resume); returns the curve.
+fn train_measured(
+    ctx: &Context<TennisRun>,
+    b: &BoostConfig,
+    student: &str,
+    (mode, index): (&str, usize),
+    ppo: &mut Ppo,
+    env: &mut TennisEnv,
+    resumed: bool,
+) -> Result<Vec<CurvePoint>> {
+    let cfg = &ctx.config.config;
+    let dir = run_dir(ctx, student, mode, index);
+    let (policy_path, curve_path) = (dir.join("policy.json"), dir.join("curve.json"));
+    let n = env.num_envs();
+    let mut curve: Vec<CurvePoint> =
+        if resumed && curve_path.exists() { tsl_artifacts::read_json(&curve_path)? } else { Vec::new() };
+    curve.retain(|p| p.updates <= ppo.updates);
+    let (mut eval_env, _) = cfg.student_env(student, b.eval_games, cfg.tennis.max_steps)?;
+    let eval_seed = ctx.seed_for("boost eval");
+    let total = ppo.config.num_updates(n);
+    let mut bars = ctx.bars.clone();
+    loop {
+        if curve.last().is_none_or(|p| p.updates < ppo.updates) {
+            curve.push(curve_point(&ppo.agent(), &mut eval_env, eval_seed, ppo));
+            tsl_artifacts::write_json_atomic(&curve_path, &curve)?;
+        }
+        if ppo.updates >= total {
+            break;
+        }
+        let next = (ppo.updates / b.eval_every + 1) * b.eval_every;
+        ppo.train_until(env, next, Some(&policy_path), &mut bars)
+            .with_context(|| format!("{mode} {student} seed {index} ({})", policy_path.display()))?;
+    }
+    Ok(curve)
 }
 
 /// What makes a run: the student and its decoder (boost), the teacher, the PPO settings but
@@ -301,8 +321,7 @@ fn calibrate<E: VecEnv>(controller: &Controller, env: &mut E, steps: usize, seed
 /// The policy's means on whole games of the same serves.
 fn curve_point(agent: &Agent, env: &mut crate::env::TennisEnv, seed: u64, ppo: &Ppo) -> CurvePoint {
     let played = play_games(env, seed, &[], |obs| agent.act(obs));
-    let of =
-        |f: fn(&crate::env::GameScore) -> f64| tsl_report::mean(&played.scores.iter().map(f).collect::<Vec<_>>());
+    let of = |f: fn(&crate::env::GameScore) -> f64| tsl_report::mean(&played.scores.iter().map(f).collect::<Vec<_>>());
     CurvePoint {
         updates: ppo.updates,
         env_steps: ppo.env_steps,

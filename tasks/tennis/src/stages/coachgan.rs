@@ -16,26 +16,29 @@ use std::time::Instant;
 use anyhow::{Context as _, Result};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use crate::players::{Player, PlayerConfig};
-use crate::games::play_assisted;
-use crate::z_curve::ZCurve;
-use crate::env::play_games;
 use tsl_kinematics::PlanarChain;
 use tsl_models::{
     Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, StepRecord, load_decoder, save_checkpoint,
 };
 use tsl_report::{HeatGrid, Overlay, heat_map, line_chart, percentiles};
 use tsl_rng::Rng;
-use crate::coachgan::{CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, IsvData, IsvScale, Proposer, generator_shape, train_student_generator, train_teacher_pair};
-use crate::coachgan::isv::{IsvSample, intercept, isv_samples};
 
-use super::expert_training::load_expert;
 use super::agents::{load_student_agent, student_name};
+use super::expert_training::load_expert;
 use super::played::TennisEvalRecord;
 use super::{Context, seconds};
+use crate::coachgan::isv::{IsvSample, intercept, isv_samples};
+use crate::coachgan::{
+    CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, IsvData, IsvScale, Proposer, generator_shape, train_student_generator,
+    train_teacher_pair,
+};
 use crate::config::TennisRun;
-use crate::report::epochs;
+use crate::env::play_games;
+use crate::games::play_assisted;
 use crate::paths::TennisPaths;
+use crate::players::{Player, PlayerConfig};
+use crate::report::epochs;
+use crate::z_curve::ZCurve;
 
 /// The expert's contacts: the teacher's data and the held-out ones (`coachgan/isv.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

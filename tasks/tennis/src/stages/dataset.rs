@@ -7,15 +7,14 @@ use std::time::Instant;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use crate::env::{balance_shots, play_games, split_shots};
 use tsl_envs::{Dataset, DatasetMeta};
-use tsl_rng::Rng;
-
 use tsl_ppo::Agent;
+use tsl_rng::Rng;
 
 use super::expert_training::load_expert;
 use super::{Context, seconds};
 use crate::config::{DatasetKind, TennisRun};
+use crate::env::{balance_shots, play_games, split_shots};
 use crate::paths::TennisPaths;
 
 /// What `gen-expert` wrote for Tennis (also in `records/expert.json`).

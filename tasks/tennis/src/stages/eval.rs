@@ -10,33 +10,33 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use crate::agent::DecoderAgent;
-use crate::players::{Player, PlayerConfig};
-use crate::games::{play_assisted, replay_codes, sweep_z};
-use crate::z_curve::{ZCurve, ZPoint};
-use crate::env::TennisEnv;
-use crate::env::play_games;
 use tsl_models::{Decoder, DenseMlp};
 use tsl_report::{mean, median, spearman};
 
-use super::coachgan::CoachGanStudentRecord;
-use super::expert_training::load_expert;
-use super::dataset::TennisDatasetsRecord;
-use super::teacher::TennisTeacherRecord;
 use super::agents::{
     RANDOM_INIT, agent_name, load_student_agent, load_teacher_agent, random_student_agent, random_student_name,
     student_name,
 };
+use super::coachgan::CoachGanStudentRecord;
+use super::dataset::TennisDatasetsRecord;
+use super::expert_training::load_expert;
 use super::played::{AgentGames, TennisEvalRecord, TipDistance};
+use super::teacher::TennisTeacherRecord;
 use super::teacher::teacher_records;
 use super::transfer::TennisTransferRecord;
 use super::{Context, seconds};
-use crate::people::{self, PersonRow};
+use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
+use crate::env::TennisEnv;
+use crate::env::play_games;
+use crate::games::{play_assisted, replay_codes, sweep_z};
+use crate::people::{self, PersonRow};
+use crate::players::{Player, PlayerConfig};
 use crate::summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
     ZCurvePoint,
 };
+use crate::z_curve::{ZCurve, ZPoint};
 
 /// The student replays the codes the `tremor` player gave its teacher, from the same serves.
 fn shadow(

@@ -7,14 +7,14 @@ use std::time::Instant;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use crate::env::{RecordedStep, play_games};
 use tsl_report::{mean, median, quantile};
 
 use super::expert_training::load_expert;
 use super::{Context, seconds};
 use crate::config::TennisRun;
-use figures::write_expert_figures;
+use crate::env::{RecordedStep, play_games};
 use crate::paths::TennisPaths;
+use figures::write_expert_figures;
 
 /// `expert.json`: the output contract of the Tennis expert.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::z_curve::ZPoint;
 use crate::summary::NoisePoint;
+use crate::z_curve::ZPoint;
 
 /// Every game of one agent, kept for the figures (`records/eval_tennis.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

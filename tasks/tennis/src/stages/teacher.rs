@@ -11,7 +11,6 @@ use std::time::Instant;
 use anyhow::{Context as _, Result};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use crate::agent::DecoderAgent;
 use tsl_envs::Dataset;
 use tsl_models::{
     Architecture, CheckpointMeta, CvaeShape, EpochLosses, PairData, save_checkpoint, to_vec, train_labelled_decoder,
@@ -20,6 +19,7 @@ use tsl_models::{
 use tsl_rng::Rng;
 
 use super::{Context, seconds};
+use crate::agent::DecoderAgent;
 use crate::config::{LatentSource, TeacherKind, TennisRun};
 use crate::paths::TennisPaths;
 

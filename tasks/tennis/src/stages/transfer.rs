@@ -14,20 +14,21 @@ use std::time::Instant;
 use anyhow::{Context as _, Result};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use crate::agent::DecoderAgent;
-use crate::env::play_games;
-use tsl_models::{Architecture, CheckpointMeta, DenseMlp, save_checkpoint};
+use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, StepRecord, save_checkpoint};
 use tsl_rng::Rng;
-use tsl_transfer::{TransferConfig, TransferTask, refine_student, train_student};
-use crate::transfer::own_states::{OwnStateLabel, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
-use crate::transfer::pairs::TeacherVisits;
-use crate::transfer::parts as tennis_parts;
+use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
 
 use super::agents::load_teacher_agent;
 use super::{Context, seconds};
+use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::config::students::OwnStateLabelKind;
+use crate::env::play_games;
 use crate::paths::TennisPaths;
+use crate::transfer::TennisTransfer;
+use crate::transfer::own_states::{OwnStateLabel, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
+use crate::transfer::pairs::TeacherVisits;
+use crate::transfer::parts as tennis_parts;
 
 /// What one Tennis transfer measured (`records/transfer_KIND_NAME.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -214,56 +215,15 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
     let seed = ctx.seed_for(&format!("tennis tsl {kind} {name}"));
     let context = || format!("transferring teacher `{kind}` to student `{name}`");
     let training = Instant::now();
-    let (mut student, mut history) =
+    let (student, history) =
         train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone()).with_context(context)?;
-    let mut training_seconds = seconds(training);
-    let mut rounds = Vec::with_capacity(own.rounds);
-    let (ready, _) = task.student_posture(&cfg.teacher_ready())?;
-    let round_config = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
-    let mut replay_seconds = 0.0;
-    for round in 0..=own.rounds {
-        let replay = Instant::now();
-        if own.fresh_games && round > 0 {
-            // New serves and codes for every round, as DAgger collects new trajectories.
-            let seed = ctx.seed_for(&format!("tennis own games {kind} {round}"));
-            games = teacher_games(ctx, &teacher, seed, replayed)?;
-        }
-        let agent = DenseMlp::from_mlp(student.valid().mlp());
-        let shadows = shadow_games(&task, &agent, &games, &ready, own.max_gap)?;
-        let label = match own.label {
-            OwnStateLabelKind::Recorded => OwnStateLabel::Recorded,
-            OwnStateLabelKind::Reattached => OwnStateLabel::Reattached { decoder: teacher.decoder() },
-        };
-        let (pairs, stats) = own_state_pairs(&task, &games, &shadows, horizon, own.every, label)?;
-        rounds.push(OwnStateRound { pairs: pairs.len(), stats });
-        if round == own.rounds {
-            replay_seconds += seconds(replay);
-            break; // the last replay only measures the trained student
-        }
-        pool.append(pairs)?;
-        replay_seconds += seconds(replay);
-        let seed = ctx.seed_for(&format!("tennis own states {kind} {name} {round}"));
-        let training = Instant::now();
-        let refined = refine_student(&task, &pool, &round_config, student, &device, seed, &mut ctx.bars.clone())
-            .with_context(context)?;
-        student = refined.0;
-        history.extend(refined.1);
-        training_seconds += seconds(training);
-    }
+    let training_seconds = seconds(training);
+    let trained = Trained { student, history, training_seconds };
+    let (Trained { student, history, training_seconds }, rounds, replay_seconds) =
+        own_state_rounds(ctx, &task, &teacher, &mut games, &mut pool, trained, &device, [kind, name])?;
     let seconds = seconds(start);
     let robot = cfg.student_robot(name)?;
-    let meta = CheckpointMeta {
-        task: "tennis".into(),
-        robot: name.to_string(),
-        links: robot.arm.chain.links().to_vec(),
-        latent_dim: 1,
-        architecture: Architecture::Decoder(student.shape()),
-        config_hash: ctx.config.hash.clone(),
-        trained_by: format!("tsl from teacher {kind}"),
-        weights_file: String::new(),
-        weights_hash: String::new(),
-    };
-    save_checkpoint(&student.valid(), &ctx.dir.tennis_student(kind, name), meta)?;
+    save_student(ctx, kind, name, &student)?;
     let record = TennisTransferRecord {
         teacher: kind.to_string(),
         student: name.to_string(),
@@ -286,6 +246,86 @@ fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<Tenn
     Ok(record)
 }
 
+/// The student trained so far: its weights, loss history and training time.
+struct Trained {
+    student: Decoder,
+    history: Vec<StepRecord>,
+    training_seconds: f64,
+}
+
+/// The own-state rounds of `[own_states]`: each replays the teacher's games on the current
+/// student, adds the pairs of the states it reached to `pool` and refines it; the last replay only
+/// measures the trained student. Returns it, each round's replay and the replays' time.
+#[allow(clippy::too_many_arguments)] // the stage's own pieces, passed through once
+fn own_state_rounds(
+    ctx: &Context<TennisRun>,
+    task: &TennisTransfer,
+    teacher: &DecoderAgent,
+    games: &mut Vec<TeacherGame>,
+    pool: &mut StartPool,
+    trained: Trained,
+    device: &burn::tensor::Device,
+    [kind, name]: [&str; 2],
+) -> Result<(Trained, Vec<OwnStateRound>, f64)> {
+    let cfg = &ctx.config.config;
+    let own = &cfg.own_states;
+    let horizon = cfg.transfer.horizon;
+    let replayed = games.len();
+    let context = || format!("transferring teacher `{kind}` to student `{name}`");
+    let Trained { mut student, mut history, mut training_seconds } = trained;
+    let mut rounds = Vec::with_capacity(own.rounds);
+    let (ready, _) = task.student_posture(&cfg.teacher_ready())?;
+    let round_config = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
+    let mut replay_seconds = 0.0;
+    for round in 0..=own.rounds {
+        let replay = Instant::now();
+        if own.fresh_games && round > 0 {
+            // New serves and codes for every round, as DAgger collects new trajectories.
+            let seed = ctx.seed_for(&format!("tennis own games {kind} {round}"));
+            *games = teacher_games(ctx, teacher, seed, replayed)?;
+        }
+        let agent = DenseMlp::from_mlp(student.valid().mlp());
+        let shadows = shadow_games(task, &agent, games, &ready, own.max_gap)?;
+        let label = match own.label {
+            OwnStateLabelKind::Recorded => OwnStateLabel::Recorded,
+            OwnStateLabelKind::Reattached => OwnStateLabel::Reattached { decoder: teacher.decoder() },
+        };
+        let (pairs, stats) = own_state_pairs(task, games, &shadows, horizon, own.every, label)?;
+        rounds.push(OwnStateRound { pairs: pairs.len(), stats });
+        if round == own.rounds {
+            replay_seconds += seconds(replay);
+            break; // the last replay only measures the trained student
+        }
+        pool.append(pairs)?;
+        replay_seconds += seconds(replay);
+        let seed = ctx.seed_for(&format!("tennis own states {kind} {name} {round}"));
+        let training = Instant::now();
+        let refined = refine_student(task, pool, &round_config, student, device, seed, &mut ctx.bars.clone())
+            .with_context(context)?;
+        student = refined.0;
+        history.extend(refined.1);
+        training_seconds += seconds(training);
+    }
+    Ok((Trained { student, history, training_seconds }, rounds, replay_seconds))
+}
+
+/// Saves the student's checkpoint, with the metadata that says whose it is.
+fn save_student(ctx: &Context<TennisRun>, kind: &str, name: &str, student: &Decoder) -> Result<()> {
+    let robot = ctx.config.config.student_robot(name)?;
+    let meta = CheckpointMeta {
+        task: "tennis".into(),
+        robot: name.to_string(),
+        links: robot.arm.chain.links().to_vec(),
+        latent_dim: 1,
+        architecture: Architecture::Decoder(student.shape()),
+        config_hash: ctx.config.hash.clone(),
+        trained_by: format!("tsl from teacher {kind}"),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    };
+    save_checkpoint(&student.valid(), &ctx.dir.tennis_student(kind, name), meta)?;
+    Ok(())
+}
 
 #[cfg(test)]
 mod tests {

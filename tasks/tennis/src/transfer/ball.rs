@@ -26,8 +26,9 @@
 
 use burn::tensor::Tensor;
 use tsl_envs::Arm;
-use crate::env::BatStrike;
 use tsl_kinematics::TensorChain;
+
+use crate::env::BatStrike;
 
 /// Values per step of the teacher's path for the ball terms: a strike flag (1 or 0), the ball's
 /// centre at the contact (2), its velocity before (2) and after (2), and the time from the
@@ -126,8 +127,8 @@ pub(crate) fn ball_loss(terms: &[BallTerms]) -> (Tensor<1>, Tensor<1>) {
 
 #[cfg(test)]
 mod tests {
-    use burn::tensor::Device;
     use crate::env::{TennisConfig, TennisEnv};
+    use burn::tensor::Device;
     use tsl_envs::{StepOutput, VecEnv};
     use tsl_kinematics::PlanarChain;
     use tsl_models::{DeviceKind, matrix, to_vec};

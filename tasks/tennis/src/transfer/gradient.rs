@@ -17,8 +17,9 @@
 
 use tsl_transfer::AnalyticLoss;
 use tsl_transfer::TransferTask;
-use crate::transfer::{BatPoint, PATH_ACTION, PATH_ORIENTATION, PATH_POINT, PATH_WIDTH, TennisTransfer, parts};
+
 use crate::transfer::loss::{ClampGradient, GapTerm};
+use crate::transfer::{BatPoint, PATH_ACTION, PATH_ORIENTATION, PATH_POINT, PATH_WIDTH, TennisTransfer, parts};
 
 /// |wrap(d)| to (-pi, pi] as `wrapped_angle_distance` wraps it, and the sign of the wrapped value.
 fn wrapped(difference: f64) -> (f64, f64) {

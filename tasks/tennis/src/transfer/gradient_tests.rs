@@ -7,11 +7,11 @@ use burn::tensor::Device;
 use tsl_envs::Arm;
 use tsl_models::{Silent, matrix, to_vec};
 use tsl_rng::Rng;
+use tsl_transfer::{GradientKind, train_student};
 
 use super::*;
 use crate::transfer::PATH_WIDTH;
 use crate::transfer::loss::{ClampGradient, GapTerm};
-use tsl_transfer::{GradientKind, train_student};
 use crate::transfer::task_tests::{arm, cpu, lead_task, random_teacher, task, visits};
 
 /// Random start states, two-step paths (angles up to two turns off, so the wrap matters) and

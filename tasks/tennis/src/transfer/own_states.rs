@@ -23,14 +23,14 @@
 //! [`lead_posture`]).
 
 use serde::{Deserialize, Serialize};
-use crate::env::BatStrike;
 use tsl_models::DenseMlp;
-
 use tsl_transfer::TransferError;
 use tsl_transfer::parallel_map;
 use tsl_transfer::{StartPool, TransferTask};
-use crate::transfer::{BALL, TennisTransfer};
+
+use crate::env::BatStrike;
 use crate::transfer::pairs::{lead_posture, path_row};
+use crate::transfer::{BALL, TennisTransfer};
 
 /// Which teacher state labels a pair at the student's own state ([`own_state_pairs`]).
 #[derive(Debug, Clone, Copy)]
@@ -318,9 +318,9 @@ mod tests {
     use tsl_rng::Rng;
 
     use super::*;
-    use crate::transfer::task_tests::{DT, arm};
     use crate::transfer::loss::TennisWeights;
     use crate::transfer::pairs::TeacherVisits;
+    use crate::transfer::task_tests::{DT, arm};
     use crate::transfer::{BatPoint, TennisPairConfig, TennisRobot};
     use tsl_transfer::{JointMotion, TransferTask};
 

@@ -19,16 +19,16 @@
 //! A pose the student cannot reach (IK residual above `reach_tolerance` L) keeps the closest
 //! configuration IK found and is counted in [`StartPool::unreachable`].
 
-use crate::env::BatStrike;
 use tsl_envs::{Arm, ArmError};
 use tsl_kinematics::{IkOptions, IkSolution, IkTarget, KinematicsError, MiddlePose, Posture, relative_angles};
 use tsl_rng::Rng;
-
 use tsl_transfer::TransferError;
 use tsl_transfer::parallel_map;
 use tsl_transfer::{StartPool, TransferTask};
-use crate::transfer::{BALL, BatPoint, TennisTransfer};
+
+use crate::env::BatStrike;
 use crate::transfer::ball::strike_columns;
+use crate::transfer::{BALL, BatPoint, TennisTransfer};
 
 /// States the frozen teacher visited while it played, row-major, one row per visit.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,8 +100,38 @@ pub(crate) fn build_pairs(
     horizon: usize,
     rng: &mut Rng,
 ) -> Result<StartPool, TransferError> {
-    let (teacher, student, point) = (&task.teacher, &task.student, task.weights.bat_point);
-    let (nt, ns, latent) = (teacher.dof(), student.dof(), visits.latent_dim);
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    check_visits(task, visits, horizon)?;
+    let teacher = teacher_side(task, visits, horizon);
+    let reached = student_starts(task, visits, teacher.poses, &teacher.shapes, rng)?;
+    let tolerance = task.pairs.reach_tolerance * task.student.total_length();
+    let recorded = visits.horizon + 1;
+    let mut student_states = Vec::with_capacity(visits.len() * (ns + BALL));
+    let mut unreachable = 0;
+    for (v, solution) in reached.iter().enumerate() {
+        unreachable += usize::from(solution.residual > tolerance);
+        let ball = &visits.balls[v * recorded * BALL..(v * recorded + 1) * BALL];
+        student_states.extend(solution.q.iter().chain(ball).map(|&x| x as f32));
+    }
+    Ok(StartPool {
+        teacher: teacher.states,
+        student: student_states,
+        codes: visits.codes.clone(),
+        teacher_path: teacher.path,
+        teacher_state_dim: nt + BALL,
+        student_state_dim: ns + BALL,
+        latent_dim: visits.latent_dim,
+        code_steps: 1,
+        horizon,
+        path_width: task.path_width(),
+        unreachable,
+    })
+}
+
+/// Refuses visits of another teacher, too short for the horizon, or without the strikes the ball
+/// terms need.
+fn check_visits(task: &TennisTransfer, visits: &TeacherVisits, horizon: usize) -> Result<(), TransferError> {
+    let nt = task.teacher.dof();
     visits.check().map_err(|e| TransferError::Config(format!("teacher visits: {e}")))?;
     if task.weights.on_ball() && visits.strikes.is_empty() && !visits.is_empty() {
         return Err(TransferError::Config(
@@ -117,25 +147,56 @@ pub(crate) fn build_pairs(
             visits.dof, visits.horizon
         )));
     }
+    Ok(())
+}
+
+/// The teacher's half of the pairs: its start states and paths, and the bat poses (and, with
+/// `pairs.shape`, the postures) the student starts from.
+struct TeacherSide {
+    states: Vec<f32>,
+    path: Vec<f32>,
+    poses: Vec<([f64; 2], f64)>,
+    shapes: Vec<Vec<f64>>,
+}
+
+fn teacher_side(task: &TennisTransfer, visits: &TeacherVisits, horizon: usize) -> TeacherSide {
+    let (teacher, student, point) = (&task.teacher, &task.student, task.weights.bat_point);
+    let nt = teacher.dof();
     let size = visits.len();
     let recorded = visits.horizon + 1;
-    let mut teacher_states = Vec::with_capacity(size * (nt + BALL));
-    let mut teacher_path = Vec::with_capacity(size * (horizon + 1) * task.path_width());
+    let mut states = Vec::with_capacity(size * (nt + BALL));
+    let mut path = Vec::with_capacity(size * (horizon + 1) * task.path_width());
     let mut poses = Vec::with_capacity(size);
     let mut shapes = Vec::new();
     for v in 0..size {
         let q = |i: usize| &visits.joints[(v * recorded + i) * nt..(v * recorded + i + 1) * nt];
         let ball = |i: usize| &visits.balls[(v * recorded + i) * BALL..(v * recorded + i + 1) * BALL];
-        teacher_states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
+        states.extend(q(0).iter().chain(ball(0)).map(|&x| x as f32));
         for i in 0..=horizon {
             let strike = (i > 0).then(|| visits.strike(v, i - 1)).flatten();
-            teacher_path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i), strike));
+            path.extend(path_row(task, (i > 0).then(|| q(i - 1)), q(i), ball(i), strike));
         }
         poses.push(point.carry(teacher, q(0), student));
         if task.pairs.shape {
             shapes.push(shape_posture(teacher, student, q(0)));
         }
     }
+    TeacherSide { states, path, poses, shapes }
+}
+
+/// The student's start joints at each teacher bat pose, as `[pool.pairs]` asks: in posture
+/// correspondence, laid along the teacher, tracked along each game, or by IK with posture noise
+/// (and the pose itself offset by `pose_offset`).
+fn student_starts(
+    task: &TennisTransfer,
+    visits: &TeacherVisits,
+    mut poses: Vec<([f64; 2], f64)>,
+    shapes: &[Vec<f64>],
+    rng: &mut Rng,
+) -> Result<Vec<IkSolution>, TransferError> {
+    let (teacher, student, point) = (&task.teacher, &task.student, task.weights.bat_point);
+    let (nt, ns, size) = (teacher.dof(), student.dof(), visits.len());
+    let recorded = visits.horizon + 1;
     let noise: Vec<f64> = (0..size * ns).map(|_| rng.normal() * task.pairs.posture_noise).collect();
     let offset = task.pairs.pose_offset;
     if offset > 0.0 {
@@ -167,28 +228,8 @@ pub(crate) fn build_pairs(
             // Noise that pushed the arm out of reach of the pose is dropped rather than the pair.
             Ok(if moved.residual <= tolerance { moved } else { solution })
         })
-    }
-    .map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?;
-    let mut student_states = Vec::with_capacity(size * (ns + BALL));
-    let mut unreachable = 0;
-    for (v, solution) in reached.iter().enumerate() {
-        unreachable += usize::from(solution.residual > tolerance);
-        let ball = &visits.balls[v * recorded * BALL..(v * recorded + 1) * BALL];
-        student_states.extend(solution.q.iter().chain(ball).map(|&x| x as f32));
-    }
-    Ok(StartPool {
-        teacher: teacher_states,
-        student: student_states,
-        codes: visits.codes.clone(),
-        teacher_path,
-        teacher_state_dim: nt + BALL,
-        student_state_dim: ns + BALL,
-        latent_dim: latent,
-        code_steps: 1,
-        horizon,
-        path_width: task.path_width(),
-        unreachable,
-    })
+    };
+    Ok(reached.map_err(|source| ArmError::Kinematics { robot: student.name.clone(), source })?)
 }
 
 /// One step of the teacher's path (`path_width` values, see [`PATH_WIDTH`](crate::transfer::PATH_WIDTH)): its bat pose at

@@ -8,11 +8,11 @@ use tsl_envs::Arm;
 use tsl_kinematics::wrap_angle;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, Silent, matrix, to_vec};
 use tsl_rng::Rng;
+use tsl_transfer::train_student;
 
 use super::*;
 use crate::transfer::pairs::lead_posture;
 use crate::transfer::{PATH_WIDTH, parts};
-use tsl_transfer::train_student;
 
 pub(crate) const DT: f64 = 0.02;
 

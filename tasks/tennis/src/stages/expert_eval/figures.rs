@@ -2,15 +2,15 @@
 
 use anyhow::Result;
 use tsl_kinematics::PlanarChain;
+use tsl_pipeline::Context;
+use tsl_pipeline::{Figure, FigureWriter};
 use tsl_ppo::UpdateRecord;
 use tsl_report::{Series, line_chart};
-use crate::impact_figure::{ImpactSet, impact_distribution};
-use crate::drawing::{TennisDrawing, tennis_game};
 
-use tsl_pipeline::{Figure, FigureWriter};
 use super::{DrawnGame, ExpertReport};
-use tsl_pipeline::Context;
 use crate::config::TennisRun;
+use crate::drawing::{TennisDrawing, tennis_game};
+use crate::impact_figure::{ImpactSet, impact_distribution};
 
 /// Seconds of play the drawn game shows (a whole 30 s game is a tangle of parabolas).
 const DRAWN_SECONDS: f64 = 4.0;
