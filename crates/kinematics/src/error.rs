@@ -11,4 +11,27 @@ pub enum KinematicsError {
     WrongDof { expected: usize, got: usize },
     #[error("inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations")]
     NotConverged { residual: f64, iterations: usize },
+    // URDF loading and spatial-chain checks: each message is one line naming the file and the joint or link.
+    #[error("{file}: cannot read: {message}")]
+    UnreadableFile { file: String, message: String },
+    #[error("{file}: malformed URDF: {message}")]
+    MalformedUrdf { file: String, message: String },
+    #[error(
+        "{file}: joint '{joint}' on the path is {kind}; only revolute, continuous, prismatic and fixed are supported"
+    )]
+    UnsupportedJoint { file: String, joint: String, kind: String },
+    #[error("{file}: {role} link '{link}' is not in the URDF")]
+    MissingLink { file: String, role: &'static str, link: String },
+    #[error("{file}: tip link '{tip}' is not below base link '{base}' (walking up from the tip ends at '{root}')")]
+    TipNotBelowBase { file: String, base: String, tip: String, root: String },
+    #[error("{file}: link '{link}' is visited twice walking from the tip to the base (a loop)")]
+    Loop { file: String, link: String },
+    #[error("{file}: link '{link}' is the child of two joints, '{first}' and '{second}'")]
+    TwoParents { file: String, link: String, first: String, second: String },
+    #[error("{file}: joint '{joint}' has a non-finite {field}")]
+    NonFinite { file: String, joint: String, field: &'static str },
+    #[error("{file}: joint '{joint}' has a zero axis")]
+    ZeroAxis { file: String, joint: String },
+    #[error("{file}: joint '{joint}' has lower limit {lower} > upper limit {upper}")]
+    BadLimits { file: String, joint: String, lower: f64, upper: f64 },
 }

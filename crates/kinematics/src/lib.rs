@@ -15,17 +15,23 @@
 //! [`TensorChain`] is the same forward kinematics batched on Burn tensors, differentiable
 //! through autodiff (the F of Eq. 11 of the paper), used by the transfer losses.
 //!
-//! Depends on burn (for [`TensorChain`] only) and thiserror; knows nothing of learning.
+//! [`SpatialChain`] (module [`spatial`]) is a spatial serial chain loaded from URDF: forward
+//! kinematics, the geometric Jacobian and damped-least-squares inverse kinematics in plain `f64`.
+//!
+//! Depends on burn (for [`TensorChain`] only), urdf-rs (for [`SpatialChain`] only) and thiserror;
+//! knows nothing of learning.
 
 mod chain;
 mod error;
 mod ik;
 mod jacobian;
 mod middle;
+pub mod spatial;
 mod tensor_fk;
 
 pub use chain::PlanarChain;
 pub use error::KinematicsError;
 pub use ik::{IkOptions, IkSolution, IkTarget, Posture, wrap_angle};
 pub use middle::{MiddlePose, relative_angles};
+pub use spatial::{JointKind, Pose, SpatialChain, SpatialIkOptions, SpatialIkSolution, SpatialIkTarget, SpatialJoint};
 pub use tensor_fk::TensorChain;
