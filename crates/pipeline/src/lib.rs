@@ -18,4 +18,4 @@ pub use figure_writer::{Figure, FigureWriter};
 pub use layout::RunDir;
 pub use settings::{Loaded, RunHeader, RunSettings};
 pub use student_jobs::{StudentJobs, StudentProcess, exit_with_parent};
-pub use task::{Overrides, PlaySetup, SceneRequest, Task, TaskRun};
+pub use task::{Overrides, PlaySetup, SceneRequest, Task, TaskRun, unknown_agent};

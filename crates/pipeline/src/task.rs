@@ -6,9 +6,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use serde_json::Value;
-use tsl_assist::{LiveScene, SessionHeader};
+use tsl_assist::{LiveScene, SESSION_FORMAT, SessionHeader};
 use tsl_models::DeviceKind;
 
+use crate::context::Context;
+use crate::settings::RunSettings;
 use crate::student_jobs::StudentJobs;
 
 /// What the command line overrides of a config's run-wide keys.
@@ -32,6 +34,33 @@ pub trait Task: Sync {
 pub struct PlaySetup {
     pub scene: Box<dyn LiveScene>,
     pub header: SessionHeader,
+}
+
+impl PlaySetup {
+    /// `scene` of the run `ctx`, with the header of a recording of it: the scene's task and
+    /// agent, the config's hash, the run's `play` seed and whether a ghost is drawn.
+    pub fn new<C: RunSettings>(ctx: &Context<C>, scene: impl LiveScene, ghost: bool) -> Self {
+        let header = SessionHeader {
+            tsl_play: SESSION_FORMAT,
+            task: scene.task().to_string(),
+            config_hash: ctx.config.hash.clone(),
+            seed: ctx.seed_for("play"),
+            agent: scene.agent().to_string(),
+            ghost,
+        };
+        Self { scene: Box::new(scene), header }
+    }
+}
+
+/// The error of an `--agent` that is none of `teacher`, the config's students and their
+/// `random-NAME` baselines.
+pub fn unknown_agent(path: &Path, agent: &str, students: &[&String]) -> anyhow::Error {
+    let names: Vec<String> = students.iter().flat_map(|s| [s.to_string(), format!("random-{s}")]).collect();
+    anyhow::anyhow!(
+        "{}: --agent {agent}: not an agent of this config (it has teacher, {})",
+        path.display(),
+        names.join(", ")
+    )
 }
 
 /// What `tsl play` asks of a scene.

@@ -3,9 +3,8 @@
 //! is), with the teacher as a ghost on request.
 
 use anyhow::{Result, anyhow, bail};
-use tsl_assist::{SESSION_FORMAT, SessionHeader};
 use tsl_models::{Decoder, DenseMlp, Expectation, MlpShape, load_decoder};
-use tsl_pipeline::{PlaySetup, SceneRequest, require};
+use tsl_pipeline::{PlaySetup, SceneRequest, require, unknown_agent};
 
 use crate::live::{CircleAgent, CircleLive};
 use crate::stages::Context;
@@ -20,20 +19,7 @@ pub(crate) fn play_setup(ctx: &Context, request: SceneRequest) -> Result<PlaySet
         bail!("{}: --teacher: the Circle task has one teacher", ctx.config.path.display());
     }
     let scene = circle_scene(ctx, request.agent, request.ghost)?;
-    let header = SessionHeader {
-        tsl_play: SESSION_FORMAT,
-        task: "circle".to_string(),
-        config_hash: ctx.config.hash.clone(),
-        seed: ctx.seed_for("play"),
-        agent: scene.agent().to_string(),
-        ghost: request.ghost,
-    };
-    Ok(PlaySetup { scene: Box::new(scene), header })
-}
-
-fn unknown_agent(path: &std::path::Path, agent: &str, students: Vec<&String>) -> anyhow::Error {
-    let names: Vec<String> = students.iter().flat_map(|s| [s.to_string(), format!("random-{s}")]).collect();
-    anyhow!("{}: --agent {agent}: not an agent of this config (it has teacher, {})", path.display(), names.join(", "))
+    Ok(PlaySetup::new(ctx, scene, request.ghost))
 }
 
 fn circle_scene(ctx: &Context, agent: &str, ghost: bool) -> Result<CircleLive> {
@@ -41,7 +27,7 @@ fn circle_scene(ctx: &Context, agent: &str, ghost: bool) -> Result<CircleLive> {
     let students: Vec<&String> = cfg.students.keys().collect();
     let wanted = agent.strip_prefix("random-").unwrap_or(agent);
     if agent != "teacher" && !cfg.students.contains_key(wanted) {
-        return Err(unknown_agent(&ctx.config.path, agent, students));
+        return Err(unknown_agent(&ctx.config.path, agent, &students));
     }
     let device = ctx.device()?;
     let teacher_decoder = load_teacher(ctx, &device)?;

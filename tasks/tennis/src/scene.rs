@@ -3,9 +3,8 @@
 //! its own arm, under the names the evaluation gives them.
 
 use anyhow::{Result, anyhow, bail};
-use tsl_assist::{SESSION_FORMAT, SessionHeader};
 use tsl_pipeline::Context;
-use tsl_pipeline::{PlaySetup, SceneRequest};
+use tsl_pipeline::{PlaySetup, SceneRequest, unknown_agent};
 
 use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
@@ -23,20 +22,7 @@ pub(crate) fn play_setup(ctx: &Context<TennisRun>, request: SceneRequest) -> Res
         bail!("{}: --ghost: only the Circle scene draws a ghost", ctx.config.path.display());
     }
     let scene = tennis_scene(ctx, request.agent, request.teacher)?;
-    let header = SessionHeader {
-        tsl_play: SESSION_FORMAT,
-        task: "tennis".to_string(),
-        config_hash: ctx.config.hash.clone(),
-        seed: ctx.seed_for("play"),
-        agent: scene.agent().to_string(),
-        ghost: false,
-    };
-    Ok(PlaySetup { scene: Box::new(scene), header })
-}
-
-fn unknown_agent(path: &std::path::Path, agent: &str, students: Vec<&String>) -> anyhow::Error {
-    let names: Vec<String> = students.iter().flat_map(|s| [s.to_string(), format!("random-{s}")]).collect();
-    anyhow!("{}: --agent {agent}: not an agent of this config (it has teacher, {})", path.display(), names.join(", "))
+    Ok(PlaySetup::new(ctx, scene, false))
 }
 
 fn tennis_scene(ctx: &Context<TennisRun>, agent: &str, teacher_kind: Option<&str>) -> Result<TennisLive> {
@@ -55,7 +41,7 @@ fn tennis_scene(ctx: &Context<TennisRun>, agent: &str, teacher_kind: Option<&str
         _ if agent == "teacher" => agent_name(&kind),
         Some(name) if cfg.students.contains_key(name) => random_student_name(name),
         None if cfg.students.contains_key(agent) => student_name(&kind, agent),
-        _ => return Err(unknown_agent(path, agent, students)),
+        _ => return Err(unknown_agent(path, agent, &students)),
     };
     let device = ctx.device()?;
     let max_steps = cfg.tennis.max_steps;
