@@ -15,6 +15,12 @@ activations, losses and Adam settings); times are medians after 5 warm-up steps:
   Tennis 4R: actor 9 -> 64 -> 64 -> 4 with a state-independent log-std, critic
   9 -> 64 -> 64 -> 1, 4 epochs of 4 minibatches, the clipped surrogate and clipped value loss
   (value weight 0.5), normalised advantages, global gradient norm clipped to 0.5, Adam lr 3e-4.
+- spatial_fk_ms: one forward and backward of the Panda's spatial FK (robots/panda.urdf,
+  panda_link0 to panda_hand_tcp, 7 dof) at batch 4096 with pytorch-kinematics, float32: random q
+  within the joint limits, loss sum(p) + sum(R) of the tool frame, q's gradient. The library's
+  default backward (its analytical Jacobian) is what is timed.
+- spatial_fk_check: the pose [p | R row-major] and that gradient at the same fixed
+  configurations as tsl's, to show that both compute the same thing.
 
 Prints one JSON object. `--threads N` sets torch's intra-op threads (2 by default, the
 machine's cores).
@@ -23,6 +29,7 @@ machine's cores).
 import argparse
 import json
 import math
+import pathlib
 import statistics
 import time
 
@@ -159,6 +166,42 @@ def bench_ppo_update(steps, games=64, horizon=128, epochs=4, minibatches=4):
     return median_ms(update, steps)
 
 
+PANDA = pathlib.Path(__file__).resolve().parent.parent / "robots" / "panda.urdf"
+
+
+def panda_chain():
+    import pytorch_kinematics as pk
+
+    chain = pk.build_serial_chain_from_urdf(PANDA.read_bytes(), end_link_name="panda_hand_tcp",
+                                            root_link_name="panda_link0")
+    return chain.to(dtype=torch.float32, device="cpu")
+
+
+def fk_forward_backward(chain, q):
+    q = q.clone().requires_grad_(True)
+    m = chain.forward_kinematics(q).get_matrix()
+    p, r = m[:, :3, 3], m[:, :3, :3]
+    (p.sum() + r.sum()).backward()
+    return torch.cat([p, r.reshape(-1, 9)], 1).detach(), q.grad
+
+
+def bench_spatial_fk(steps, batch=4096):
+    chain = panda_chain()
+    lo, hi = (torch.tensor(v, dtype=torch.float32) for v in chain.get_joint_limits())
+    q = lo + (hi - lo) * torch.rand(batch, len(lo))
+    return median_ms(lambda: fk_forward_backward(chain, q), steps)
+
+
+def spatial_fk_check(rows=4):
+    """Joint j of row k at fraction (0.13 + 0.37 k + 0.61 j) mod 1 of its span, as in tsl."""
+    chain = panda_chain()
+    lo, hi = chain.get_joint_limits()
+    q = [[lo[j] + (hi[j] - lo[j]) * ((0.13 + 0.37 * k + 0.61 * j) % 1.0) for j in range(len(lo))]
+         for k in range(rows)]
+    pose, grad = fk_forward_backward(chain, torch.tensor(q, dtype=torch.float32))
+    return {"q": q, "pose": pose.tolist(), "grad": grad.tolist()}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=30)
@@ -172,6 +215,8 @@ def main():
         "tsl_step_ms": bench_tsl(args.steps),
         "infer64_us": bench_infer(),
         "ppo_update_ms": bench_ppo_update(max(3, args.steps // 10)),
+        "spatial_fk_ms": bench_spatial_fk(args.steps),
+        "spatial_fk_check": spatial_fk_check(),
         "steps": args.steps,
     }
     print(json.dumps(result))

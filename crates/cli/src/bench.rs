@@ -6,7 +6,12 @@
 //! 9 -> 64 -> 64 -> 4 policy at batch 64 on the device, and the same with the plain-Rust forward;
 //! (d) PPO end to end on the Tennis task with the settings of `configs/tennis.toml` (64 4R games,
 //! 128-step rollouts, 4 epochs of 4 minibatches, 64-64 networks): rollout plus update, per update,
-//! and the update alone. `scripts/bench_torch.py` does the same work in PyTorch.
+//! and the update alone; (e) the Panda's batched spatial FK forward and backward at batch 4096
+//! (module `spatial`). `scripts/bench_torch.py` does the same work in PyTorch.
+
+mod spatial;
+
+pub use spatial::FkCheck;
 
 use std::time::Instant;
 
@@ -41,6 +46,10 @@ pub struct BenchResult {
     pub ppo_rollout_share: f64,
     /// The update of one rollout (4 epochs of 4 minibatches of 2048), mean over every update.
     pub ppo_update_ms: f64,
+    /// One forward and backward of the Panda's spatial FK at batch 4096 (on `threads` parts).
+    pub spatial_fk_ms: f64,
+    /// The FK's pose and gradient at a few fixed configurations, to check against PyTorch's.
+    pub spatial_fk_check: FkCheck,
     pub steps: usize,
 }
 
@@ -79,6 +88,8 @@ pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult
     let tsl_step_ms = tsl_step(&device, &ad, &mut rng, &optim, steps)?;
     let (infer64_us, infer64_dense_us) = inference(&device, &mut rng);
     let (ppo_tennis_env_steps_per_s, ppo_rollout_share, ppo_update_ms) = ppo_tennis(&ad, steps, threads)?;
+    let spatial_fk_ms = spatial::fk_step(&ad, steps, threads)?;
+    let spatial_fk_check = spatial::check(&ad)?;
     Ok(BenchResult {
         device: kind.to_string(),
         threads,
@@ -89,6 +100,8 @@ pub fn run(kind: DeviceKind, steps: usize, threads: usize) -> Result<BenchResult
         ppo_tennis_env_steps_per_s,
         ppo_rollout_share,
         ppo_update_ms,
+        spatial_fk_ms,
+        spatial_fk_check,
         steps,
     })
 }

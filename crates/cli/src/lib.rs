@@ -12,7 +12,7 @@ pub mod bench;
 
 /// Every task of this build; the first is the one a config without a `task` key runs. Adding a
 /// task is adding its crate's [`Task`] here.
-pub const TASKS: &[&dyn Task] = &[&tsl_circle::Circle, &tsl_tennis::Tennis];
+pub const TASKS: &[&dyn Task] = &[&tsl_circle::Circle, &tsl_tennis::Tennis, &tsl_tabletop::Tabletop];
 
 /// Loads `config` as a run of the task its `task` key names; `overrides` replace the config's
 /// `out`, `seed` and `device` when given.

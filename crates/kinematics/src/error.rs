@@ -11,6 +11,10 @@ pub enum KinematicsError {
     WrongDof { expected: usize, got: usize },
     #[error("inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations")]
     NotConverged { residual: f64, iterations: usize },
+    #[error(
+        "the resolved-rate system is not positive definite (a non-finite joint value, or zero damping at a singularity)"
+    )]
+    Singular,
     // URDF loading and spatial-chain checks: each message is one line naming the file and the joint or link.
     #[error("{file}: cannot read: {message}")]
     UnreadableFile { file: String, message: String },

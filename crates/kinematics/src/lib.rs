@@ -33,5 +33,8 @@ pub use chain::PlanarChain;
 pub use error::KinematicsError;
 pub use ik::{IkOptions, IkSolution, IkTarget, Posture, wrap_angle};
 pub use middle::{MiddlePose, relative_angles};
-pub use spatial::{JointKind, Pose, SpatialChain, SpatialIkOptions, SpatialIkSolution, SpatialIkTarget, SpatialJoint};
+pub use spatial::{
+    JointKind, Pose, SpatialChain, SpatialIkOptions, SpatialIkSolution, SpatialIkTarget, SpatialJoint,
+    TensorSpatialChain, pose_row,
+};
 pub use tensor_fk::TensorChain;

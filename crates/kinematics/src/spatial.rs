@@ -5,15 +5,21 @@
 //! provides forward kinematics ([`SpatialChain::fk`], [`SpatialChain::joint_frames`]), the
 //! geometric Jacobian ([`SpatialChain::jacobian`]) and damped-least-squares inverse kinematics
 //! with a null-space posture term and the joint limits ([`SpatialChain::ik`]).
+//! [`SpatialChain::joint_velocity`] is resolved-rate control (file `rate.rs`).
+//! [`TensorSpatialChain`] is the batched, differentiable FK on Burn tensors (file `tensor.rs`).
 //!
-//! Depends on `urdf-rs` (parsing only) and the crate's [`KinematicsError`](crate::KinematicsError);
-//! the 3-D algebra is hand-written in `math`.
+//! Depends on `urdf-rs` (parsing only), `burn` (the tensor FK) and the crate's
+//! [`KinematicsError`](crate::KinematicsError); the 3-D algebra is hand-written in `math`.
 
 mod chain;
 mod ik;
 mod math;
+mod rate;
+mod tensor;
 mod urdf;
 
+#[cfg(test)]
+mod tensor_tests;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
@@ -22,3 +28,4 @@ mod tests_errors;
 pub use chain::{JointKind, SpatialChain, SpatialJoint};
 pub use ik::{SpatialIkOptions, SpatialIkSolution, SpatialIkTarget};
 pub use math::Pose;
+pub use tensor::{TensorSpatialChain, pose_row};

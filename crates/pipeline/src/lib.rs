@@ -17,5 +17,5 @@ pub use context::{Context, require, seconds};
 pub use figure_writer::{Figure, FigureWriter};
 pub use layout::RunDir;
 pub use settings::{Loaded, RunHeader, RunSettings};
-pub use student_jobs::{StudentJobs, StudentProcess, exit_with_parent};
+pub use student_jobs::{StudentJobs, StudentProcess, exit_with_parent, train_students};
 pub use task::{Overrides, PlaySetup, SceneRequest, Task, TaskRun, unknown_agent};

@@ -103,6 +103,46 @@ impl Drop for StudentProcess {
     }
 }
 
+/// Every student's transfer by `jobs`, and `side(name)` for each (a task's other per-student
+/// work, such as a direct VAE), when `side_work` is set.
+///
+/// In turn: each student's transfer, then its side work. In processes: the students side by
+/// side, `at_once` at a time, while this process does every student's side work beside the
+/// first group. An error drops (kills) the children: their files are written whole or not at all.
+pub fn train_students<C: RunSettings>(
+    ctx: &Context<C>,
+    jobs: &StudentJobs,
+    students: &[String],
+    transfer: impl Fn(&str) -> Result<()>,
+    side_work: Option<&dyn Fn(&str) -> Result<()>>,
+) -> Result<()> {
+    match jobs {
+        StudentJobs::InTurn => {
+            for name in students {
+                transfer(name)?;
+                if let Some(side) = side_work {
+                    side(name)?;
+                }
+            }
+        }
+        StudentJobs::Processes { exe, env, at_once } => {
+            for (i, group) in students.chunks((*at_once).max(1)).enumerate() {
+                let children =
+                    group.iter().map(|name| StudentProcess::spawn(ctx, exe, env, name)).collect::<Result<Vec<_>>>()?;
+                if let Some(side) = side_work.filter(|_| i == 0) {
+                    for name in students {
+                        side(name)?;
+                    }
+                }
+                for child in children {
+                    child.wait()?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Passes the child's stderr on as notes prefixed with its name, except an error line, which
 /// [`StudentProcess::wait`] returns; returns the last line.
 fn relay_lines(stderr: ChildStderr, bars: &crate::progress::Bars, name: &str) -> String {

@@ -13,6 +13,8 @@
 //!   Rust with its gradient written out ([`AnalyticLoss`]).
 //! - [`HandConfig`] (file `hand.rs`, beyond the paper): a simulated hand on a stick, codes z_t
 //!   that change every step, for pools and evaluations that steer.
+//! - [`EvalConfig`], [`SteeringEval`], [`DirectConfig`] (file `eval_settings.rs`): the evaluation
+//!   settings every arm task's config shares.
 //! - [`JointMotion`]: the joint step of a robot, in plain Rust and on tensors; rollouts of a
 //!   decoder as a controller in `rollout.rs`.
 //!
@@ -21,6 +23,7 @@
 //! never sees the expert or its data.
 
 mod analytic_step;
+mod eval_settings;
 mod hand;
 mod motion;
 mod rollout;
@@ -32,8 +35,9 @@ pub mod testing;
 mod tsl_loss;
 
 pub use analytic_step::{AnalyticLoss, GradientKind};
+pub use eval_settings::{DirectConfig, EvalConfig, SteeringEval};
 pub use hand::HandConfig;
-pub use motion::JointMotion;
+pub use motion::{JointMotion, JointStep};
 pub use rollout::{decode_rollout, decode_steered, parallel_map, parallel_rollout, parallel_steered};
 pub use start_pool::StartPool;
 pub use student::{TransferConfig, refine_student, train_student};

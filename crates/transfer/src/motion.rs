@@ -10,6 +10,25 @@
 
 use burn::tensor::Tensor;
 
+/// One control step of a robot's joints in plain Rust, for the rollouts of `rollout.rs`: a
+/// [`JointMotion`], or a task's own (per-joint limits, say).
+pub trait JointStep: Sync {
+    /// The next joint angles after `action`, in place.
+    fn step(&self, q: &mut [f64], action: &[f32]);
+}
+
+impl JointStep for JointMotion {
+    fn step(&self, q: &mut [f64], action: &[f32]) {
+        self.apply(q, action);
+    }
+}
+
+impl<T: JointStep + ?Sized> JointStep for &T {
+    fn step(&self, q: &mut [f64], action: &[f32]) {
+        (**self).step(q, action);
+    }
+}
+
 /// The joint-space integrator of one robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JointMotion {

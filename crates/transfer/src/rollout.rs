@@ -3,11 +3,12 @@
 
 use tsl_models::DenseMlp;
 
-use crate::motion::JointMotion;
+use crate::motion::JointStep;
 
 /// Rolls `starts` (row-major `[batch, dof]` joint angles, the decoder's whole state) forward
 /// `steps` times under `decoder` with the codes `codes` (`[batch, latent]`, held for the whole
-/// rollout), each step by `motion`. Returns every state, step 0 first: `steps + 1` row-major
+/// rollout), each step by `motion` (a [`JointMotion`](crate::JointMotion), or a reference to a
+/// task's own [`JointStep`]). Returns every state, step 0 first: `steps + 1` row-major
 /// `[batch, dof]` blocks.
 pub fn decode_rollout(
     decoder: &DenseMlp,
@@ -15,7 +16,7 @@ pub fn decode_rollout(
     codes: &[f32],
     dof: usize,
     steps: usize,
-    motion: JointMotion,
+    motion: impl JointStep + Copy,
 ) -> Vec<Vec<f64>> {
     decode_with(decoder, starts, dof, steps, motion, |_| codes)
 }
@@ -27,7 +28,7 @@ pub fn decode_steered(
     starts: &[f64],
     codes: &[Vec<f32>],
     dof: usize,
-    motion: JointMotion,
+    motion: impl JointStep + Copy,
 ) -> Vec<Vec<f64>> {
     decode_with(decoder, starts, dof, codes.len(), motion, |t| &codes[t])
 }
@@ -37,7 +38,7 @@ fn decode_with<'a>(
     starts: &[f64],
     dof: usize,
     steps: usize,
-    motion: JointMotion,
+    motion: impl JointStep + Copy,
     code_at: impl Fn(usize) -> &'a [f32],
 ) -> Vec<Vec<f64>> {
     let batch = starts.len() / dof;
@@ -58,7 +59,7 @@ fn decode_with<'a>(
         let actions = decoder.forward(&input);
         let mut next = current.clone();
         for (q, a) in next.chunks_exact_mut(dof).zip(actions.chunks_exact(dof)) {
-            motion.apply(q, a);
+            motion.step(q, a);
         }
         states.push(next);
     }
@@ -73,7 +74,7 @@ pub fn parallel_rollout(
     dof: usize,
     latent: usize,
     steps: usize,
-    motion: JointMotion,
+    motion: impl JointStep + Copy,
 ) -> Vec<Vec<f64>> {
     parallel_rows(starts, dof, steps, |a, b| {
         decode_rollout(decoder, &starts[a * dof..b * dof], &codes[a * latent..b * latent], dof, steps, motion)
@@ -87,7 +88,7 @@ pub fn parallel_steered(
     codes: &[Vec<f32>],
     dof: usize,
     latent: usize,
-    motion: JointMotion,
+    motion: impl JointStep + Copy,
 ) -> Vec<Vec<f64>> {
     parallel_rows(starts, dof, codes.len(), |a, b| {
         let part: Vec<Vec<f32>> = codes.iter().map(|c| c[a * latent..b * latent].to_vec()).collect();

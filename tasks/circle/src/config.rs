@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
 use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
 use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
-use tsl_transfer::{HandConfig, TransferConfig};
+use tsl_transfer::{DirectConfig, EvalConfig, HandConfig, SteeringEval, TransferConfig};
 
 use crate::env::{CircleExpert, CircleTask};
 use crate::transfer::{PoolConfig, PoolSteering};
@@ -86,16 +86,6 @@ impl SteeringTraining {
     }
 }
 
-/// The steering evaluation: `samples` code sequences of `steps` actions from a simulated hand.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SteeringEval {
-    pub samples: usize,
-    pub steps: usize,
-    #[serde(default)]
-    pub hand: HandConfig,
-}
-
 /// A Circle run's config.
 pub type LoadedConfig = Loaded<Config>;
 
@@ -129,29 +119,6 @@ pub struct TeacherRobot {
 impl TeacherRobot {
     pub fn body(&self) -> RobotConfig {
         RobotConfig { links: self.links.clone(), posture_bend: self.posture_bend, posture_gain: self.posture_gain }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EvalConfig {
-    pub samples: usize,
-    /// Successive actions with the same z (10 in the paper).
-    pub steps: usize,
-    /// Drawn teacher/student pairs in the figure.
-    pub examples: usize,
-}
-
-/// The "no transfer" comparison: the student's own VAE trained on its own IK expert data.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DirectConfig {
-    pub enabled: bool,
-}
-
-impl Default for DirectConfig {
-    fn default() -> Self {
-        Self { enabled: true }
     }
 }
 

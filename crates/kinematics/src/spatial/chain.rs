@@ -40,10 +40,10 @@ pub struct SpatialJoint {
 
 /// A movable joint with every fixed transform since the previous movable joint folded into `pre`.
 #[derive(Debug, Clone, PartialEq)]
-struct Segment {
-    pre: Pose,
-    prismatic: bool,
-    axis: V3,
+pub(super) struct Segment {
+    pub(super) pre: Pose,
+    pub(super) prismatic: bool,
+    pub(super) axis: V3,
 }
 
 /// A serial chain of URDF joints from a base link to a tip link, plus a tool frame after the tip
@@ -121,6 +121,12 @@ impl SpatialChain {
     /// `q` with each entry clamped into its joint's position limits.
     pub fn clamp(&self, q: &[f64]) -> Vec<f64> {
         q.iter().zip(self.position_limits()).map(|(v, (lo, hi))| v.clamp(lo, hi)).collect()
+    }
+
+    /// The movable joints' segments, the fixed transform after the last one (tail then tool), and
+    /// the base pose: what [`TensorSpatialChain`](super::TensorSpatialChain) is built from.
+    pub(super) fn parts(&self) -> (&[Segment], Pose, Pose) {
+        (&self.segments, self.tail.compose(&self.tool), self.base)
     }
 
     pub(crate) fn check_dof(&self, got: usize) -> Result<(), KinematicsError> {

@@ -63,13 +63,13 @@ pub(super) fn arm() -> SpatialChain {
 }
 
 /// A configuration drawn uniformly within the limits (continuous joints in [-pi, pi]).
-fn random_q(chain: &SpatialChain, rng: &mut Rng) -> Vec<f64> {
+pub(super) fn random_q(chain: &SpatialChain, rng: &mut Rng) -> Vec<f64> {
     let pi = std::f64::consts::PI;
     chain.position_limits().into_iter().map(|(lo, hi)| rng.uniform(lo.max(-pi), hi.min(pi))).collect()
 }
 
 /// The tip in the base frame according to `k`, with movable joints set by name from `chain`'s `q`.
-fn k_tip_in_base(kchain: &k::Chain<f64>, chain: &SpatialChain, q: &[f64], base: &str, tip: &str) -> Pose {
+pub(super) fn k_tip_in_base(kchain: &k::Chain<f64>, chain: &SpatialChain, q: &[f64], base: &str, tip: &str) -> Pose {
     let names: Vec<&str> = chain.movable_joints().map(|j| j.name.as_str()).collect();
     let positions: Vec<f64> = kchain
         .iter_joints()

@@ -8,7 +8,7 @@ mod teacher;
 pub(crate) mod transfer;
 
 use anyhow::Result;
-use tsl_pipeline::{StudentJobs, StudentProcess};
+use tsl_pipeline::{StudentJobs, train_students};
 
 pub use eval::{StudentEval, eval};
 pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
@@ -30,32 +30,8 @@ pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
     let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
-    let direct = ctx.config.config.direct.enabled;
-    match jobs {
-        StudentJobs::InTurn => {
-            for name in &students {
-                transfer(ctx, name)?;
-                if direct {
-                    direct_vae(ctx, name)?;
-                }
-            }
-        }
-        StudentJobs::Processes { exe, env, at_once } => {
-            for (i, group) in students.chunks((*at_once).max(1)).enumerate() {
-                let children =
-                    group.iter().map(|name| StudentProcess::spawn(ctx, exe, env, name)).collect::<Result<Vec<_>>>()?;
-                // The parent trains the direct VAEs while the first students train. An error
-                // drops (kills) the children: their files are written whole or not at all.
-                if i == 0 && direct {
-                    for name in &students {
-                        direct_vae(ctx, name)?;
-                    }
-                }
-                for child in children {
-                    child.wait()?;
-                }
-            }
-        }
-    }
+    let direct = |name: &str| direct_vae(ctx, name).map(|_| ());
+    let side: Option<&dyn Fn(&str) -> Result<()>> = if ctx.config.config.direct.enabled { Some(&direct) } else { None };
+    train_students(ctx, jobs, &students, |name| transfer(ctx, name).map(|_| ()), side)?;
     eval(ctx, &students)
 }

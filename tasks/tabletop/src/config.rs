@@ -1,0 +1,220 @@
+//! The tabletop run's TOML configuration (`task = "tabletop"`): every setting of the run. How
+//! configs are read and checked is in `tsl_pipeline::settings`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+use serde::{Deserialize, Serialize};
+use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
+use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
+use tsl_transfer::{DirectConfig, EvalConfig, HandConfig, SteeringEval, TransferConfig};
+
+use crate::arm::{ArmConfig, SpatialArm};
+use crate::expert::TableExpert;
+use crate::region::TableRegion;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// "tabletop".
+    pub task: String,
+    pub seed: u64,
+    #[serde(default)]
+    pub device: DeviceKind,
+    /// Default output folder of the run.
+    pub out: PathBuf,
+    pub region: TableRegion,
+    /// The teacher arm; its name in files is `teacher.robot`.
+    pub teacher: ArmConfig,
+    pub expert: TableExpert,
+    pub teacher_training: VaeTrainingConfig,
+    pub transfer: TransferConfig,
+    /// The task's terms of the TSL.
+    pub pose_loss: PoseLossConfig,
+    pub pool: PoolConfig,
+    pub eval: EvalConfig,
+    /// Students by name: `[students.ur5e] urdf = ...`.
+    pub students: BTreeMap<String, ArmConfig>,
+    #[serde(default)]
+    pub direct: DirectConfig,
+    /// Steering with a z that moves every step; absent: not measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering: Option<SteeringEval>,
+    /// A second training phase for steering (as Circle's); absent: the one-step TSL only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_training: Option<SteeringTraining>,
+}
+
+/// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a z moved every step by the
+/// hand, from pairs that start together; the student goes on with a fresh optimiser.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringTraining {
+    pub steps: usize,
+    pub batch: usize,
+    pub horizon: usize,
+    /// Start pairs of the phase.
+    pub pool_size: usize,
+    /// Share of the pairs that hold one z over the horizon; the rest are steered.
+    #[serde(default)]
+    pub held_share: f64,
+    #[serde(default)]
+    pub hand: HandConfig,
+    pub optim: OptimConfig,
+}
+
+impl SteeringTraining {
+    /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
+    /// student's widths are the first phase's) and its pool.
+    pub fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
+        let training = TransferConfig {
+            steps: self.steps,
+            batch: self.batch,
+            horizon: self.horizon,
+            optim: self.optim.clone(),
+            ..first.clone()
+        };
+        let pool = PoolConfig {
+            size: self.pool_size,
+            steered_share: 1.0 - self.held_share,
+            hand: self.hand.clone(),
+            ..first_pool.clone()
+        };
+        (training, pool)
+    }
+}
+
+/// The pose distance of the TSL: sqrt(|p_S - p_T|^2 + (length_scale * angle(R_T^T R_S))^2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseLossConfig {
+    /// Metres per radian of orientation error.
+    pub length_scale: f64,
+    /// Weight of the velocity-limit term (the mean of sum_j max(|a_j| - 1, 0)^2) against Eq. 12.
+    pub limit_weight: f64,
+    /// Weight (s^2/rad^2) of the posture term: the squared distance of the commanded joint speeds
+    /// from a pull towards the ready posture (0: off).
+    #[serde(default)]
+    pub posture_weight: f64,
+    /// Gain of that pull, 1/s.
+    #[serde(default = "default_posture_gain")]
+    pub posture_gain: f64,
+}
+
+fn default_posture_gain() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoolConfig {
+    /// Number of (teacher, student) start pairs.
+    pub size: usize,
+    /// Each teacher start is rolled 0 to this many steps under its code before pairing.
+    pub burn_in_steps: usize,
+    /// Share of the pairs recorded while z is steered by `hand` (0: every pair holds its z).
+    #[serde(default)]
+    pub steered_share: f64,
+    #[serde(default)]
+    pub hand: HandConfig,
+}
+
+/// A tabletop run's config.
+pub type LoadedConfig = Loaded<Config>;
+
+impl RunSettings for Config {
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
+    fn validate(&self) -> Result<()> {
+        if self.task != "tabletop" {
+            bail!("field `task`: `{}` is not a tabletop config (expected task = \"tabletop\")", self.task);
+        }
+        self.region.validate().map_err(|e| anyhow::anyhow!("[region]: {e}"))?;
+        self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
+        self.transfer.validate().map_err(|e| anyhow::anyhow!("[transfer]: {e}"))?;
+        if self.transfer.gradient == tsl_transfer::GradientKind::Analytic {
+            bail!(
+                "[transfer] `gradient`: \"analytic\" is written for the Tennis loss only; tabletop takes \"autodiff\""
+            );
+        }
+        if !(self.pose_loss.length_scale >= 0.0 && self.pose_loss.length_scale.is_finite()) {
+            bail!("[pose_loss] `length_scale`: must be a number of metres per radian, >= 0");
+        }
+        if !(self.pose_loss.limit_weight >= 0.0 && self.pose_loss.limit_weight.is_finite()) {
+            bail!("[pose_loss] `limit_weight`: must be a number >= 0");
+        }
+        if self.teacher.robot.as_deref().is_none_or(str::is_empty) {
+            bail!("[teacher] `robot`: name the teacher arm, e.g. robot = \"panda\"");
+        }
+        if let Some(name) = self.students.iter().find(|(_, arm)| arm.robot.is_some()).map(|(name, _)| name) {
+            bail!("[students.{name}] `robot`: a student's name is its table's name; drop the key");
+        }
+        if self.students.is_empty() {
+            bail!("[students]: name at least one student, e.g. [students.ur5e] urdf = \"../robots/ur5e.urdf\"");
+        }
+        if self.teacher_training.latent_dim == 0 || self.teacher_training.epochs == 0 {
+            bail!("[teacher_training]: latent_dim and epochs must be at least 1");
+        }
+        if self.eval.samples == 0 || self.eval.steps == 0 {
+            bail!("[eval]: samples and steps must be at least 1");
+        }
+        if self.pool.size == 0 || !(0.0..=1.0).contains(&self.pool.steered_share) {
+            bail!("[pool]: size must be at least 1 and steered_share lie in [0, 1]");
+        }
+        self.pool.hand.validate().map_err(|e| anyhow::anyhow!("[pool] `hand`: {e}"))?;
+        if let Some(t) = &self.steering_training {
+            if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
+                bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");
+            }
+            if !(0.0..=1.0).contains(&t.held_share) {
+                bail!("[steering_training] `held_share`: must lie in [0, 1]");
+            }
+            t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training] `hand`: {e}"))?;
+        }
+        if let Some(steering) = &self.steering {
+            if steering.samples == 0 || steering.steps == 0 {
+                bail!("[steering]: samples and steps must be at least 1");
+            }
+            steering.hand.validate().map_err(|e| anyhow::anyhow!("[steering] `hand`: {e}"))?;
+        }
+        Ok(())
+    }
+
+    fn header(&self) -> RunHeader<'_> {
+        RunHeader { out: &self.out, seed: self.seed, device: self.device }
+    }
+}
+
+impl Config {
+    /// The teacher's name in files (checked present by `validate`).
+    pub fn teacher_name(&self) -> &str {
+        self.teacher.robot.as_deref().unwrap_or("teacher")
+    }
+}
+
+/// The run's arms, loaded from their URDFs (paths relative to the config file).
+#[derive(Debug, Clone)]
+pub struct Arms {
+    pub teacher: SpatialArm,
+    pub students: BTreeMap<String, SpatialArm>,
+}
+
+impl Arms {
+    pub fn load(config: &Config, path: &Path) -> Result<Self> {
+        let dt = config.region.dt;
+        let teacher = SpatialArm::load(config.teacher_name(), &config.teacher, path, "teacher", dt)?;
+        let students = config
+            .students
+            .iter()
+            .map(|(name, arm)| Ok((name.clone(), SpatialArm::load(name, arm, path, &format!("students.{name}"), dt)?)))
+            .collect::<Result<_>>()?;
+        Ok(Self { teacher, students })
+    }
+
+    pub fn student(&self, name: &str) -> Result<&SpatialArm> {
+        self.students.get(name).ok_or_else(|| {
+            let known: Vec<_> = self.students.keys().map(String::as_str).collect();
+            anyhow::anyhow!("no student `{name}` in the config (it has: {})", known.join(", "))
+        })
+    }
+}

@@ -1,0 +1,112 @@
+//! The Fig. 10 measurement on real arms: the teacher's and the student's grippers start on the
+//! same pose, both decode the same z for `steps` actions with no correction, and the position
+//! distance (m, and / the teacher's reach) and the orientation error (the geodesic angle) between
+//! them are measured at the end. The student's limit events are counted over every step.
+
+use tsl_models::DenseMlp;
+use tsl_rng::Rng;
+use tsl_transfer::{TransferError, parallel_map, parallel_rollout};
+
+use crate::limits::{CountedMotion, LimitCounter};
+use crate::pose_loss::geodesic_angle;
+use crate::transfer::TabletopTransfer;
+
+/// One evaluated pair, kept for drawing: joint angles at every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseExample {
+    pub teacher: Vec<Vec<f64>>,
+    pub student: Vec<Vec<f64>>,
+    pub code: Vec<f32>,
+    pub position_m: f64,
+}
+
+/// What [`evaluate_drift`] measured, one value per sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftReport {
+    pub position_m: Vec<f64>,
+    pub orientation_rad: Vec<f64>,
+    /// The student's commands beyond its velocity limits, and its steps stopped by a position limit.
+    pub velocity_events: usize,
+    pub position_events: usize,
+    /// Starts whose student IK missed the teacher's pose (they start apart).
+    pub unreachable_starts: usize,
+    pub examples: Vec<PoseExample>,
+}
+
+/// Coinciding starts: `samples` teacher starts in the region from `seed`, and the student's IK
+/// from its ready posture onto each one's gripper pose; returns them (row-major), the number of
+/// student solves that missed, and the random stream, which goes on to draw the codes.
+pub fn coinciding_starts(
+    task: &TabletopTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    samples: usize,
+    seed: u64,
+) -> Result<(Vec<f64>, Vec<f64>, usize, Rng), TransferError> {
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    let latent = teacher.input_dim().saturating_sub(nt);
+    if student.input_dim() != latent + ns || student.output_dim() != ns {
+        return Err(TransferError::Config(format!(
+            "the student decoder takes {} inputs and gives {}; arm `{}` needs {} and {}",
+            student.input_dim(),
+            student.output_dim(),
+            task.student.name,
+            latent + ns,
+            ns
+        )));
+    }
+    let mut rng = Rng::seed_from(seed);
+    let teacher_starts = task.teacher_starts(samples, &mut rng)?;
+    let placed = parallel_map(teacher_starts.chunks(nt).collect::<Vec<_>>().as_slice(), |_, q| {
+        Ok::<_, TransferError>(task.student.place_near_ready(&task.teacher.pose(q)))
+    })?;
+    let missed = placed.iter().filter(|p| !p.converged).count();
+    Ok((teacher_starts, placed.into_iter().flat_map(|p| p.q).collect(), missed, rng))
+}
+
+/// Evaluates `student` against `teacher` on `samples` coinciding starts, `steps` actions each
+/// with codes z ~ N(0, I). The same `seed` gives the same starts and codes for every student.
+pub fn evaluate_drift(
+    task: &TabletopTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    samples: usize,
+    steps: usize,
+    seed: u64,
+    keep_examples: usize,
+) -> Result<DriftReport, TransferError> {
+    let (teacher_starts, student_starts, unreachable_starts, mut rng) =
+        coinciding_starts(task, teacher, student, samples, seed)?;
+    let (nt, ns) = (task.teacher.dof(), task.student.dof());
+    let latent = teacher.input_dim() - nt;
+    let codes = rng.normals_f32(samples * latent);
+    let counter = LimitCounter::default();
+    let counted = CountedMotion { motion: &task.student.motion, counter: &counter };
+    let tp = parallel_rollout(teacher, &teacher_starts, &codes, nt, latent, steps, &task.teacher.motion);
+    let sp = parallel_rollout(student, &student_starts, &codes, ns, latent, steps, counted);
+    let (velocity_events, position_events) = counter.counts();
+    let mut report = DriftReport {
+        position_m: Vec::with_capacity(samples),
+        orientation_rad: Vec::with_capacity(samples),
+        velocity_events,
+        position_events,
+        unreachable_starts,
+        examples: Vec::new(),
+    };
+    for b in 0..samples {
+        let et = task.teacher.pose(&tp[steps][b * nt..(b + 1) * nt]);
+        let es = task.student.pose(&sp[steps][b * ns..(b + 1) * ns]);
+        let distance = (0..3).map(|i| (et.position[i] - es.position[i]).powi(2)).sum::<f64>().sqrt();
+        report.position_m.push(distance);
+        report.orientation_rad.push(geodesic_angle(&et.rotation, &es.rotation));
+        if b < keep_examples {
+            report.examples.push(PoseExample {
+                teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),
+                student: sp.iter().map(|s| s[b * ns..(b + 1) * ns].to_vec()).collect(),
+                code: codes[b * latent..(b + 1) * latent].to_vec(),
+                position_m: distance,
+            });
+        }
+    }
+    Ok(report)
+}

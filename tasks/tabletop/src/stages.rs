@@ -1,0 +1,40 @@
+//! The stages of a tabletop run: IK expert -> teacher VAE -> each student's transfer (and its
+//! direct VAE, for the comparison) -> evaluation. Each reads what the stage before it wrote in
+//! the run folder and writes its own files and a record of what it measured.
+
+mod eval;
+mod teacher;
+mod transfer;
+
+use anyhow::Result;
+use tsl_pipeline::{StudentJobs, train_students};
+
+pub use eval::{DecoderEval, StudentEval, eval};
+pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
+pub use transfer::{TransferRecord, load_teacher, tabletop_transfer, transfer};
+
+use crate::config::{Arms, Config};
+use crate::summary::Summary;
+
+/// The stages' context: a tabletop run's.
+pub type Context = tsl_pipeline::Context<Config>;
+pub(crate) use tsl_pipeline::seconds;
+
+/// A run: its context and its arms, loaded from their URDFs.
+pub struct Run {
+    pub ctx: Context,
+    pub arms: Arms,
+}
+
+/// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
+/// enabled), then the evaluation, which writes summary.json, the figures and report.html.
+pub fn run(run: &Run, jobs: &StudentJobs) -> Result<Summary> {
+    gen_expert(run)?;
+    train_teacher(run)?;
+    let students: Vec<String> = run.arms.students.keys().cloned().collect();
+    let direct = |name: &str| direct_vae(run, name).map(|_| ());
+    let side: Option<&dyn Fn(&str) -> Result<()>> =
+        if run.ctx.config.config.direct.enabled { Some(&direct) } else { None };
+    train_students(&run.ctx, jobs, &students, |name| transfer(run, name).map(|_| ()), side)?;
+    eval(run, &students)
+}

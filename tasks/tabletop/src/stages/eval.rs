@@ -1,0 +1,142 @@
+//! `tsl eval`: the fixed-z and steering measurements of every student and its baselines, and
+//! the run's summary, figures and report.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use anyhow::Result;
+use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
+use tsl_pipeline::require;
+
+use super::teacher::{ExpertRecord, VaeRecord};
+use super::transfer::{TransferRecord, load_teacher, tabletop_transfer};
+use super::{Run, seconds};
+use crate::drift::{DriftReport, evaluate_drift};
+use crate::steering::{SteeringReport, evaluate_steering};
+use crate::summary::{PoseStats, SteeringSummary, StudentSummary, Summary, TeacherSummary, Timings};
+use crate::transfer::TabletopTransfer;
+
+/// One decoder's reports: fixed z, and steered when the config has `[steering]`.
+pub struct DecoderEval {
+    pub drift: DriftReport,
+    pub steering: Option<SteeringReport>,
+}
+
+/// A student and its baselines, on identical starts and codes.
+pub struct StudentEval {
+    pub name: String,
+    pub tsl: DecoderEval,
+    pub random_init: DecoderEval,
+    pub direct: Option<DecoderEval>,
+}
+
+fn evaluate(
+    run: &Run,
+    task: &TabletopTransfer,
+    teacher: &DenseMlp,
+    student: &DenseMlp,
+    keep: usize,
+) -> Result<DecoderEval> {
+    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let drift = evaluate_drift(task, teacher, student, cfg.eval.samples, cfg.eval.steps, ctx.seed_for("eval"), keep)?;
+    let steering = cfg
+        .steering
+        .as_ref()
+        .map(|s| evaluate_steering(task, teacher, student, &s.hand, s.samples, s.steps, ctx.seed_for("steering")))
+        .transpose()?;
+    Ok(DecoderEval { drift, steering })
+}
+
+fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<StudentEval> {
+    let ctx = &run.ctx;
+    let device = ctx.device()?;
+    let task = tabletop_transfer(run, name)?;
+    let body = task.student.body();
+    let expect = Expectation { task: Some(&ctx.config.config.task), robot: Some(name), links: Some(&body) };
+    let path = ctx.dir.student(name);
+    require(&path, &format!("transfer --student {name}"))?;
+    let (decoder, _) = load_decoder(&path, &expect, &device)?;
+    let examples = ctx.config.config.eval.examples;
+    let tsl = evaluate(run, &task, teacher, &DenseMlp::from_mlp(decoder.mlp()), examples)?;
+    let seed = ctx.seed_for(&format!("random init {name}"));
+    let random = tsl_models::seeded(&device, seed, || Decoder::new(&decoder.shape(), &device));
+    let random_init = evaluate(run, &task, teacher, &DenseMlp::from_mlp(random.mlp()), examples)?;
+    let direct_path = ctx.dir.direct(name);
+    let direct = if direct_path.exists() {
+        let (direct, _) = load_decoder(&direct_path, &expect, &device)?;
+        Some(evaluate(run, &task, teacher, &DenseMlp::from_mlp(direct.mlp()), 0)?)
+    } else {
+        None
+    };
+    Ok(StudentEval { name: name.to_string(), tsl, random_init, direct })
+}
+
+fn student_summary(run: &Run, e: &StudentEval, record: &TransferRecord, reach: f64) -> Result<StudentSummary> {
+    let cfg = &run.ctx.config.config;
+    let steering = match (&e.tsl.steering, &e.random_init.steering, &cfg.steering) {
+        (Some(tsl), Some(random), Some(s)) => {
+            let direct = e.direct.as_ref().and_then(|d| d.steering.as_ref());
+            Some(SteeringSummary::new(tsl, random, direct, s.steps, reach)?)
+        }
+        _ => None,
+    };
+    Ok(StudentSummary {
+        tsl: PoseStats::new(&e.tsl.drift, reach)?,
+        random_init: PoseStats::new(&e.random_init.drift, reach)?,
+        direct_vae: e.direct.as_ref().map(|d| PoseStats::new(&d.drift, reach)).transpose()?,
+        steering,
+        samples: cfg.eval.samples,
+        steps: cfg.eval.steps,
+        unreachable_pairs: record.unreachable_pairs,
+    })
+}
+
+/// Evaluates `students`, then writes summary.json, the figures and report.html from the records
+/// of the earlier stages.
+pub fn eval(run: &Run, students: &[String]) -> Result<Summary> {
+    let ctx = &run.ctx;
+    let start = Instant::now();
+    let teacher = DenseMlp::from_mlp(load_teacher(run, &ctx.device()?)?.mlp());
+    let bar = ctx.bars.task("eval", students.len() as u64);
+    let mut evals = Vec::new();
+    for name in students {
+        evals.push(evaluate_student(run, &teacher, name)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let eval_seconds = seconds(start);
+    let expert: ExpertRecord = ctx.load_record("expert", "gen-expert")?;
+    let teacher_record: VaeRecord = ctx.load_record("teacher", "train-teacher")?;
+    let reach = run.arms.teacher.reach();
+    let (mut transfers, mut summaries, mut times) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+    for e in &evals {
+        let record: TransferRecord =
+            ctx.load_record(&format!("transfer_{}", e.name), &format!("transfer --student {}", e.name))?;
+        times.insert(e.name.clone(), record.seconds);
+        summaries.insert(e.name.clone(), student_summary(run, e, &record, reach)?);
+        transfers.insert(e.name.clone(), record);
+    }
+    let summary = Summary {
+        task: ctx.config.config.task.clone(),
+        device: ctx.device_kind.to_string(),
+        seed: ctx.seed,
+        timings_s: Timings {
+            expert: expert.seconds,
+            teacher: teacher_record.seconds,
+            transfer: times,
+            eval: eval_seconds,
+        },
+        teacher: TeacherSummary {
+            robot: run.arms.teacher.name.clone(),
+            reach_m: reach,
+            final_reconstruction_loss: teacher_record.final_reconstruction_loss,
+            final_kl: teacher_record.final_kl,
+            expert_limit_events: expert.limit_events,
+        },
+        students: summaries,
+    };
+    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+    let written = crate::figures::write_all(run, &teacher_record, &transfers, &evals)?;
+    crate::report::write(run, &summary, &written)?;
+    Ok(summary)
+}

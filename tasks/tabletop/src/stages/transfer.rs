@@ -1,0 +1,118 @@
+//! `tsl transfer --student NAME`: distil the frozen teacher decoder into a student arm's decoder
+//! with the TSL.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use burn::module::Module;
+use serde::{Deserialize, Serialize};
+use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
+use tsl_pipeline::require;
+use tsl_transfer::{TransferTask, refine_student, train_student};
+
+use super::{Run, seconds};
+use crate::transfer::{ORIENTATION_DEG, POSITION_MM, TabletopTransfer};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TransferRecord {
+    pub student: String,
+    /// Pool building and training.
+    pub seconds: f64,
+    pub pool_seconds: f64,
+    pub steps: usize,
+    pub horizon: usize,
+    /// Start pairs whose student IK missed the teacher's pose (both phases).
+    pub unreachable_pairs: usize,
+    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
+    /// steps follow the first phase's in the curves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_phase: Option<(usize, usize)>,
+    pub final_loss: f64,
+    /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
+    /// the horizon.
+    pub loss: Vec<f64>,
+    pub position_mm: Vec<f64>,
+    pub orientation_deg: Vec<f64>,
+}
+
+/// Loads the teacher's decoder, refusing a checkpoint of another arm or task.
+pub fn load_teacher(run: &Run, device: &burn::tensor::Device) -> Result<Decoder> {
+    let (ctx, arm) = (&run.ctx, &run.arms.teacher);
+    let path = ctx.dir.teacher();
+    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
+    let body = arm.body();
+    let expect = Expectation { task: Some(&ctx.config.config.task), robot: Some(&arm.name), links: Some(&body) };
+    Ok(load_decoder(&path, &expect, device)?.0)
+}
+
+/// The tabletop transfer from the config's teacher to its student `name`.
+pub fn tabletop_transfer(run: &Run, name: &str) -> Result<TabletopTransfer> {
+    let cfg = &run.ctx.config.config;
+    Ok(TabletopTransfer {
+        region: cfg.region.clone(),
+        teacher: run.arms.teacher.clone(),
+        student: run.arms.student(name)?.clone(),
+        pool: cfg.pool.clone(),
+        length_scale: cfg.pose_loss.length_scale,
+        limit_weight: cfg.pose_loss.limit_weight,
+        posture_weight: cfg.pose_loss.posture_weight,
+        posture_gain: cfg.pose_loss.posture_gain,
+    })
+}
+
+pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
+    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let task = tabletop_transfer(run, name)?;
+    let start = Instant::now();
+    let device = ctx.device()?.autodiff();
+    let teacher = DenseMlp::from_mlp(load_teacher(run, &device)?.mlp());
+    let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}")));
+    let pool = task.start_pairs(&teacher, cfg.transfer.horizon, &mut rng)?;
+    let pool_seconds = seconds(start);
+    let seed = ctx.seed_for(&format!("tsl {name}"));
+    let (mut student, mut history) = train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone())?;
+    let mut unreachable_pairs = pool.unreachable;
+    let mut pool_seconds = pool_seconds;
+    if let Some(phase) = &cfg.steering_training {
+        let (training, pool_config) = phase.phase(&cfg.transfer, &cfg.pool);
+        let steered = TabletopTransfer { pool: pool_config, ..task.clone() };
+        let pool_start = Instant::now();
+        let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}")));
+        let pool = steered.start_pairs(&teacher, training.horizon, &mut rng)?;
+        pool_seconds += seconds(pool_start);
+        unreachable_pairs += pool.unreachable;
+        let seed = ctx.seed_for(&format!("steering tsl {name}"));
+        let (refined, more) =
+            refine_student(&steered, &pool, &training, student, &device, seed, &mut ctx.bars.clone())?;
+        student = refined;
+        history.extend(more);
+    }
+    let seconds = seconds(start);
+    let meta = CheckpointMeta {
+        task: cfg.task.clone(),
+        robot: name.to_string(),
+        links: task.student.body(),
+        latent_dim: cfg.teacher_training.latent_dim,
+        architecture: Architecture::Decoder(student.shape()),
+        config_hash: ctx.config.hash.clone(),
+        trained_by: "tsl".into(),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    };
+    save_checkpoint(&student.valid(), &ctx.dir.student(name), meta)?;
+    let record = TransferRecord {
+        student: name.to_string(),
+        seconds,
+        pool_seconds,
+        steps: cfg.transfer.steps,
+        horizon: cfg.transfer.horizon,
+        unreachable_pairs,
+        steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
+        final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
+        loss: history.iter().map(|r| r.loss).collect(),
+        position_mm: history.iter().map(|r| r.part(POSITION_MM)).collect(),
+        orientation_deg: history.iter().map(|r| r.part(ORIENTATION_DEG)).collect(),
+    };
+    ctx.save_record(&format!("transfer_{name}"), &record)?;
+    Ok(record)
+}

@@ -1,0 +1,46 @@
+//! End to end on the tabletop task: `tsl run` on the small config writes the output contract for
+//! both students, beats random students, and is byte-reproducible.
+
+mod common;
+
+use common::{read_json, scratch, stderr, tsl};
+
+const CONFIG: &str = "configs/tabletop-small.toml";
+
+fn run_into(name: &str) -> std::path::PathBuf {
+    let dir = scratch(name);
+    let out = tsl(&["run", "--config", CONFIG, "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "tsl run failed: {}", stderr(&out));
+    dir
+}
+
+#[test]
+fn tabletop_run_writes_the_contract_and_is_reproducible() {
+    let dir = run_into("tabletop-a");
+    let summary = read_json(&dir.join("summary.json"));
+    assert_eq!(summary["task"], "tabletop");
+    assert!(summary["teacher"]["reach_m"].as_f64().unwrap() > 0.5);
+    for student in ["ur5e", "gen3"] {
+        let s = &summary["students"][student];
+        for block in [s, &s["random_init"], &s["direct_vae"]] {
+            for key in ["position_mm", "position_ratio", "orientation_deg"] {
+                for p in ["p50", "p90", "p99", "max"] {
+                    assert!(block[key][p].as_f64().is_some_and(f64::is_finite), "{student}: {key}.{p} in {block}");
+                }
+            }
+            assert!(block["limit_violations"].as_u64().is_some(), "{student}: limit_violations");
+        }
+        assert!(s["steering"]["all_position_ratio_final"]["p50"].as_f64().is_some(), "{student}: steering");
+        let (ours, random) =
+            (s["position_mm"]["p50"].as_f64().unwrap(), s["random_init"]["position_mm"]["p50"].as_f64().unwrap());
+        assert!(ours * 3.0 < random, "{student}: TSL p50 {ours} mm vs random init {random} mm");
+    }
+    assert!(dir.join("report.html").exists());
+    let again = run_into("tabletop-b");
+    for file in
+        ["students/ur5e/student.safetensors", "students/gen3/student.safetensors", "teacher/teacher.safetensors"]
+    {
+        let (a, b) = (std::fs::read(dir.join(file)).unwrap(), std::fs::read(again.join(file)).unwrap());
+        assert!(a == b, "{file} differs between two runs of the same config");
+    }
+}
