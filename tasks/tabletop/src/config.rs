@@ -118,6 +118,31 @@ pub struct PoolConfig {
     pub steered_share: f64,
     #[serde(default)]
     pub hand: HandConfig,
+    /// Per-student changes of `burn_in_steps` and `steered_share`: `[pool.students.NAME]`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub students: BTreeMap<String, PoolChange>,
+}
+
+/// A student's own `burn_in_steps` or `steered_share` (absent: the pool's).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoolChange {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub burn_in_steps: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steered_share: Option<f64>,
+}
+
+impl PoolConfig {
+    /// The pool of student `name`: this one with the student's changes.
+    pub fn for_student(&self, name: &str) -> PoolConfig {
+        let mut pool = PoolConfig { students: BTreeMap::new(), ..self.clone() };
+        if let Some(change) = self.students.get(name) {
+            pool.burn_in_steps = change.burn_in_steps.unwrap_or(pool.burn_in_steps);
+            pool.steered_share = change.steered_share.unwrap_or(pool.steered_share);
+        }
+        pool
+    }
 }
 
 /// A tabletop run's config.
@@ -162,6 +187,14 @@ impl RunSettings for Config {
             bail!("[pool]: size must be at least 1 and steered_share lie in [0, 1]");
         }
         self.pool.hand.validate().map_err(|e| anyhow::anyhow!("[pool] `hand`: {e}"))?;
+        for (name, change) in &self.pool.students {
+            if !self.students.contains_key(name) {
+                bail!("[pool.students.{name}]: no student `{name}` in [students]");
+            }
+            if !change.steered_share.is_none_or(|share| (0.0..=1.0).contains(&share)) {
+                bail!("[pool.students.{name}] `steered_share`: must lie in [0, 1]");
+            }
+        }
         if let Some(t) = &self.steering_training {
             if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
                 bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");

@@ -170,3 +170,21 @@ fn config_errors_name_the_file_and_the_field() {
     let unknown = open(&text.replace("posture_noise = 0.1", "posture_nose = 0.1"));
     assert!(unknown.contains("posture_nose"), "{unknown}");
 }
+
+/// `[pool.students.NAME]` changes that student's pool only, and names only students.
+#[test]
+fn a_students_pool_changes_apply_to_it_alone() {
+    let text = std::fs::read_to_string(config_path()).unwrap();
+    let path = config_path();
+    let with = text.replace("[eval]", "[pool.students.ur5e]\nsteered_share = 0.25\nburn_in_steps = 30\n\n[eval]");
+    let config = Loaded::<Config>::parse(&with, &path).unwrap().config;
+    let (ur5e, gen3) = (config.pool.for_student("ur5e"), config.pool.for_student("gen3"));
+    assert_eq!((ur5e.steered_share, ur5e.burn_in_steps), (0.25, 30));
+    assert_eq!((gen3.steered_share, gen3.burn_in_steps), (config.pool.steered_share, config.pool.burn_in_steps));
+    assert!(ur5e.students.is_empty() && gen3.students.is_empty());
+    let unknown = Loaded::<Config>::parse(&with.replace("[pool.students.ur5e]", "[pool.students.ur9]"), &path)
+        .err()
+        .map(|e| format!("{e:#}"))
+        .unwrap_or_default();
+    assert!(unknown.contains("[pool.students.ur9]") && unknown.contains("tabletop-small.toml"), "{unknown}");
+}

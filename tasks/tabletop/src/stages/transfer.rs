@@ -52,7 +52,7 @@ pub fn tabletop_transfer(run: &Run, name: &str) -> Result<TabletopTransfer> {
         region: cfg.region.clone(),
         teacher: run.arms.teacher.clone(),
         student: run.arms.student(name)?.clone(),
-        pool: cfg.pool.clone(),
+        pool: cfg.pool.for_student(name),
         length_scale: cfg.pose_loss.length_scale,
         limit_weight: cfg.pose_loss.limit_weight,
         posture_weight: cfg.pose_loss.posture_weight,
@@ -74,7 +74,7 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
     let mut unreachable_pairs = pool.unreachable;
     let mut pool_seconds = pool_seconds;
     if let Some(phase) = &cfg.steering_training {
-        let (training, pool_config) = phase.phase(&cfg.transfer, &cfg.pool);
+        let (training, pool_config) = phase.phase(&cfg.transfer, &task.pool);
         let steered = TabletopTransfer { pool: pool_config, ..task.clone() };
         let pool_start = Instant::now();
         let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}")));
