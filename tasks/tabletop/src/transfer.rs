@@ -74,6 +74,13 @@ struct TeacherPart {
 }
 
 impl TeacherPart {
+    fn extend(&mut self, other: TeacherPart) {
+        self.states.extend(other.states);
+        self.codes.extend(other.codes);
+        self.path.extend(other.path);
+        self.targets.extend(other.targets);
+    }
+
     /// Records pair `b` of `path` (rollout blocks) from `step` on, with `codes` for its steps.
     fn push(&mut self, arm: &SpatialArm, path: &[Vec<f64>], b: usize, step: usize, horizon: usize, codes: &[f32]) {
         let n = arm.dof();
@@ -187,11 +194,7 @@ impl TransferTask for TabletopTransfer {
         let code_steps = if steered > 0 { horizon } else { 1 };
         let mut part = self.held_pairs(teacher, size - steered, horizon, code_steps, rng)?;
         if steered > 0 {
-            let more = self.steered_pairs(teacher, steered, horizon, rng)?;
-            part.states.extend(more.states);
-            part.codes.extend(more.codes);
-            part.path.extend(more.path);
-            part.targets.extend(more.targets);
+            part.extend(self.steered_pairs(teacher, steered, horizon, rng)?);
         }
         let (student, unreachable) = self.student_starts(&part.targets, rng);
         Ok(StartPool {

@@ -68,11 +68,10 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
     let teacher = DenseMlp::from_mlp(load_teacher(run, &device)?.mlp());
     let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}")));
     let pool = task.start_pairs(&teacher, cfg.transfer.horizon, &mut rng)?;
-    let pool_seconds = seconds(start);
+    let mut pool_seconds = seconds(start);
     let seed = ctx.seed_for(&format!("tsl {name}"));
     let (mut student, mut history) = train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone())?;
     let mut unreachable_pairs = pool.unreachable;
-    let mut pool_seconds = pool_seconds;
     if let Some(phase) = &cfg.steering_training {
         let (training, pool_config) = phase.phase(&cfg.transfer, &task.pool);
         let steered = TabletopTransfer { pool: pool_config, ..task.clone() };
