@@ -238,6 +238,33 @@ fn config_errors_name_the_file_and_the_key() {
     assert!(err.contains("tpu") && err.contains("ndarray"), "{err}");
 }
 
+/// A GPU backend this build was made without: one line naming the cargo feature that brings it,
+/// no panic, for a training run and for the bench; the expert made before the device was needed
+/// stays.
+#[test]
+fn a_device_outside_the_build_names_its_feature() {
+    let dir = scratch("device-feature");
+    let absent: Vec<&str> = [("wgpu", cfg!(feature = "wgpu")), ("cuda", cfg!(feature = "cuda"))]
+        .iter()
+        .filter(|k| !k.1)
+        .map(|k| k.0)
+        .collect();
+    assert!(!absent.is_empty());
+    for kind in absent {
+        let out = dir.join(kind);
+        let run = tsl(&["run", "--config", &small_config(), "--device", kind, "--out", out.to_str().unwrap()]);
+        let bench = tsl(&["bench", "--device", kind, "--steps", "1"]);
+        for o in [run, bench] {
+            let err = stderr(&o);
+            assert!(!o.status.success(), "{err}");
+            assert!(!err.contains("panicked"), "{err}");
+            assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+            assert!(err.contains(&format!("--features {kind}")), "{err}");
+        }
+        assert!(out.join("expert/5r_dataset.json").is_file());
+    }
+}
+
 /// The start time of process `pid` as the lock file records it (field 22 of /proc/PID/stat).
 fn start_time(pid: u32) -> String {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();

@@ -8,19 +8,7 @@ use std::path::Path;
 use std::process::{Command, ExitStatus};
 use std::time::{Duration, Instant};
 
-use common::{files_under, read_json, root, scratch, stderr, tsl};
-
-/// `base` with each `(from, to)` replaced once, written as `dir/NAME`.
-fn config(dir: &Path, base: &str, name: &str, edits: &[(&str, &str)]) -> String {
-    let mut text = std::fs::read_to_string(root().join(base)).unwrap();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{base} has `{from}`");
-        text = text.replacen(from, to, 1);
-    }
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
-}
+use common::{config_with as config, files_under, read_json, root, scratch, stderr, tsl};
 
 /// Runs `tsl args` and returns how long it took.
 fn timed(args: &[&str]) -> Duration {

@@ -42,11 +42,7 @@ fn a_transferred_tennis_student_plays_and_its_boost_beats_scratch() {
     let dir = scratch("tennis-fixture");
     let fixture = root().join("tests/fixtures/tennis-aim");
     let out = dir.join("run");
-    for file in common::files_under(&fixture.join("run")) {
-        let to = out.join(&file);
-        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-        std::fs::copy(fixture.join("run").join(&file), &to).unwrap();
-    }
+    common::copy_tree(&fixture.join("run"), &out);
     let (cfg, out_s) = (fixture.join("config.toml").to_string_lossy().into_owned(), out.to_str().unwrap());
     for command in [&["transfer", "--student", "5r"][..], &["boost", "--student", "5r"], &["eval"]] {
         let mut args = command.to_vec();

@@ -28,6 +28,19 @@ pub fn edited_config(dir: &Path, base: &str, from: &str, to: &str) -> String {
     path.to_string_lossy().into_owned()
 }
 
+/// `base` (a path under the repository, or an absolute one) with each `(from, to)` replaced
+/// once, written as `dir/NAME`.
+pub fn config_with(dir: &Path, base: &str, name: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(root().join(base)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{base} has `{from}`");
+        text = text.replacen(from, to, 1);
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
@@ -52,6 +65,15 @@ pub fn files_under(dir: &Path) -> Vec<String> {
     walk(dir, dir, &mut out);
     out.sort();
     out
+}
+
+/// Copies every file under `from` to the same place under `to`.
+pub fn copy_tree(from: &Path, to: &Path) {
+    for file in files_under(from) {
+        let target = to.join(&file);
+        std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+        std::fs::copy(from.join(&file), target).unwrap();
+    }
 }
 
 /// Files that hold wall-clock times by design: the stage records, the summary and report, and

@@ -19,12 +19,12 @@ use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind, unary};
 use burn::backend::ops::FloatTensorOps;
 use burn::backend::tensor::FloatTensor;
-use burn::backend::{Autodiff, Backend, DispatchDevice, Flex, NdArray, backend_extension};
+use burn::backend::{Autodiff, Backend, Flex, NdArray, backend_extension};
 use burn::tensor::Tensor;
 
 /// tanh of every element; fused on the CPU backends, composed of Burn ops elsewhere.
 pub fn tanh<const D: usize>(x: Tensor<D>) -> Tensor<D> {
-    if runs_fused(x.device().as_dispatch()) {
+    if crate::device::is_cpu(x.device().as_dispatch()) {
         Tensor::from_dispatch(<burn::backend::Dispatch as FusedTanh>::fused_tanh(x.into_dispatch()))
     } else {
         tanh_composite(x)
@@ -35,16 +35,6 @@ pub fn tanh<const D: usize>(x: Tensor<D>) -> Tensor<D> {
 /// the path of the backends without the fused kernel.
 pub fn tanh_composite<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     x.mul_scalar(2.0).exp().add_scalar(1.0).recip().mul_scalar(-2.0).add_scalar(1.0)
-}
-
-/// Whether the fused kernel serves this device: Flex and NdArray, with or without autodiff.
-fn runs_fused(device: &DispatchDevice) -> bool {
-    match device {
-        DispatchDevice::Flex(_) | DispatchDevice::NdArray(_) => true,
-        DispatchDevice::Autodiff(inner) => runs_fused(inner),
-        #[allow(unreachable_patterns)]
-        _ => false,
-    }
 }
 
 /// tanh as a clamped rational function (the odd 13/6 fit Eigen uses for f32): plain arithmetic

@@ -186,7 +186,7 @@ mod tests {
 
     fn network(widths: &[usize]) -> (Mlp, DenseMlp) {
         let device = DeviceKind::Ndarray.device().unwrap();
-        let mlp = seeded(&device, 3, || Mlp::new(&MlpShape(widths.to_vec()), &device));
+        let mlp = seeded(&device, 3, |device| Mlp::new(&MlpShape(widths.to_vec()), device));
         let dense = DenseMlp::from_mlp(&mlp);
         (mlp, dense)
     }
@@ -257,7 +257,7 @@ mod tests {
     fn the_backward_is_burns_autodiff() {
         let widths = [11, 64, 64, 5];
         let device = DeviceKind::Flex.device().unwrap().autodiff();
-        let mlp = seeded(&device, 5, || Mlp::new(&MlpShape(widths.to_vec()), &device));
+        let mlp = seeded(&device, 5, |device| Mlp::new(&MlpShape(widths.to_vec()), device));
         let dense = DenseMlp::from_mlp(&mlp);
         let rows = 37;
         let x = inputs(rows, widths[0]);

@@ -15,8 +15,9 @@
 //! - [`save_checkpoint`], [`load_cvae`], [`load_decoder`]: SafeTensors weights with checked
 //!   metadata; [`param_ids`] / [`with_param_ids`] carry parameter ids across a checkpoint so a
 //!   saved optimiser state ([`Trainer::state_bytes`]) resumes.
-//! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features);
-//!   [`seeded`]: a model with its weights drawn from a seed.
+//! - [`DeviceKind`]: backend selection by name (`ndarray`, `flex`, GPU behind features; a GPU
+//!   that cannot start is an error, not a panic); [`seeded`]: a model with its weights drawn
+//!   from a seed, the same weights on every device.
 //!
 //! Depends on burn (and its `burn-flex` and `burn-ndarray` backends, for the fused tanh), rayon
 //! (the pool of a step's parts) and the project's `artifacts` and `rng` crates; knows nothing of robots or tasks.

@@ -67,7 +67,7 @@ pub fn train_vae(
     label: &str,
     progress: &mut dyn Progress,
 ) -> Result<(ConditionalVae, EpochLosses), ModelError> {
-    let model = crate::seeded(device, seed, || ConditionalVae::new(shape, device));
+    let model = crate::seeded(device, seed, |device| ConditionalVae::new(shape, device));
     let step = |vae: &ConditionalVae, s: Tensor<2>, a: Tensor<2>, _rows: &[usize], noise: Tensor<2>| {
         let out = vae.forward(s, a.clone(), noise);
         vae_loss(&out, a, config.kl_weight)
@@ -104,7 +104,7 @@ pub fn train_labelled_decoder(
     if !(code_std > 0.0 && code_std.is_finite()) {
         return Err(ModelError::Tensor(format!("{label}: the code noise must be > 0, got {code_std}")));
     }
-    let model = crate::seeded(device, seed, || Decoder::new(&shape.decoder_shape(), device));
+    let model = crate::seeded(device, seed, |device| Decoder::new(&shape.decoder_shape(), device));
     let log_std = code_std.ln();
     let step = |decoder: &Decoder, s: Tensor<2>, a: Tensor<2>, rows: &[usize], noise: Tensor<2>| {
         let mean = matrix(gather_rows(codes, latent, rows), rows.len(), latent, device);

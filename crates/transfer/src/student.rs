@@ -66,7 +66,7 @@ pub fn train_student<T: TransferTask + Sync>(
     let shape = MlpShape::new(latent + ns, &config.hidden, task.student_action_dim());
     // Drawn now, in a forward pass's order: the autodiff step's first read is a forward, the
     // analytic step's an export, and both start from these weights.
-    let student = seeded(device, seed, || {
+    let student = seeded(device, seed, |device| {
         let student = Decoder::new(&shape, device);
         student.mlp().initialize_now();
         student

@@ -50,7 +50,7 @@ fn tabletop_scene(run: &Run, agent: &str, ghost: bool) -> Result<TabletopLive> {
             others.push(TabletopAgent::new(name, arm.clone(), mlp).map_err(anyhow::Error::msg)?);
         }
         let seed = ctx.seed_for(&format!("random init {name}"));
-        let random = tsl_models::seeded(&device, seed, || Decoder::new(&shape, &device));
+        let random = tsl_models::seeded(&device, seed, |device| Decoder::new(&shape, device));
         let mlp = DenseMlp::from_mlp(random.mlp());
         others.push(TabletopAgent::new(&format!("random-{name}"), arm.clone(), mlp).map_err(anyhow::Error::msg)?);
     }

@@ -56,8 +56,9 @@ fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEv
         let tsl = drift(&student, cfg.eval.examples)?;
         let steered = steer(&student)?;
         let seed = ctx.seed_for(&format!("random init {name}"));
-        let random =
-            DenseMlp::from_mlp(tsl_models::seeded(&device, seed, || Decoder::new(&decoder.shape(), &device)).mlp());
+        let random = DenseMlp::from_mlp(
+            tsl_models::seeded(&device, seed, |device| Decoder::new(&decoder.shape(), device)).mlp(),
+        );
         let random_init = drift(&random, cfg.eval.examples)?;
         let random_steered = steer(&random)?;
         let direct_path = ctx.dir.direct(name);

@@ -59,7 +59,7 @@ fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<Student
     let examples = ctx.config.config.eval.examples;
     let tsl = evaluate(run, &task, teacher, &DenseMlp::from_mlp(decoder.mlp()), examples)?;
     let seed = ctx.seed_for(&format!("random init {name}"));
-    let random = tsl_models::seeded(&device, seed, || Decoder::new(&decoder.shape(), &device));
+    let random = tsl_models::seeded(&device, seed, |device| Decoder::new(&decoder.shape(), device));
     let random_init = evaluate(run, &task, teacher, &DenseMlp::from_mlp(random.mlp()), examples)?;
     let direct_path = ctx.dir.direct(name);
     let direct = if direct_path.exists() {
