@@ -1,5 +1,6 @@
 //! End to end on the tabletop task: `tsl run` on the small config writes the output contract for
-//! both students, beats random students, and is byte-reproducible.
+//! both students, beats random students, takes `[own_states]` for the student it names, and is
+//! byte-reproducible.
 
 mod common;
 
@@ -36,6 +37,13 @@ fn tabletop_run_writes_the_contract_and_is_reproducible() {
         assert!(ours * 3.0 < random, "{student}: TSL p50 {ours} mm vs random init {random} mm");
     }
     assert!(dir.join("report.html").exists());
+    // [own_states] names the Gen3 only: its record holds the round, its curve the round's steps.
+    let (gen3, ur5e) =
+        (read_json(&dir.join("records/transfer_gen3.json")), read_json(&dir.join("records/transfer_ur5e.json")));
+    let rounds = gen3["own_state_rounds"].as_array().expect("the Gen3's own-state rounds");
+    assert!(rounds.len() == 1 && rounds[0]["pairs"].as_u64().unwrap() > 0, "{rounds:?}");
+    assert_eq!(gen3["loss"].as_array().unwrap().len(), 150 + 50);
+    assert!(ur5e.get("own_state_rounds").is_none() && ur5e["loss"].as_array().unwrap().len() == 150);
     let again = run_into("tabletop-b");
     for file in
         ["students/ur5e/student.safetensors", "students/gen3/student.safetensors", "teacher/teacher.safetensors"]

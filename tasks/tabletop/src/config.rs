@@ -44,6 +44,9 @@ pub struct Config {
     /// A second training phase for steering (as Circle's); absent: the one-step TSL only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering_training: Option<SteeringTraining>,
+    /// Rounds of pairs at the student's own steered states; absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own_states: Option<OwnStates>,
 }
 
 /// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a z moved every step by the
@@ -82,6 +85,40 @@ impl SteeringTraining {
             ..first_pool.clone()
         };
         (training, pool)
+    }
+}
+
+/// `[own_states]` (`own_states.rs`): after the TSL on the teacher's pairs, `rounds` rounds each
+/// steer the current student, add pairs at the states it reaches, and train it `steps` more steps
+/// on every pair so far. Absent, or `rounds = 0`: the pure TSL.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OwnStates {
+    pub rounds: usize,
+    /// Training steps of each round (the transfer's batch and optimiser, a fresh schedule).
+    pub steps: usize,
+    /// Steered paths per round.
+    pub paths: usize,
+    /// Actions per path.
+    pub path_steps: usize,
+    /// A pair at every `every`-th state of a path.
+    pub every: usize,
+    /// The students that take the rounds (empty: every student).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub students: Vec<String>,
+}
+
+impl OwnStates {
+    pub fn validate(&self) -> Result<(), String> {
+        if self.steps == 0 || self.paths == 0 || self.path_steps == 0 || self.every == 0 {
+            return Err("steps, paths, path_steps and every must be at least 1".into());
+        }
+        Ok(())
+    }
+
+    /// Whether student `name` takes the rounds.
+    pub fn applies_to(&self, name: &str) -> bool {
+        self.rounds > 0 && (self.students.is_empty() || self.students.iter().any(|s| s == name))
     }
 }
 
@@ -203,6 +240,12 @@ impl RunSettings for Config {
                 bail!("[steering_training] `held_share`: must lie in [0, 1]");
             }
             t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training] `hand`: {e}"))?;
+        }
+        if let Some(own) = &self.own_states {
+            own.validate().map_err(|e| anyhow::anyhow!("[own_states]: {e}"))?;
+            if let Some(name) = own.students.iter().find(|name| !self.students.contains_key(*name)) {
+                bail!("[own_states] `students`: no student `{name}` in [students]");
+            }
         }
         if let Some(steering) = &self.steering {
             if steering.samples == 0 || steering.steps == 0 {

@@ -8,7 +8,8 @@
 //!   limit events; [`expert`]: the resolved-rate IK expert.
 //! - [`transfer`]: the [`tsl_transfer::TransferTask`] (Eq. 12 on [`pose_loss`], the position and
 //!   geodesic orientation distance) and its start pairs; [`drift`]: the fixed-z measurement;
-//!   [`steering`]: steering with a z that moves every step.
+//!   [`steering`]: steering with a z that moves every step; [`own_states`]: pairs at the states
+//!   the student reaches when steered (beyond the paper).
 //! - [`stages`]: expert, teacher, transfer, direct VAEs and evaluation; [`config`]: the run's
 //!   TOML; [`summary`], [`figures`] and [`report`]: what a run writes.
 //! - [`live`]: the scene of `tsl play` (top and front views; `scene.rs` loads its agents).
@@ -26,6 +27,7 @@ pub mod limits;
 pub mod live;
 #[cfg(test)]
 mod live_tests;
+pub mod own_states;
 pub mod pose_loss;
 pub mod region;
 mod report;

@@ -17,7 +17,7 @@ use crate::limits::LimitCounter;
 use crate::pose_loss::geodesic_angle;
 use crate::transfer::TabletopTransfer;
 
-fn config_path() -> PathBuf {
+pub(crate) fn config_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tabletop-small.toml")
 }
 
@@ -28,7 +28,7 @@ fn loaded() -> (Config, Arms) {
     (config.config, arms)
 }
 
-fn transfer_to(student: &str) -> TabletopTransfer {
+pub(crate) fn transfer_to(student: &str) -> TabletopTransfer {
     let (config, arms) = loaded();
     TabletopTransfer {
         region: config.region.clone(),
@@ -42,7 +42,7 @@ fn transfer_to(student: &str) -> TabletopTransfer {
     }
 }
 
-fn random_decoder(input: usize, output: usize, seed: u64) -> DenseMlp {
+pub(crate) fn random_decoder(input: usize, output: usize, seed: u64) -> DenseMlp {
     let device = DeviceKind::Ndarray.device().unwrap();
     let _rng = device_rng();
     device.seed(seed);

@@ -37,7 +37,7 @@ pub const ORIENTATION_DEG: &str = "orientation_deg";
 pub const VELOCITY_EXCESS: &str = "velocity_excess";
 
 /// Values the teacher's path stores per step: the gripper position and row-major rotation.
-const PATH_WIDTH: usize = 12;
+pub(crate) const PATH_WIDTH: usize = 12;
 
 /// The tabletop transfer from `teacher` to `student`.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,11 +66,11 @@ pub struct StudentModel {
 
 /// The teacher's side of a batch of pairs: codes, pose paths and the poses students must reach.
 #[derive(Default)]
-struct TeacherPart {
-    states: Vec<f64>,
-    codes: Vec<f32>,
-    path: Vec<f32>,
-    targets: Vec<tsl_kinematics::Pose>,
+pub(crate) struct TeacherPart {
+    pub states: Vec<f64>,
+    pub codes: Vec<f32>,
+    pub path: Vec<f32>,
+    pub targets: Vec<tsl_kinematics::Pose>,
 }
 
 impl TeacherPart {
@@ -82,7 +82,15 @@ impl TeacherPart {
     }
 
     /// Records pair `b` of `path` (rollout blocks) from `step` on, with `codes` for its steps.
-    fn push(&mut self, arm: &SpatialArm, path: &[Vec<f64>], b: usize, step: usize, horizon: usize, codes: &[f32]) {
+    pub(crate) fn push(
+        &mut self,
+        arm: &SpatialArm,
+        path: &[Vec<f64>],
+        b: usize,
+        step: usize,
+        horizon: usize,
+        codes: &[f32],
+    ) {
         let n = arm.dof();
         let q = &path[step][b * n..(b + 1) * n];
         self.states.extend_from_slice(q);
@@ -154,7 +162,7 @@ impl TabletopTransfer {
     }
 
     /// The students' starts on the teachers' poses, and how many IK solves missed.
-    fn student_starts(&self, targets: &[tsl_kinematics::Pose], rng: &mut Rng) -> (Vec<f64>, usize) {
+    pub(crate) fn student_starts(&self, targets: &[tsl_kinematics::Pose], rng: &mut Rng) -> (Vec<f64>, usize) {
         let arm = &self.student;
         let near: Vec<Vec<f64>> = targets.iter().map(|_| arm.noisy_ready(rng)).collect();
         let placed = parallel_map(targets, |b, target| -> Result<_, std::convert::Infallible> {

@@ -64,6 +64,7 @@ fn records(run: &Run) -> (StudentEval, VaeRecord, BTreeMap<String, TransferRecor
         horizon: 1,
         unreachable_pairs: 4,
         steering_phase: None,
+        own_state_rounds: vec![],
         final_loss: 0.01,
         loss: vec![1.0, 0.1, 0.01],
         position_mm: vec![30.0, 5.0, 2.0],

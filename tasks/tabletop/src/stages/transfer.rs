@@ -1,16 +1,20 @@
 //! `tsl transfer --student NAME`: distil the frozen teacher decoder into a student arm's decoder
-//! with the TSL.
+//! with the TSL, then, where the config has them, the steering phase and the rounds of pairs at
+//! the student's own states (`[own_states]`).
 
 use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
+use tsl_models::{
+    Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, StepRecord, load_decoder, save_checkpoint,
+};
 use tsl_pipeline::require;
-use tsl_transfer::{TransferTask, refine_student, train_student};
+use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
 
 use super::{Run, seconds};
+use crate::own_states::{OwnStateRound, own_state_pairs};
 use crate::transfer::{ORIENTATION_DEG, POSITION_MM, TabletopTransfer};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -27,6 +31,10 @@ pub struct TransferRecord {
     /// steps follow the first phase's in the curves.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering_phase: Option<(usize, usize)>,
+    /// The rounds of pairs at the student's own states (`[own_states]`); their steps follow in
+    /// the curves.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub own_state_rounds: Vec<OwnStateRound>,
     pub final_loss: f64,
     /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
     /// the horizon.
@@ -67,7 +75,7 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
     let device = ctx.device()?.autodiff();
     let teacher = DenseMlp::from_mlp(load_teacher(run, &device)?.mlp());
     let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}")));
-    let pool = task.start_pairs(&teacher, cfg.transfer.horizon, &mut rng)?;
+    let mut pool = task.start_pairs(&teacher, cfg.transfer.horizon, &mut rng)?;
     let mut pool_seconds = seconds(start);
     let seed = ctx.seed_for(&format!("tsl {name}"));
     let (mut student, mut history) = train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone())?;
@@ -86,6 +94,9 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
         student = refined;
         history.extend(more);
     }
+    let (student, history, own_state_rounds, own_pool_seconds) =
+        own_state_rounds(run, &task, &teacher, &mut pool, (student, history), &device)?;
+    pool_seconds += own_pool_seconds;
     let seconds = seconds(start);
     let meta = CheckpointMeta {
         task: cfg.task.clone(),
@@ -107,6 +118,7 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
         horizon: cfg.transfer.horizon,
         unreachable_pairs,
         steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
+        own_state_rounds,
         final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
         loss: history.iter().map(|r| r.loss).collect(),
         position_mm: history.iter().map(|r| r.part(POSITION_MM)).collect(),
@@ -114,4 +126,46 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
     };
     ctx.save_record(&format!("transfer_{name}"), &record)?;
     Ok(record)
+}
+
+/// The rounds of `[own_states]` for student `name` (none where it names other students): each
+/// adds pairs at the states the current student reaches when steered, and trains it on every
+/// pair so far. Returns the student, its curves so far, each round's pairs and the seconds spent
+/// making them.
+fn own_state_rounds(
+    run: &Run,
+    task: &TabletopTransfer,
+    teacher: &DenseMlp,
+    pool: &mut StartPool,
+    (mut student, mut history): (Decoder, Vec<StepRecord>),
+    device: &burn::tensor::Device,
+) -> Result<(Decoder, Vec<StepRecord>, Vec<OwnStateRound>, f64)> {
+    let (ctx, cfg, name) = (&run.ctx, &run.ctx.config.config, task.student.name.as_str());
+    let (mut rounds, mut pool_seconds) = (Vec::new(), 0.0);
+    let Some(own) = cfg.own_states.as_ref().filter(|own| own.applies_to(name)) else {
+        return Ok((student, history, rounds, pool_seconds));
+    };
+    let training = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
+    for round in 0..own.rounds {
+        let pool_start = Instant::now();
+        let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("own states {name} {round}")));
+        let current = DenseMlp::from_mlp(student.mlp());
+        let (pairs, stats) =
+            own_state_pairs(task, teacher, &current, own, (training.horizon, pool.code_steps), &mut rng)?;
+        pool.append(pairs)?;
+        pool_seconds += seconds(pool_start);
+        ctx.bars.note(&format!(
+            "{name}: own-state round {}: {} pairs (gap p50 {:.2} mm), {} teacher IK missed",
+            round + 1,
+            stats.pairs,
+            stats.gap_p50_mm,
+            stats.missed
+        ));
+        rounds.push(stats);
+        let seed = ctx.seed_for(&format!("own-state tsl {name} {round}"));
+        let (refined, more) = refine_student(task, pool, &training, student, device, seed, &mut ctx.bars.clone())?;
+        student = refined;
+        history.extend(more);
+    }
+    Ok((student, history, rounds, pool_seconds))
 }
