@@ -16,6 +16,7 @@
 use serde::{Deserialize, Serialize};
 use tsl_kinematics::Pose;
 use tsl_models::DenseMlp;
+use tsl_report::quantile;
 use tsl_rng::Rng;
 use tsl_transfer::{StartPool, TransferError, parallel_map, parallel_steered};
 
@@ -59,25 +60,20 @@ pub fn own_state_pairs(
         .flat_map(|b| (1..=own.path_steps.saturating_sub(horizon) / own.every).map(move |k| (b, k * own.every)))
         .filter(|&(b, t)| task.region.contains(task.teacher.pose(&tp[t][b * nt..(b + 1) * nt]).position))
         .collect();
+    // The teacher put onto the student's pose, and the student's gap from the teacher (mm).
     let placed = parallel_map(&states, |_, &(b, t)| {
-        let pose = task.student.pose(&sp[t][b * ns..(b + 1) * ns]);
-        Ok::<_, TransferError>(task.teacher.place(&pose, &tp[t][b * nt..(b + 1) * nt]))
+        let (student_pose, teacher_q) = (task.student.pose(&sp[t][b * ns..(b + 1) * ns]), &tp[t][b * nt..(b + 1) * nt]);
+        let teacher_pose = task.teacher.pose(teacher_q);
+        let gap = (0..3).map(|k| (student_pose.position[k] - teacher_pose.position[k]).powi(2)).sum::<f64>().sqrt();
+        Ok::<_, TransferError>((task.teacher.place(&student_pose, teacher_q), 1000.0 * gap))
     })?;
-    let kept: Vec<usize> = (0..states.len()).filter(|&i| placed[i].converged).collect();
-    let mut gaps: Vec<f64> = kept
-        .iter()
-        .map(|&i| {
-            let (b, t) = states[i];
-            let (es, et) =
-                (task.student.pose(&sp[t][b * ns..(b + 1) * ns]), task.teacher.pose(&tp[t][b * nt..(b + 1) * nt]));
-            1000.0 * (0..3).map(|k| (es.position[k] - et.position[k]).powi(2)).sum::<f64>().sqrt()
-        })
-        .collect();
+    let kept: Vec<usize> = (0..states.len()).filter(|&i| placed[i].0.converged).collect();
+    let mut gaps: Vec<f64> = kept.iter().map(|&i| placed[i].1).collect();
     gaps.sort_by(f64::total_cmp);
 
     // The reattached teacher decoded on under the path's codes (its first held when code_steps = 1).
     let step_code = |i: usize, s: usize| if code_steps == 1 { states[i].1 } else { states[i].1 + s };
-    let reattached: Vec<f64> = kept.iter().flat_map(|&i| placed[i].q.iter().copied()).collect();
+    let reattached: Vec<f64> = kept.iter().flat_map(|&i| placed[i].0.q.iter().copied()).collect();
     let pair_codes: Vec<Vec<f32>> = (0..horizon)
         .map(|s| {
             kept.iter()
@@ -95,12 +91,11 @@ pub fn own_state_pairs(
         part.push(&task.teacher, &path, k, 0, horizon, &pair);
         student_states.extend(sp[t][b * ns..(b + 1) * ns].iter().map(|&v| v as f32));
     }
-    let quantile = |q: f64| gaps.get(((gaps.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(f64::NAN);
     let round = OwnStateRound {
         pairs: kept.len(),
         missed: states.len() - kept.len(),
-        gap_p50_mm: quantile(0.5),
-        gap_p99_mm: quantile(0.99),
+        gap_p50_mm: quantile(&gaps, 0.5),
+        gap_p99_mm: quantile(&gaps, 0.99),
     };
     let pool = StartPool {
         teacher: part.states.into_iter().map(|v| v as f32).collect(),
