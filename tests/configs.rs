@@ -129,3 +129,17 @@ fn a_students_own_bat_point_is_its_alone() {
     let error = format!("{error:#}");
     assert!(error.contains("middle") && error.contains("tennis.toml") && !error.contains('\n'), "{error}");
 }
+
+/// A broken expert selection is refused in one line naming the table and the field.
+#[test]
+fn broken_expert_selections_are_refused_naming_the_field() {
+    assert_edits_refused(
+        "tennis.toml",
+        &[
+            ("runs = 4 ", "runs = 0 ", "[expert_training.selection]: runs, every, games and keep"),
+            ("keep = 2 ", "keep = 0 ", "[expert_training.selection]: runs, every, games and keep"),
+            ("keep = 2 ", "keep = 2\nbest = 1 ", "unknown field `best`"),
+            ("every = 40 ", "every = 0 ", "[expert_training.selection]"),
+        ],
+    );
+}

@@ -15,20 +15,86 @@ fn small_config() -> String {
 /// checks the learning: the real Tennis config for 1M env steps (about 20 s on 2 cores) more than
 /// doubles the training return. Measured when written: 0.38 over the first five updates, 0.96 over
 /// the last five; with the advantage sign flipped, 0.38 to 0.30.
+/// The shipped expert's race keeps a policy that has learned the rally, and the policy it keeps is
+/// the best one scored: four runs of 6M env steps each (733 updates, the cull at 720), scored
+/// every 40 updates at their worst target. A run left in the plateau (one return of the serve)
+/// scores 1-6 however long it trains (seeds 0-4 of the shipped config, 16M each); at 4M a run
+/// that takes off reaches only 10.7 here, too close to tell. Here the finalists reach 39.3 and
+/// 13.9, the others 2.4 and 4.9. Ranking the runs at the cull the wrong way round fails it.
 #[test]
-fn the_tennis_expert_learns_in_a_million_steps() {
+fn the_tennis_expert_race_keeps_a_run_that_learned_the_rally() {
     let dir = scratch("tennis-learns");
     let real = root().join("configs/tennis.toml").to_string_lossy().into_owned();
-    let cfg = edited_config(&dir, &real, "total_env_steps = 16_000_000", "total_env_steps = 1_048_576");
+    let cfg = edited_config(&dir, &real, "total_env_steps = 16_000_000", "total_env_steps = 6_000_000");
     let out = dir.join("run");
     let o = tsl(&["train-expert", "--config", &cfg, "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let history = read_json(&out.join("expert/policy.json"))["history"].as_array().unwrap().clone();
-    let mean_return = |updates: &[serde_json::Value]| {
-        updates.iter().map(|u| u["mean_return"].as_f64().unwrap()).sum::<f64>() / updates.len() as f64
+    let record = read_json(&out.join("records/expert_training.json"));
+    let runs = record["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    let best_of = |run: &serde_json::Value| {
+        let best = run["best"].as_u64().unwrap() as usize;
+        let curve = run["curve"].as_array().unwrap();
+        if run["finalist"] == true {
+            assert_eq!(curve.len(), 19, "scored every 40 updates to the cull (720), and at the last (733)");
+        }
+        (curve[best]["score"].as_f64().unwrap(), curve[best]["update"].as_u64().unwrap())
     };
-    let (first, last) = (mean_return(&history[..5]), mean_return(&history[history.len() - 5..]));
-    assert!(last >= 0.75 && last >= 2.0 * first, "training return {first:.3} -> {last:.3}");
+    let kept = record["kept_run"].as_u64().unwrap() as usize;
+    let (score, update) = best_of(&runs[kept]);
+    assert!(runs.iter().all(|r| best_of(r).0 <= score), "the kept run is not the best: {runs:?}");
+    assert!(score >= 20.0, "no run learned the rally: the best scored {score} per game");
+    let meta = read_json(&out.join("expert/policy.json"));
+    assert_eq!(meta["updates"].as_u64().unwrap(), update, "the expert is not the best policy scored");
+    assert_eq!(record["updates"].as_u64().unwrap(), update);
+}
+
+/// The race on the small config: two runs to update 2, one finalist on to update 4. The runs
+/// train on two threads, and the same config gives the same files twice; the expert is the
+/// finalist's best policy, the other run stops at the cull, and a larger budget resumes the
+/// finalist alone. Keeping every run fails it (the small runs score alike at the cull, so the
+/// ranking's direction is the test above's to check).
+#[test]
+fn the_expert_race_is_deterministic_culls_and_resumes() {
+    let dir = scratch("tennis-race");
+    let race = "[expert_training.selection]\nruns = 2\nevery = 1\ngames = 4\ncull_at = 2\nkeep = 1\n\n[expert_eval]";
+    let cfg = edited_config(&dir, &small_config(), "[expert_eval]", race);
+    let (out, again) = (dir.join("run"), dir.join("again"));
+    for o in [&out, &again] {
+        let o = tsl(&["train-expert", "--config", &cfg, "--out", o.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let files = common::files_under(&out);
+    assert!(files.iter().any(|f| f.starts_with("expert/runs/r1/") && f.ends_with(".safetensors")), "{files:?}");
+    for f in files.iter().filter(|f| !common::holds_timings(f)) {
+        common::assert_same_file(f, &out, &again);
+    }
+    let record = read_json(&out.join("records/expert_training.json"));
+    let runs = record["runs"].as_array().unwrap();
+    let best = |r: &serde_json::Value| {
+        let curve = r["curve"].as_array().unwrap();
+        curve.iter().map(|p| p["score"].as_f64().unwrap()).fold(f64::NEG_INFINITY, f64::max)
+    };
+    let finalist = runs.iter().position(|r| r["finalist"] == true).unwrap();
+    let other = 1 - finalist;
+    assert_eq!(runs[other]["finalist"], false);
+    let at_cull = |r: &serde_json::Value| r["curve"][1]["score"].as_f64().unwrap();
+    assert!(at_cull(&runs[finalist]) >= at_cull(&runs[other]), "the weaker run went on: {runs:?}");
+    assert_eq!((runs[finalist]["updates"].as_u64(), runs[other]["updates"].as_u64()), (Some(4), Some(2)));
+    let kept = record["kept_run"].as_u64().unwrap() as usize;
+    assert!(runs.iter().all(|r| best(r) <= best(&runs[kept])));
+    let kept_best = &runs[kept]["curve"][runs[kept]["best"].as_u64().unwrap() as usize];
+    let meta = read_json(&out.join("expert/policy.json"));
+    assert_eq!(meta["updates"], kept_best["update"], "the expert is not the kept run's best policy");
+
+    let longer = edited_config(&dir, &cfg, "total_env_steps = 1024", "total_env_steps = 1536");
+    let o = tsl(&["train-expert", "--config", &longer, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let record = read_json(&out.join("records/expert_training.json"));
+    let updates: Vec<u64> = record["runs"].as_array().unwrap().iter().map(|r| r["updates"].as_u64().unwrap()).collect();
+    let mut expected = vec![2, 2];
+    expected[finalist] = 6;
+    assert_eq!(updates, expected, "only the finalist trains on");
 }
 
 /// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once from the shipped

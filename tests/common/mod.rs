@@ -83,11 +83,12 @@ pub fn holds_timings(file: &str) -> bool {
 }
 
 /// Asserts that the files `file` of two runs of the same config and seed are the same bytes,
-/// the PPO checkpoint's sidecar with its training clock (`train_seconds`, each update's
-/// `seconds`) left out.
+/// the PPO checkpoints' sidecars (`policy.json`, and an expert run's `last.json` and `best.json`)
+/// with their training clock (`train_seconds`, each update's `seconds`) left out.
 pub fn assert_same_file(file: &str, a: &Path, b: &Path) {
     let (x, y) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
-    if file.ends_with("policy.json") {
+    let sidecar = ["policy.json", "last.json", "best.json"].iter().any(|name| file.ends_with(name));
+    if sidecar {
         let clockless = |bytes: &[u8]| {
             let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
             v.as_object_mut().unwrap().remove("train_seconds").expect("a training clock");

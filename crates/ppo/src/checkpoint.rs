@@ -22,6 +22,7 @@ use crate::PpoError;
 use crate::config::PpoConfig;
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::Policy;
+use crate::trainer::selection::EvalPoint;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,6 +45,10 @@ pub struct PpoCheckpointMeta {
     /// One entry per update so far.
     #[serde(default)]
     pub history: Vec<UpdateRecord>,
+    /// The evaluation curve of a run trained with a selection (`Ppo::train_selecting`); empty
+    /// otherwise, and left out of the JSON then.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub evaluations: Vec<EvalPoint>,
     /// Ids of the policy's parameters in visit order, in checkpoints whose Adam state is keyed
     /// by them (written before `optimizer_by_place`): a resumed policy takes them back. Empty
     /// otherwise.

@@ -33,6 +33,7 @@ pub use loss::{
 };
 pub use normalizer::{RewardScaler, RunningNorm};
 pub use policy::{DensePolicy, Policy, entropy, log_prob, log_prob_plain};
+pub use trainer::selection::{EvalPoint, Selection, best_point, reached};
 pub use trainer::{Agent, Ppo, TrainSummary, evaluate};
 
 /// Errors of PPO training and checkpoints.

@@ -8,21 +8,21 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use tsl_envs::{StepOutput, VecEnv};
-use tsl_models::{
-    BatchPart, Mlp, OptimConfig, Progress, StepLoss, StepValues, Trainer, batch_gradients, gather_rows, matrix,
-    term_gradients,
-};
+use tsl_models::{Mlp, OptimConfig, Progress, Trainer};
 
 use crate::PpoError;
-use crate::buffer::RolloutBuffer;
 use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
 use crate::config::PpoConfig;
-use crate::loss::{ActorTerms, LossWeights, actor_terms, normalize_advantages, objective, value_loss};
+use crate::loss::LossWeights;
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
+use minibatch::MinibatchStats;
 use rollout::Games;
+use selection::{EvalPoint, Selection, reached};
 
+mod minibatch;
 mod rollout;
+pub(crate) mod selection;
 
 /// A PPO learner: the policy, its optimiser and the running statistics.
 pub struct Ppo {
@@ -40,6 +40,8 @@ pub struct Ppo {
     pub train_seconds: f64,
     /// The learning curve: one record per update.
     pub history: Vec<UpdateRecord>,
+    /// The evaluation curve of a run trained with a [`Selection`]: one point per evaluation.
+    pub evaluations: Vec<EvalPoint>,
     device: Device,
 }
 
@@ -149,6 +151,7 @@ impl Ppo {
             label: "ppo".into(),
             train_seconds: 0.0,
             history: Vec::new(),
+            evaluations: Vec::new(),
             device: device.clone(),
         }
     }
@@ -174,6 +177,7 @@ impl Ppo {
             label: meta.label,
             train_seconds: meta.train_seconds,
             history: meta.history,
+            evaluations: meta.evaluations,
             device: device.clone(),
         })
     }
@@ -203,6 +207,7 @@ impl Ppo {
             weights_hash: String::new(),
             train_seconds: self.train_seconds,
             history: self.history.clone(),
+            evaluations: self.evaluations.clone(),
             param_ids: Vec::new(),
             optimizer_by_place: true,
             optimizer_file,
@@ -233,6 +238,20 @@ impl Ppo {
         checkpoint: Option<&Path>,
         progress: &mut dyn Progress,
     ) -> Result<TrainSummary, PpoError> {
+        self.train_selecting(env, stop_update, checkpoint, None, progress)
+    }
+
+    /// [`Ppo::train_until`], scoring the policy every `selection.every` updates and at the last,
+    /// saving each best so far to `selection.best_path`, and stopping once a score reaches
+    /// `selection.target` (a resumed run that had reached it trains no more).
+    pub fn train_selecting<E: VecEnv>(
+        &mut self,
+        env: &mut E,
+        stop_update: usize,
+        checkpoint: Option<&Path>,
+        mut selection: Option<&mut Selection>,
+        progress: &mut dyn Progress,
+    ) -> Result<TrainSummary, PpoError> {
         let c = self.config.clone();
         self.check_env(env)?;
         let total_updates = c.num_updates(env.num_envs());
@@ -243,7 +262,9 @@ impl Ppo {
         let first_steps = self.env_steps;
         let seconds_before = self.train_seconds;
         progress.begin(&self.label, total_updates);
-        while self.updates < stop {
+        let at_target =
+            |ppo: &Self, s: &Option<&mut Selection>| s.as_ref().is_some_and(|s| reached(&ppo.evaluations, s.target));
+        while self.updates < stop && !at_target(self, &selection) {
             let rollout_start = Instant::now();
             self.collect_rollout(env, &mut games);
             rollout_seconds += rollout_start.elapsed().as_secs_f64();
@@ -253,8 +274,15 @@ impl Ppo {
             self.updates += 1;
             self.train_seconds = seconds_before + start.elapsed().as_secs_f64();
             self.record_update(&games, &last, first_steps, start, progress);
+            if let Some(s) = selection.as_deref_mut()
+                && (self.updates.is_multiple_of(s.every.max(1)) || self.updates == stop)
+            {
+                self.evaluate_for(s)?;
+            }
             if let Some(path) = checkpoint
-                && (self.updates.is_multiple_of(c.checkpoint_every.max(1)) || self.updates == stop)
+                && (self.updates.is_multiple_of(c.checkpoint_every.max(1))
+                    || self.updates == stop
+                    || at_target(self, &selection))
             {
                 self.save(path)?;
             }
@@ -340,8 +368,11 @@ impl Ppo {
         });
         let sps = (self.env_steps - first_steps) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         progress.message(&format!(
-            "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s)",
-            self.env_steps, last.entropy, last.approx_kl
+            "steps {} return {mean_return:.1} length {mean_length:.0} ent {:.2} kl {:.4} ({sps:.0} steps/s){}",
+            self.env_steps,
+            last.entropy,
+            last.approx_kl,
+            selection::eval_status(&self.evaluations)
         ));
         progress.step(self.updates - 1, f64::from(last.total));
     }
@@ -354,135 +385,6 @@ impl Ppo {
             }
             norm.normalize(obs, self.config.obs_clip);
         }
-    }
-
-    /// One Adam step on the rows `mb` of the rollout; returns the loss's statistics. With
-    /// `critic_only` the step's loss is the value term alone, so the actor gets no gradient.
-    fn minibatch_step(
-        &mut self,
-        buffer: &RolloutBuffer,
-        mb: &[usize],
-        weights: &LossWeights,
-        lr: f64,
-        critic_only: bool,
-    ) -> Result<MinibatchStats, PpoError> {
-        let d = &self.device;
-        let pick = |v: &[f32]| mb.iter().map(|&i| v[i]).collect::<Vec<f32>>();
-        let mut advantages = pick(&buffer.advantages);
-        if self.config.normalize_advantages {
-            // Over the whole minibatch, before it is split into parts.
-            normalize_advantages(&mut advantages);
-        }
-        let rows = Minibatch {
-            obs: gather_rows(&buffer.obs, buffer.obs_dim, mb),
-            actions: gather_rows(&buffer.actions, buffer.action_dim, mb),
-            advantages,
-            log_probs: pick(&buffer.log_probs),
-            returns: pick(&buffer.returns),
-            values: pick(&buffer.values),
-        };
-        let (obs_dim, action_dim) = (buffer.obs_dim, buffer.action_dim);
-        let n = rows.advantages.len();
-        let obs = || matrix(rows.obs.clone(), n, obs_dim, d);
-        let value_term = |values| {
-            let (old_values, returns) = (vector(rows.values.clone(), d), vector(rows.returns.clone(), d));
-            value_loss(values, old_values, returns, weights.clip_value.then_some(weights.clip))
-        };
-        let actor_terms_of = |policy: &Policy, obs| {
-            let (log_probs, entropy) = policy.evaluate(obs, matrix(rows.actions.clone(), n, action_dim, d));
-            let old_log_probs = vector(rows.log_probs.clone(), d);
-            (actor_terms(log_probs, old_log_probs, vector(rows.advantages.clone(), d), weights), entropy)
-        };
-        let (values, grads) = if self.config.threads <= 1 || critic_only {
-            // One graph of the whole objective.
-            let whole = |policy: &Policy, _: &(), _: BatchPart| {
-                let obs = obs();
-                let (actor, entropy) = actor_terms_of(policy, obs.clone());
-                let value = value_term(policy.value(obs));
-                let total = if critic_only {
-                    value.clone().mul_scalar(weights.value_coef)
-                } else {
-                    objective(actor.policy.clone(), value.clone(), entropy.clone(), weights)
-                };
-                StepLoss { total, parts: loss_parts(actor, Some(value), entropy) }
-            };
-            batch_gradients(&self.policy, &(), &whole, 1)?
-        } else {
-            // The actor's terms and the critic's on two threads: no parameter is in both, so
-            // the gradients are the one graph's bit for bit.
-            let actor = |policy: &Policy| {
-                let (actor, entropy) = actor_terms_of(policy, obs());
-                let total = actor.policy.clone() - entropy.clone().mul_scalar(weights.entropy_coef);
-                StepLoss { total, parts: loss_parts(actor, None, entropy) }
-            };
-            let critic = |policy: &Policy| {
-                let value = value_term(policy.value(obs()));
-                StepLoss { total: value.clone().mul_scalar(weights.value_coef), parts: vec![("value", value)] }
-            };
-            term_gradients(&self.policy, &[&actor, &critic])?
-        };
-        let stats = MinibatchStats::from_values(&values);
-        if let Some((what, _)) = stats.named().into_iter().find(|(_, v)| !v.is_finite()) {
-            return Err(PpoError::NonFinite { update: self.updates, what });
-        }
-        let policy = self.policy.clone();
-        self.policy = self.optimizer.step_gradients(policy, grads, lr);
-        Ok(stats)
-    }
-}
-
-/// The named parts of a minibatch's loss that [`MinibatchStats`] reads.
-fn loss_parts(actor: ActorTerms, value: Option<Tensor<1>>, entropy: Tensor<1>) -> Vec<(&'static str, Tensor<1>)> {
-    let mut parts = vec![("policy", actor.policy)];
-    parts.extend(value.map(|v| ("value", v)));
-    parts.extend([("entropy", entropy), ("approx_kl", actor.approx_kl), ("clip_fraction", actor.clip_fraction)]);
-    parts
-}
-
-/// The rows of one minibatch, gathered from the rollout (row-major, advantages normalised).
-struct Minibatch {
-    obs: Vec<f32>,
-    actions: Vec<f32>,
-    advantages: Vec<f32>,
-    log_probs: Vec<f32>,
-    returns: Vec<f32>,
-    values: Vec<f32>,
-}
-
-/// The statistics of one minibatch step, read back from the device in one transfer.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct MinibatchStats {
-    total: f32,
-    policy: f32,
-    value: f32,
-    entropy: f32,
-    approx_kl: f32,
-    clip_fraction: f32,
-}
-
-impl MinibatchStats {
-    fn from_values(values: &StepValues) -> Self {
-        let part = |name: &str| values.parts.iter().find(|(n, _)| *n == name).map_or(f32::NAN, |(_, v)| *v as f32);
-        Self {
-            total: values.total as f32,
-            policy: part("policy"),
-            value: part("value"),
-            entropy: part("entropy"),
-            approx_kl: part("approx_kl"),
-            clip_fraction: part("clip_fraction"),
-        }
-    }
-
-    /// Every value with the name errors use.
-    fn named(&self) -> [(&'static str, f32); 6] {
-        [
-            ("loss", self.total),
-            ("policy loss", self.policy),
-            ("value loss", self.value),
-            ("entropy", self.entropy),
-            ("approx KL", self.approx_kl),
-            ("clip fraction", self.clip_fraction),
-        ]
     }
 }
 

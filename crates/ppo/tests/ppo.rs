@@ -6,7 +6,7 @@ use std::time::Instant;
 use tsl_envs::VecEnv;
 use tsl_envs::pendulum::Pendulum;
 use tsl_models::{DeviceKind, Mlp, MlpShape, Silent};
-use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, evaluate};
+use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, Selection, best_point, evaluate};
 
 fn device() -> burn::tensor::Device {
     DeviceKind::Flex.device().unwrap().autodiff()
@@ -291,4 +291,49 @@ impl tsl_models::Progress for Printer {
         println!("{message}");
     }
     fn end(&mut self) {}
+}
+
+/// A run trained with a selection keeps the policy of its best score, not its last: scores
+/// scripted as 1, 5, 2 at updates 2, 4 and 6 leave `best.json` at update 4, acting as the policy
+/// acted then and not as the last one; a target of 5 stops the run at update 4, and resumed from
+/// there it trains no more.
+#[test]
+fn a_selection_keeps_the_best_policy_not_the_last_and_stops_at_its_target() {
+    let dir = std::env::temp_dir().join(format!("tsl-ppo-selection-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (best_path, last_path) = (dir.join("best.json"), dir.join("last.json"));
+    let mut env = Pendulum::new(4);
+    let device = device();
+    let _seeding = SEEDING.lock().unwrap_or_else(|e| e.into_inner());
+    let run = |target: Option<f64>, env: &mut Pendulum| {
+        let mut ppo = Ppo::new(quick(6), env.obs_dim(), env.action_dim(), 4, &device);
+        let mut acted = Vec::new();
+        let scripted = [1.0, 5.0, 2.0];
+        let score = |agent: &tsl_ppo::Agent| {
+            acted.push(agent.act(&probe()));
+            scripted[acted.len() - 1]
+        };
+        let mut selection = Selection { every: 2, target, best_path: best_path.clone(), score: Box::new(score) };
+        ppo.train_selecting(env, usize::MAX, Some(&last_path), Some(&mut selection), &mut Silent).unwrap();
+        drop(selection);
+        (ppo, acted)
+    };
+    let (ppo, acted) = run(None, &mut env);
+    let updates: Vec<usize> = ppo.evaluations.iter().map(|p| p.update).collect();
+    assert_eq!(updates, [2, 4, 6]);
+    assert_eq!(best_point(&ppo.evaluations), Some(1));
+    let best = Ppo::resume(&best_path, &device).unwrap();
+    assert_eq!(best.updates, 4);
+    assert_ne!(acted[1], acted[2], "the policy did not move between the scores");
+    assert_eq!(best.agent().act(&probe()), acted[1], "best.json is not the policy scored best");
+    assert_eq!(ppo.agent().act(&probe()), acted[2]);
+
+    let (stopped, acted) = run(Some(5.0), &mut env);
+    assert_eq!((stopped.updates, acted.len()), (4, 2), "the run went on past its target");
+    let mut resumed = Ppo::resume(&last_path, &device).unwrap();
+    assert_eq!(resumed.updates, 4);
+    let mut selection = Selection { every: 2, target: Some(5.0), best_path, score: Box::new(|_| f64::NAN) };
+    resumed.train_selecting(&mut env, usize::MAX, None, Some(&mut selection), &mut Silent).unwrap();
+    assert_eq!(resumed.updates, 4, "a resumed run that had reached its target trained on");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -202,6 +202,37 @@ pub struct ExpertTraining {
     /// serves, the hardest part, come more often); evaluation plays whole games.
     pub episode_steps: usize,
     pub ppo: PpoConfig,
+    /// Which policy is kept; absent: the last of one run (as before the setting existed, whose
+    /// training labels it keeps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selection: Option<ExpertSelection>,
+}
+
+/// Keeping the best expert, not the last: each run is scored on the same whole games every
+/// `every` updates, and the best-scoring policy of the best run is the expert.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExpertSelection {
+    /// PPO runs trained (seeds drawn from the run's seed), two at a time; the best is kept.
+    pub runs: usize,
+    /// Updates between two evaluations of a run.
+    pub every: usize,
+    /// Whole games at each of `[expert_eval] targets` in each evaluation, the same serves every
+    /// time; the score is the mean paper reward per game at the target where the run does worst.
+    pub games: usize,
+    /// A run stops once its score reaches this.
+    #[serde(default)]
+    pub target: Option<f64>,
+    /// The race: every run trains to this update, then only the `keep` best-scoring go on.
+    #[serde(default)]
+    pub cull_at: Option<usize>,
+    /// Runs that go on past `cull_at`.
+    #[serde(default = "one")]
+    pub keep: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 /// The expert's report: `games_per_target` whole games at each target height.
@@ -259,6 +290,14 @@ impl RunSettings for TennisRun {
         }
         if t.ppo.num_minibatches > t.ppo.batch_size(t.num_envs) {
             bail!("[expert_training.ppo] `num_minibatches`: more minibatches than rollout rows");
+        }
+        if let Some(s) = &t.selection {
+            if s.runs == 0 || s.every == 0 || s.games == 0 || s.keep == 0 {
+                bail!("[expert_training.selection]: runs, every, games and keep must be at least 1");
+            }
+            if s.target.is_some_and(|v| !v.is_finite()) {
+                bail!("[expert_training.selection] `target`: not a number");
+            }
         }
         let e = &self.expert_eval;
         if e.targets.is_empty() || e.games_per_target == 0 {

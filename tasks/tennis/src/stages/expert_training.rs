@@ -1,6 +1,10 @@
 //! `tsl train-expert`: the Tennis task's RL expert, a PPO policy for the 4R teacher (Sect. 6.2).
 //! Checkpoints land in `expert/policy.json` every few updates; a run that stopped resumes from
-//! its last checkpoint when started again with the same training settings.
+//! its last checkpoint when started again with the same training settings. With
+//! `[expert_training.selection]` the stage trains several runs and keeps the best policy of the
+//! best run ([`runs`]).
+
+mod runs;
 
 use std::path::Path;
 
@@ -9,7 +13,9 @@ use serde::{Deserialize, Serialize};
 use tsl_envs::VecEnv;
 use tsl_ppo::{Agent, Ppo, PpoCheckpointMeta, load_policy};
 
-use super::Context;
+pub use runs::ExpertRun;
+
+use super::{Context, seconds};
 use crate::config::TennisRun;
 use crate::paths::TennisPaths;
 
@@ -26,6 +32,15 @@ pub struct ExpertTrainingRecord {
     /// `episode_steps`) and length of the last 100 training games.
     pub final_training_return: Option<f64>,
     pub final_training_length: Option<f64>,
+    /// With a selection: every run, and the index of the one whose best policy is the expert
+    /// (`env_steps`, `updates` and `train_s` above are that policy's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub runs: Vec<ExpertRun>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kept_run: Option<usize>,
+    /// Wall-clock seconds of this call of the stage.
+    #[serde(default)]
+    pub stage_s: f64,
 }
 
 /// The fingerprint of what shapes the policy: the task, the body and the training settings.
@@ -43,50 +58,76 @@ pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
 
 /// Trains (or resumes training of) the expert; `restart` ignores an existing checkpoint.
 pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTrainingRecord> {
-    let cfg = &ctx.config.config;
-    let training = &cfg.expert_training;
-    let mut env = cfg.teacher_env(training.num_envs, training.episode_steps)?;
-    let device = ctx.device()?.autodiff();
-    let path = ctx.dir.expert_policy();
+    let start = std::time::Instant::now();
     let label = training_label(ctx)?;
-    let mut ppo_config = training.ppo.clone();
-    ppo_config.seed = ctx.seed_for("expert ppo");
-    let mut ppo = match (restart, path.exists()) {
-        (false, true) => {
-            let mut ppo = Ppo::resume(&path, &device).with_context(|| format!("{}: cannot resume", path.display()))?;
-            if ppo.label != label {
-                bail!(
-                    "{}: field `label`: the checkpoint was trained with other settings ({} vs {label}); \
-                     pass --restart to train anew",
-                    path.display(),
-                    ppo.label
-                );
-            }
-            ppo.config.total_env_steps = ppo_config.total_env_steps;
-            ppo.config.checkpoint_every = ppo_config.checkpoint_every;
-            ctx.bars.note(&format!("resuming {} at {} env steps", path.display(), ppo.env_steps));
-            ppo
+    let (runs, kept_run) = match &ctx.config.config.expert_training.selection {
+        Some(selection) => {
+            let (runs, kept) = runs::train_runs(ctx, selection, &label, restart)?;
+            (runs, Some(kept))
         }
-        _ => {
-            let mut ppo = Ppo::new(ppo_config, env.obs_dim(), env.action_dim(), env.num_envs(), &device);
-            ppo.label = label;
-            ppo
+        None => {
+            train_one(ctx, &label, restart)?;
+            (Vec::new(), None)
         }
     };
-    let mut bars = ctx.bars.clone();
-    ppo.train(&mut env, Some(&path), &mut bars).with_context(|| format!("training the expert ({})", path.display()))?;
-    let last = ppo.history.last();
+    let (_, meta) = load_policy(&ctx.dir.expert_policy(), &ctx.device()?)?;
+    let last = meta.history.last();
     let record = ExpertTrainingRecord {
-        robot: cfg.teacher.robot.clone(),
-        env_steps: ppo.env_steps,
-        updates: ppo.updates,
-        train_s: ppo.train_seconds,
-        env_steps_per_s: ppo.env_steps as f64 / ppo.train_seconds.max(1e-9),
+        robot: ctx.config.config.teacher.robot.clone(),
+        env_steps: meta.env_steps,
+        updates: meta.updates,
+        train_s: meta.train_seconds,
+        env_steps_per_s: meta.env_steps as f64 / meta.train_seconds.max(1e-9),
         final_training_return: last.and_then(|r| r.mean_return),
         final_training_length: last.and_then(|r| r.mean_length),
+        runs,
+        kept_run,
+        stage_s: seconds(start),
     };
     ctx.save_record("expert_training", &record)?;
     Ok(record)
+}
+
+/// One run trained into `expert/policy.json`, its last policy the expert.
+fn train_one(ctx: &Context<TennisRun>, label: &str, restart: bool) -> Result<()> {
+    let cfg = &ctx.config.config;
+    let training = &cfg.expert_training;
+    let mut env = cfg.teacher_env(training.num_envs, training.episode_steps)?;
+    let path = ctx.dir.expert_policy();
+    let mut ppo = open_learner(ctx, &path, label, restart, ctx.seed_for("expert ppo"))?;
+    let mut bars = ctx.bars.clone();
+    ppo.train(&mut env, Some(&path), &mut bars).with_context(|| format!("training the expert ({})", path.display()))?;
+    Ok(())
+}
+
+/// The learner of the checkpoint at `path`, resumed (checked against `label`, its budget the
+/// config's), or new with PPO seed `seed` when there is none or `restart`.
+fn open_learner(ctx: &Context<TennisRun>, path: &Path, label: &str, restart: bool, seed: u64) -> Result<Ppo> {
+    let training = &ctx.config.config.expert_training;
+    let device = ctx.device()?.autodiff();
+    if !restart && path.exists() {
+        let mut ppo = Ppo::resume(path, &device).with_context(|| format!("{}: cannot resume", path.display()))?;
+        if ppo.label != label {
+            bail!(
+                "{}: field `label`: the checkpoint was trained with other settings ({} vs {label}); \
+                 pass --restart to train anew",
+                path.display(),
+                ppo.label
+            );
+        }
+        ppo.config.total_env_steps = training.ppo.total_env_steps;
+        ppo.config.checkpoint_every = training.ppo.checkpoint_every;
+        ctx.bars.note(&format!("resuming {} at {} env steps", path.display(), ppo.env_steps));
+        return Ok(ppo);
+    }
+    let env = ctx.config.config.teacher_env(1, training.episode_steps)?;
+    let config = tsl_ppo::PpoConfig { seed, ..training.ppo.clone() };
+    let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), training.num_envs, &device);
+    // Burn draws a parameter when it is first read, from the device's one random stream: draw
+    // them now, so that runs started one after the other never draw on two threads at once.
+    let _ = ppo.policy().dense();
+    ppo.label = label.to_string();
+    Ok(ppo)
 }
 
 /// The trained expert, checked against the run's teacher and training settings.
