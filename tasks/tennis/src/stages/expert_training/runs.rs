@@ -35,12 +35,6 @@ pub struct ExpertRun {
     pub best: Option<usize>,
 }
 
-impl ExpertRun {
-    pub fn best_score(&self) -> f64 {
-        self.best.map_or(f64::NEG_INFINITY, |b| self.curve[b].score)
-    }
-}
-
 /// Run `k`'s folder.
 fn run_dir(ctx: &Context<TennisRun>, k: usize) -> PathBuf {
     ctx.dir.root().join("expert").join("runs").join(format!("r{k}"))
@@ -89,8 +83,8 @@ pub fn train_runs(
             curve: ppo.evaluations.clone(),
         })
         .collect();
-    let kept = (0..runs.len())
-        .max_by(|&a, &b| runs[a].best_score().total_cmp(&runs[b].best_score()).then(b.cmp(&a)))
+    let kept = (0..learners.len())
+        .max_by(|&a, &b| best_score(&learners[a]).total_cmp(&best_score(&learners[b])).then(b.cmp(&a)))
         .context("[expert_training.selection]: no run")?;
     if runs[kept].best.is_none() {
         bail!("[expert_training.selection]: no run scored a finite reward");
@@ -102,6 +96,7 @@ pub fn train_runs(
     Ok((runs, kept))
 }
 
+/// A run's best score so far (minus infinity before its first).
 fn best_score(ppo: &Ppo) -> f64 {
     best_point(&ppo.evaluations).map_or(f64::NEG_INFINITY, |b| ppo.evaluations[b].score)
 }
