@@ -3,8 +3,8 @@
 //! and a score above every earlier one is saved as the run's best checkpoint. A run may stop once
 //! a score reaches `target`.
 //!
-//! Why: PPO's last policy is a draw. The same settings give strong and weak experts by seed, and a
-//! run trained longer can end worse than it was halfway (docs/method.md, "The expert").
+//! Why: PPO's last policy is a draw. The same settings give strong and weak experts by seed, and
+//! a policy past its best point is not kept (docs/method.md, "The expert").
 
 use std::path::PathBuf;
 
@@ -69,6 +69,14 @@ impl Ppo {
     }
 }
 
+/// The progress line's part for an evaluation curve: its last score and its best.
+pub(super) fn eval_status(curve: &[EvalPoint]) -> String {
+    match (curve.last(), best_point(curve)) {
+        (Some(last), Some(best)) => format!(" eval {:.1} (best {:.1})", last.score, curve[best].score),
+        _ => String::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,13 +102,5 @@ mod tests {
         assert!(reached(&c, Some(8.0)));
         assert!(!reached(&c, Some(8.5)));
         assert!(!reached(&c, None));
-    }
-}
-
-/// The progress line's part for an evaluation curve: its last score and its best.
-pub(super) fn eval_status(curve: &[EvalPoint]) -> String {
-    match (curve.last(), best_point(curve)) {
-        (Some(last), Some(best)) => format!(" eval {:.1} (best {:.1})", last.score, curve[best].score),
-        _ => String::new(),
     }
 }

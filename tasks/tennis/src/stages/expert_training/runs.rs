@@ -10,8 +10,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_ppo::Agent;
-use tsl_ppo::{EvalPoint, Ppo, Selection, best_point};
+use tsl_ppo::{Agent, EvalPoint, Ppo, Selection, best_point};
 use tsl_report::mean;
 
 use super::super::Context;
@@ -28,8 +27,8 @@ pub struct ExpertRun {
     pub train_s: f64,
     /// Whether the run went on past the cull (every run does without one).
     pub finalist: bool,
-    /// The run's evaluation curve: the paper's reward per whole game, the mean over the
-    /// selection's games, every `every` updates.
+    /// The run's evaluation curve, every `every` updates: the paper's reward per whole game at
+    /// the run's worst target ([`worst_target_return`]).
     pub curve: Vec<EvalPoint>,
     /// The index in `curve` of the policy the run keeps.
     pub best: Option<usize>,
@@ -172,8 +171,8 @@ fn train_run(
 /// games (each env one target height, the same serves), at the target where `agent` does worst.
 /// Why the worst target and not the mean: the paper's reward also pays a fast low volley that
 /// gives up the high targets (seed 3 of the shipped config: 259 contacts a game, impacts at
-/// 0.55-0.76 m for targets of 1.0-1.4 m, a mean reward of 358 against 157 of an expert that aims
-/// everywhere), and a teacher steered over every height needs an expert that reaches them all.
+/// 0.55-0.76 m for targets of 1.0-1.4 m, a mean reward of 312 per game in `tsl eval --expert`
+/// against 144-155 for the experts that aim), and a teacher steered over every height needs an expert that reaches them all.
 pub fn worst_target_return(at_targets: &mut [TennisEnv], serves: u64, agent: &Agent) -> f64 {
     at_targets
         .iter_mut()
