@@ -24,7 +24,7 @@
 //! Only the frozen teacher's recorded games and the simulation's law are used: no expert data, no
 //! reward. Autodiff only: the analytic gradient of `transfer/gradient.rs` does not cover it.
 
-use burn::tensor::Tensor;
+use burn::tensor::{Int, Tensor, TensorData};
 use tsl_envs::Arm;
 use tsl_kinematics::TensorChain;
 
@@ -64,7 +64,7 @@ pub(crate) fn strike_columns(strike: Option<&BatStrike>, dt: f64) -> [f64; STRIK
     }
 }
 
-/// The ball terms of one step, `[batch, 1]` each, 0 where the teacher did not strike.
+/// The ball terms of one step, `[rows, 1]` each, 0 on a row where the teacher did not strike.
 pub struct BallTerms {
     /// 1 at a strike of the teacher's, else 0.
     pub strikes: Tensor<2>,
@@ -72,6 +72,38 @@ pub struct BallTerms {
     pub contact: Tensor<2>,
     /// |v'_S - v'_T|, m/s.
     pub velocity: Tensor<2>,
+}
+
+impl BallTerms {
+    /// The terms of a batch without a strike of the teacher's: one row of zeros each.
+    fn none(device: &burn::tensor::Device) -> Self {
+        let zero = || Tensor::zeros([1, 1], device);
+        Self { strikes: zero(), contact: zero(), velocity: zero() }
+    }
+}
+
+/// [`ball_terms`] on the rows of the teacher's strikes alone (`[strikes, 1]` each; one row of
+/// zeros when the batch holds none). The terms are 0 on every other row and [`ball_loss`]
+/// averages over the strikes, so the loss is the whole batch's; strikes are a few percent of a
+/// batch, and the terms on all 4096 rows took 12 % of a Tennis step (docs/method.md, "Speed").
+pub(crate) fn strike_terms(
+    fk: &TensorChain,
+    physics: BallPhysics,
+    arm: &Arm,
+    q: Tensor<2>,
+    qdot: Tensor<2>,
+    columns: Tensor<2>,
+) -> BallTerms {
+    let batch = columns.dims()[0];
+    let flags = tsl_models::to_vec(columns.clone().slice([0..batch, 0..1]));
+    let rows: Vec<i32> = (0..batch).filter(|&i| flags[i] > 0.5).map(|i| i as i32).collect();
+    if rows.is_empty() {
+        return BallTerms::none(&columns.device());
+    }
+    let count = rows.len();
+    let rows: Tensor<1, Int> = Tensor::from_ints(TensorData::new(rows, [count]), &columns.device());
+    let pick = |t: Tensor<2>| t.select(0, rows.clone());
+    ball_terms(fk, physics, arm, pick(q), pick(qdot), pick(columns))
 }
 
 /// The student's bat against the teacher's strikes `columns` (`[batch, STRIKE_WIDTH]`), from its
@@ -201,6 +233,50 @@ mod tests {
             assert!(f64::from(velocity[k]) < 1e-3 * speed.max(1.0), "strike {k}: {} m/s off ({s:?})", velocity[k]);
         }
         assert_eq!((contact[60], velocity[60]), (0.0, 0.0));
+    }
+
+    /// The terms on the strike rows alone give the whole batch's loss and gradients, from fewer
+    /// rows: rows without a strike add nothing either way.
+    #[test]
+    fn the_strike_rows_alone_give_the_whole_batchs_ball_loss() {
+        let student = arm("3r", vec![0.4, 0.35, 0.25]);
+        let autodiff = device().autodiff();
+        let fk = TensorChain::new(&student.chain, &autodiff);
+        let mut rng = Rng::seed_from(4);
+        let strikes = teacher_strikes(5);
+        let mut rows: Vec<Row> = Vec::new();
+        for k in 0..20 {
+            let q: Vec<f64> = (0..3).map(|_| rng.uniform(-1.5, 1.5)).collect();
+            let qdot: Vec<f64> = (0..3).map(|_| rng.uniform(-8.0, 8.0)).collect();
+            rows.push((q, qdot, (k % 4 == 1).then(|| strikes[k / 4].2)));
+        }
+        let loss_and_grads = |whole: bool| {
+            let (q, qdot, columns) = tensors(&rows, &autodiff);
+            let (q, qdot) = (q.require_grad(), qdot.require_grad());
+            let terms = if whole {
+                ball_terms(&fk, BallPhysics::default(), &student, q.clone(), qdot.clone(), columns)
+            } else {
+                strike_terms(&fk, BallPhysics::default(), &student, q.clone(), qdot.clone(), columns)
+            };
+            let rows_used = terms.strikes.dims()[0];
+            let (contact, velocity) = ball_loss(&[terms]);
+            let loss = contact.mul_scalar(3.0) + velocity;
+            let value = to_vec(loss.clone())[0];
+            let grads = loss.backward();
+            (value, rows_used, to_vec(q.grad(&grads).unwrap()), to_vec(qdot.grad(&grads).unwrap()))
+        };
+        let (whole, picked) = (loss_and_grads(true), loss_and_grads(false));
+        assert_eq!((whole.1, picked.1), (20, 5), "the strike rows are the batch's five strikes");
+        assert!(whole.0 > 1e-2 && (whole.0 - picked.0).abs() <= 1e-6 * whole.0, "{} vs {}", whole.0, picked.0);
+        for (a, b) in whole.2.iter().chain(&whole.3).zip(picked.2.iter().chain(&picked.3)) {
+            assert!((a - b).abs() <= 1e-5 * a.abs().max(1e-3), "gradient {a} vs {b}");
+        }
+        assert!(whole.3.iter().any(|g| g.abs() > 1e-4), "the speeds get a gradient");
+        // A batch without a strike: no rows, a zero loss.
+        let (q, qdot, columns) = tensors(&[(vec![0.3; 3], vec![4.0; 3], None)], &autodiff);
+        let none = strike_terms(&fk, BallPhysics::default(), &student, q, qdot, columns);
+        let (contact, velocity) = ball_loss(&[none]);
+        assert_eq!((to_vec(contact)[0], to_vec(velocity)[0]), (0.0, 0.0));
     }
 
     /// Another arm at other joints and speeds is off the teacher's ball: the terms are positive,
