@@ -99,10 +99,13 @@ fn the_expert_race_is_deterministic_culls_and_resumes() {
 
 /// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once from the shipped
 /// config of before 2026-12-21): a cheap 5R transfer from that teacher plays the games far better than a
-/// random decoder of its shape, and PPO from it (boost) ends above PPO from scratch. Summed over
-/// every player (20 games each) when written: teacher 24.4 contacts per game, the student 21.5,
-/// its random init 1.0; boost 6.45 -> 2.85, scratch 0.0 -> 0.15. With the transfer's training
-/// left out (the student its random init) or boost's actor drawn at random, the test fails.
+/// random decoder of its shape, PPO from it (boost) ends above PPO from scratch, both runs learn
+/// (their policies move) and scratch's reward rises. Summed over every player (20 games each)
+/// when written: teacher 24.4 contacts per game, the student 21.5, its random init 1.0; boost
+/// 6.45 -> 2.65 contacts, scratch 0.0 -> 0.8 (paper reward 0.30 -> 0.96 per game). Boost's dip
+/// is real at this budget, from this weak student (results.md, "Tennis: boost"), so the test does
+/// not ask it to keep its start. With the transfer's training left out (the student its random
+/// init), boost's actor drawn at random, or PPO's learning rate 0, the test fails.
 #[test]
 fn a_transferred_tennis_student_plays_and_its_boost_beats_scratch() {
     let dir = scratch("tennis-fixture");
@@ -135,6 +138,20 @@ fn a_transferred_tennis_student_plays_and_its_boost_beats_scratch() {
     );
     assert!(start >= 1.0, "boost starts from the student's play: {start} contacts per game");
     assert!(end >= scratch + 1.0, "boost ends at {end} contacts per game, scratch at {scratch}");
+    let record = read_json(&out.join("records/boost_5r.json"));
+    for run in record["runs"].as_array().unwrap() {
+        let curve: Vec<(f64, f64)> = run["curve"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p["mean_bounces"].as_f64().unwrap(), p["mean_reward"].as_f64().unwrap()))
+            .collect();
+        let (first, last) = (curve[0], curve[curve.len() - 1]);
+        assert!(curve.iter().any(|p| p != &first), "{} did not change its play: {curve:?}", run["mode"]);
+        if run["mode"] == "scratch" {
+            assert!(last.1 >= first.1 + 0.2, "scratch did not learn: reward {} -> {} per game", first.1, last.1);
+        }
+    }
 }
 
 #[test]
