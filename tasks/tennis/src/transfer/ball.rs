@@ -85,7 +85,7 @@ impl BallTerms {
 /// [`ball_terms`] on the rows of the teacher's strikes alone (`[strikes, 1]` each; one row of
 /// zeros when the batch holds none). The terms are 0 on every other row and [`ball_loss`]
 /// averages over the strikes, so the loss is the whole batch's; strikes are a few percent of a
-/// batch, and the terms on all 4096 rows took 12 % of a Tennis step (docs/method.md, "Speed").
+/// batch, and a Tennis step takes 0.88x its time on all 4096 rows (docs/method.md, "Speed").
 pub(crate) fn strike_terms(
     fk: &TensorChain,
     physics: BallPhysics,
