@@ -31,7 +31,14 @@ fn tabletop_run_writes_the_contract_and_is_reproducible() {
             }
             assert!(block["limit_violations"].as_u64().is_some(), "{student}: limit_violations");
         }
-        assert!(s["steering"]["all_position_ratio_final"]["p50"].as_f64().is_some(), "{student}: steering");
+        let steering = &s["steering"];
+        assert!(steering["all_position_ratio_final"]["p50"].as_f64().is_some(), "{student}: steering");
+        // The limit events' share is over every steered joint step of the student.
+        let dof = if student == "ur5e" { 6.0 } else { 7.0 };
+        let joint_steps = steering["samples"].as_f64().unwrap() * steering["steps"].as_f64().unwrap() * dof;
+        let share = steering["limit_event_share"].as_f64().unwrap();
+        let events = steering["limit_violations"].as_f64().unwrap();
+        assert!((share - events / joint_steps).abs() < 1e-12, "{student}: share {share}, {events} of {joint_steps}");
         let (ours, random) =
             (s["position_mm"]["p50"].as_f64().unwrap(), s["random_init"]["position_mm"]["p50"].as_f64().unwrap());
         assert!(ours * 3.0 < random, "{student}: TSL p50 {ours} mm vs random init {random} mm");
@@ -51,4 +58,38 @@ fn tabletop_run_writes_the_contract_and_is_reproducible() {
         let (a, b) = (std::fs::read(dir.join(file)).unwrap(), std::fs::read(again.join(file)).unwrap());
         assert!(a == b, "{file} differs between two runs of the same config");
     }
+}
+
+/// An arm nobody tuned, from a ROS-style URDF (xacro's output, with transmissions, gazebo and
+/// ros2_control tags, package:// meshes and a gripper of mimic joints), given only its four keys:
+/// the stage finds its ready posture and records it, and its student beats its random init.
+#[test]
+fn an_arm_given_only_its_four_keys_runs_end_to_end_and_beats_random_init() {
+    let dir = scratch("tabletop-untuned");
+    let text = std::fs::read_to_string(common::root().join(CONFIG)).unwrap();
+    let (start, end) = (text.find("[students.ur5e]").unwrap(), text.find("[steering]").unwrap());
+    let urdf = common::root().join("crates/kinematics/fixtures/ros_arm.urdf");
+    let table = format!(
+        "[students.rosarm]\nurdf = {:?}\nbase_link = \"base_link\"\ntip_link = \"tool0\"\ntool_xyz = [0.0, 0.0, 0.15]\n\n",
+        urdf.to_str().unwrap()
+    );
+    let robots = format!("\"{}/", common::root().join("robots").to_str().unwrap());
+    let text = format!("{}{table}{}", &text[..start], &text[end..])
+        .replace(r#"students = ["gen3"]"#, "students = []")
+        .replace("\"../robots/", &robots);
+    let config = dir.join("untuned.toml");
+    std::fs::write(&config, text).unwrap();
+    let out_dir = dir.join("run");
+    let out = tsl(&["run", "--config", config.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "tsl run failed: {}", stderr(&out));
+    let record = read_json(&out_dir.join("records/transfer_rosarm.json"));
+    let ready = record["ready"].as_array().unwrap();
+    assert_eq!(ready.len(), 6, "the arm's six joints, none of the gripper's");
+    assert_eq!(&record["found_ready"]["q"], &record["ready"]);
+    assert!(record["own_state_rounds"].as_array().is_some_and(|r| r.len() == 1), "{record}");
+    let s = &read_json(&out_dir.join("summary.json"))["students"]["rosarm"];
+    let (ours, random) =
+        (s["position_mm"]["p50"].as_f64().unwrap(), s["random_init"]["position_mm"]["p50"].as_f64().unwrap());
+    assert!(ours * 20.0 < random, "TSL p50 {ours} mm vs random init {random} mm");
+    assert_eq!(s["limit_violations"].as_u64(), Some(0), "{s}");
 }

@@ -38,4 +38,18 @@ pub enum KinematicsError {
     ZeroAxis { file: String, joint: String },
     #[error("{file}: joint '{joint}' has lower limit {lower} > upper limit {upper}")]
     BadLimits { file: String, joint: String, lower: f64, upper: f64 },
+    #[error(
+        "{file}: joint '{joint}' is {kind} but has no <limit> {missing}; give <limit lower=\"..\" upper=\"..\" velocity=\"..\"/> (a joint without limits is type=\"continuous\")"
+    )]
+    MissingLimit { file: String, joint: String, kind: &'static str, missing: &'static str },
+    #[error(
+        "{file}: a xacro file (it uses xacro: elements); run xacro first (`xacro {file} > robot.urdf`) and load its output"
+    )]
+    Xacro { file: String },
+    #[error("{file}: joint '{joint}' mimics '{source_joint}', which is not in the URDF")]
+    MimicUnknown { file: String, joint: String, source_joint: String },
+    #[error("{file}: mimic joint '{joint}' follows itself through a loop of <mimic> tags")]
+    MimicLoop { file: String, joint: String },
+    #[error("{file}: mimic joint '{joint}''s limits leave its source '{driver}' no range within its own")]
+    MimicLimits { file: String, joint: String, driver: String },
 }

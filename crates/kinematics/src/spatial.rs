@@ -7,6 +7,7 @@
 //! with a null-space posture term and the joint limits ([`SpatialChain::ik`]).
 //! [`SpatialChain::joint_velocity`] is resolved-rate control (file `rate.rs`).
 //! [`TensorSpatialChain`] is the batched, differentiable FK on Burn tensors (file `tensor.rs`).
+//! Mimic joints follow their source joint (file `mimic.rs`): `q` holds the independent joints.
 //!
 //! Depends on `urdf-rs` (parsing only), `burn` (the tensor FK) and the crate's
 //! [`KinematicsError`](crate::KinematicsError); the 3-D algebra is hand-written in `math`.
@@ -14,6 +15,7 @@
 mod chain;
 mod ik;
 mod math;
+mod mimic;
 mod rate;
 mod tensor;
 mod urdf;
@@ -24,8 +26,11 @@ mod tensor_tests;
 mod tests;
 #[cfg(test)]
 mod tests_errors;
+#[cfg(test)]
+mod tests_mimic;
 
 pub use chain::{JointKind, SpatialChain, SpatialJoint};
 pub use ik::{SpatialIkOptions, SpatialIkSolution, SpatialIkTarget};
 pub use math::Pose;
+pub use mimic::Mimic;
 pub use tensor::{TensorSpatialChain, pose_row};

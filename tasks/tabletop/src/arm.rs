@@ -2,7 +2,8 @@
 //! limits, and the IK that places its gripper on a pose.
 //!
 //! Any arm works through the config alone: `urdf`, `base_link`, `tip_link`, a tool offset after
-//! the tip, the base pose in the world and a ready posture (see `configs/tabletop.toml`).
+//! the tip, the base pose in the world, and a ready posture that the stage finds when the table
+//! gives none ([`crate::ready`]; see `configs/tabletop.toml`).
 
 use std::path::{Path, PathBuf};
 
@@ -12,6 +13,8 @@ use tsl_kinematics::{Pose, SpatialChain, SpatialIkOptions, SpatialIkTarget};
 use tsl_rng::Rng;
 
 use crate::limits::ArmMotion;
+use crate::ready::{FoundReady, find_ready};
+use crate::region::TableRegion;
 
 /// One arm's table in the config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,8 +37,10 @@ pub struct ArmConfig {
     pub base_xyz: [f64; 3],
     #[serde(default)]
     pub base_rpy: [f64; 3],
-    /// The posture IK starts from and is pulled towards (rad, one per movable joint).
-    pub ready: Vec<f64>,
+    /// The posture IK starts from and is pulled towards (rad, one per independent joint);
+    /// absent: found from the arm and the region ([`crate::ready::find_ready`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ready: Option<Vec<f64>>,
     /// Std of the Gaussian noise (rad) added to the ready posture before a student's start-pair
     /// IK: for a redundant arm it survives in the null space (0: the IK branch nearest ready).
     #[serde(default)]
@@ -48,6 +53,8 @@ pub struct SpatialArm {
     pub name: String,
     pub chain: SpatialChain,
     pub ready: Vec<f64>,
+    /// How `ready` was found, when the table gave none.
+    pub found_ready: Option<FoundReady>,
     pub posture_noise: f64,
     pub motion: ArmMotion,
 }
@@ -59,41 +66,65 @@ pub struct Placed {
 }
 
 impl SpatialArm {
-    /// Loads arm `name` from its table `table` (for error messages) of the config at `config_path`.
-    pub fn load(name: &str, arm: &ArmConfig, config_path: &Path, table: &str, dt: f64) -> Result<Self> {
+    /// Loads arm `name` from its table `table` (for error messages) of the config at `config_path`,
+    /// finding its ready posture over `region` when the table gives none.
+    pub fn load(name: &str, arm: &ArmConfig, config_path: &Path, table: &str, region: &TableRegion) -> Result<Self> {
         let folder = config_path.parent().unwrap_or(Path::new("."));
         let file = if arm.urdf.is_absolute() { arm.urdf.clone() } else { folder.join(&arm.urdf) };
         let chain = SpatialChain::from_urdf_file(&file, &arm.base_link, &arm.tip_link)
             .map_err(|e| anyhow::anyhow!("{}: [{table}] `urdf`: {e}", config_path.display()))?;
         let numbers = arm.tool_xyz.iter().chain(&arm.tool_rpy).chain(&arm.base_xyz).chain(&arm.base_rpy);
-        if !numbers.chain(&arm.ready).all(|v| v.is_finite()) || !(arm.posture_noise >= 0.0) {
+        let given = arm.ready.as_deref().unwrap_or_default();
+        if !numbers.chain(given).all(|v| v.is_finite()) || !(arm.posture_noise >= 0.0) {
             bail!("{}: [{table}]: tool, base, ready and posture_noise must be finite numbers", config_path.display());
         }
         let chain = chain.with_tool(arm.tool_xyz, arm.tool_rpy).with_base(arm.base_xyz, arm.base_rpy);
-        if arm.ready.len() != chain.dof() {
+        let (ready, found_ready) = match &arm.ready {
+            Some(ready) => (ready.clone(), None),
+            None => {
+                let found = find_ready(&chain, region)
+                    .map_err(|e| anyhow::anyhow!("{}: [{table}] `ready`: {e}", config_path.display()))?;
+                (found.q.clone(), Some(found))
+            }
+        };
+        if ready.len() != chain.dof() {
             bail!(
-                "{}: [{table}] `ready`: {} values for the {} movable joints of {}",
+                "{}: [{table}] `ready`: {} values for the {} independent joints of {}",
                 config_path.display(),
-                arm.ready.len(),
+                ready.len(),
                 chain.dof(),
                 file.display()
             );
         }
         let limits = chain.position_limits();
-        if let Some(j) = (0..limits.len()).find(|&j| !(limits[j].0..=limits[j].1).contains(&arm.ready[j])) {
-            bail!("{}: [{table}] `ready`: joint {} is outside its position limits", config_path.display(), j + 1);
+        let joint_name = |j: usize| chain.movable_joints().nth(j).map_or(String::new(), |joint| joint.name.clone());
+        if let Some(j) = (0..limits.len()).find(|&j| !(limits[j].0..=limits[j].1).contains(&ready[j])) {
+            let (lo, hi) = limits[j];
+            bail!(
+                "{}: [{table}] `ready`: joint {} ('{}') is {} outside its position limits [{lo}, {hi}]",
+                config_path.display(),
+                j + 1,
+                joint_name(j),
+                ready[j]
+            );
         }
-        let speed: Vec<f64> = chain.movable_joints().map(|j| j.velocity_limit).collect();
+        // A joint that drives mimic joints moves no faster than they may.
+        let speed = chain.velocity_limits();
         if let Some(j) = speed.iter().position(|s| !(*s > 0.0)) {
-            bail!("{}: [{table}] `urdf`: joint {} has no positive velocity limit", config_path.display(), j + 1);
+            bail!(
+                "{}: [{table}] `urdf`: joint {} ('{}') has no positive <limit velocity>",
+                config_path.display(),
+                j + 1,
+                joint_name(j)
+            );
         }
         let motion = ArmMotion {
-            dt,
+            dt: region.dt,
             speed,
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
         };
-        Ok(Self { name: name.to_string(), chain, ready: arm.ready.clone(), posture_noise: arm.posture_noise, motion })
+        Ok(Self { name: name.to_string(), chain, ready, found_ready, posture_noise: arm.posture_noise, motion })
     }
 
     pub fn dof(&self) -> usize {
@@ -106,15 +137,7 @@ impl SpatialArm {
 
     /// IK onto `target` from `near`, pulled towards `near` in the null space.
     pub fn place(&self, target: &Pose, near: &[f64]) -> Placed {
-        let options = SpatialIkOptions {
-            max_iterations: 300,
-            position_tolerance: 1e-7,
-            orientation_tolerance: 1e-7,
-            posture: Some((near.to_vec(), vec![1.0; self.dof()], 0.1)),
-            ..SpatialIkOptions::default()
-        };
-        let solution = self.chain.ik(&SpatialIkTarget::pose(*target), near, &options).expect("q has the arm's dof");
-        Placed { q: solution.q, converged: solution.converged }
+        place_on(&self.chain, target, near, near, 300)
     }
 
     /// IK onto `target` from the ready posture (the branch nearest it).
@@ -142,6 +165,9 @@ impl SpatialArm {
                 body.extend([lo, hi]);
             }
             body.push(joint.velocity_limit);
+            if let Some(mimic) = &joint.mimic {
+                body.extend([mimic.multiplier, mimic.offset]);
+            }
         }
         // The tool frame at q = 0 carries the base pose and the tool offset.
         let zero = self.pose(&vec![0.0; self.dof()]);
@@ -165,4 +191,24 @@ impl SpatialArm {
             })
             .fold(0.0, f64::max)
     }
+}
+
+/// IK of `chain` onto `target` from `start` within `max_iterations`, pulled towards `rest` in
+/// the null space, to 1e-7 m and rad.
+pub(crate) fn place_on(
+    chain: &SpatialChain,
+    target: &Pose,
+    start: &[f64],
+    rest: &[f64],
+    max_iterations: usize,
+) -> Placed {
+    let options = SpatialIkOptions {
+        max_iterations,
+        position_tolerance: 1e-7,
+        orientation_tolerance: 1e-7,
+        posture: Some((rest.to_vec(), vec![1.0; chain.dof()], 0.1)),
+        ..SpatialIkOptions::default()
+    };
+    let solution = chain.ik(&SpatialIkTarget::pose(*target), start, &options).expect("q has the arm's dof");
+    Placed { q: solution.q, converged: solution.converged }
 }

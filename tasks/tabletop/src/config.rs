@@ -277,12 +277,14 @@ pub struct Arms {
 
 impl Arms {
     pub fn load(config: &Config, path: &Path) -> Result<Self> {
-        let dt = config.region.dt;
-        let teacher = SpatialArm::load(config.teacher_name(), &config.teacher, path, "teacher", dt)?;
+        let region = &config.region;
+        let teacher = SpatialArm::load(config.teacher_name(), &config.teacher, path, "teacher", region)?;
         let students = config
             .students
             .iter()
-            .map(|(name, arm)| Ok((name.clone(), SpatialArm::load(name, arm, path, &format!("students.{name}"), dt)?)))
+            .map(|(name, arm)| {
+                Ok((name.clone(), SpatialArm::load(name, arm, path, &format!("students.{name}"), region)?))
+            })
             .collect::<Result<_>>()?;
         Ok(Self { teacher, students })
     }

@@ -29,6 +29,7 @@ pub mod live;
 mod live_tests;
 pub mod own_states;
 pub mod pose_loss;
+pub mod ready;
 pub mod region;
 mod report;
 mod scene;

@@ -47,12 +47,13 @@ fn ratio_row(label: &str, p: Option<&Percentiles>) -> Vec<String> {
 
 fn steering_block(page: &mut Report, st: &SteeringSummary, dt: f64) {
     page.paragraph(&format!(
-        "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} paths; {:.0} % of them keep the teacher's gripper over the region throughout (the in-region paths). {} limit violations of the TSL student.",
+        "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} paths; {:.0} % of them keep the teacher's gripper over the region throughout (the in-region paths). {} limit violations of the TSL student ({:.3} % of its joint steps).",
         st.steps,
         st.steps as f64 * dt,
         st.samples,
         100.0 * st.in_region_share,
-        st.limit_violations
+        st.limit_violations,
+        100.0 * st.limit_event_share
     ));
     let mut rows = vec![
         ratio_row("TSL student, in-region paths", st.position_ratio_final.as_ref()),

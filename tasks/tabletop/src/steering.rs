@@ -21,6 +21,8 @@ pub struct SteeringReport {
     pub in_region: Vec<bool>,
     pub velocity_events: usize,
     pub position_events: usize,
+    /// The student's joint steps: samples x steps x its dof (where the events are counted).
+    pub joint_steps: usize,
 }
 
 impl SteeringReport {
@@ -61,6 +63,7 @@ pub fn evaluate_steering(
         in_region: vec![],
         velocity_events,
         position_events,
+        joint_steps: samples * steps * ns,
     };
     for b in 0..samples {
         let et = task.teacher.pose(&tp[steps][b * nt..(b + 1) * nt]);

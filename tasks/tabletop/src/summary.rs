@@ -112,6 +112,9 @@ pub struct SteeringSummary {
     /// Over all paths.
     pub all_position_ratio_final: Percentiles,
     pub limit_violations: usize,
+    /// `limit_violations` over the student's joint steps of every steered path.
+    #[serde(default)]
+    pub limit_event_share: f64,
     pub random_init_position_ratio_final: Option<Percentiles>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub direct_vae_position_ratio_final: Option<Percentiles>,
@@ -140,6 +143,7 @@ impl SteeringSummary {
             orientation_deg_final: if inside_deg.is_empty() { None } else { Some(percentiles(&inside_deg)?) },
             all_position_ratio_final: percentiles(&ratio)?,
             limit_violations: tsl.velocity_events + tsl.position_events,
+            limit_event_share: (tsl.velocity_events + tsl.position_events) as f64 / tsl.joint_steps.max(1) as f64,
             random_init_position_ratio_final: in_region(random_init)?,
             direct_vae_position_ratio_final: direct.map(in_region).transpose()?.flatten(),
         })

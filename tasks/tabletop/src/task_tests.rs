@@ -164,11 +164,43 @@ fn config_errors_name_the_file_and_the_field() {
     assert!(missing.contains("tabletop-small.toml") && missing.contains("[students.ur5e] `urdf`"), "{missing}");
     assert!(missing.contains("nope.urdf") && !missing.contains('\n'), "{missing}");
     let dof = open(&text.replacen("ready = [0.0, 0.3286, 0.0, -2.1276, 0.0, 2.4562, 0.7854]", "ready = [0.0]", 1));
-    assert!(dof.contains("[teacher] `ready`") && dof.contains("7 movable joints"), "{dof}");
+    assert!(dof.contains("[teacher] `ready`") && dof.contains("7 independent joints"), "{dof}");
     let tip = open(&text.replace("tip_link = \"tool0\"", "tip_link = \"tool9\""));
     assert!(tip.contains("[students.ur5e] `urdf`") && tip.contains("tool9"), "{tip}");
     let unknown = open(&text.replace("posture_noise = 0.1", "posture_nose = 0.1"));
     assert!(unknown.contains("posture_nose"), "{unknown}");
+}
+
+/// An arm whose table gives no `ready` gets the posture `ready::find_ready` finds, recorded with
+/// it; one that cannot reach the region says so, naming the table.
+#[test]
+fn an_arm_without_a_ready_posture_gets_one_found_over_the_region() {
+    let text = std::fs::read_to_string(config_path()).unwrap();
+    let path = config_path();
+    let given = "ready = [-0.2340, -1.3136, 1.7730, -2.0302, -1.5708, -1.8048]";
+    assert!(text.contains(given), "the test's edit does not apply");
+    let without = text.replacen(given, "", 1);
+    let config = Loaded::<Config>::parse(&without, &path).unwrap().config;
+    let arms = Arms::load(&config, &path).unwrap();
+    let ur5e = arms.student("ur5e").unwrap();
+    let found = ur5e.found_ready.as_ref().expect("found, and recorded");
+    assert_eq!(found.q, ur5e.ready);
+    assert!(arms.student("gen3").unwrap().found_ready.is_none(), "the Gen3's table gives its own");
+    let region = &config.region;
+    let middle = 0.5 * (region.inner_radius + region.outer_radius);
+    let pose = ur5e.pose(&ur5e.ready);
+    assert!(
+        (pose.position[0].hypot(pose.position[1]) - middle).abs() < 1e-6
+            && (pose.position[2] - region.z()).abs() < 1e-6
+    );
+    let far = without.replacen("outer_radius = ", "outer_radius = 3.5 #", 1).replacen(
+        "inner_radius = ",
+        "inner_radius = 3.0 #",
+        1,
+    );
+    let config = Loaded::<Config>::parse(&far, &path).unwrap().config;
+    let err = Arms::load(&config, &path).err().map(|e| format!("{e:#}")).unwrap_or_default();
+    assert!(err.contains("[students.ur5e] `ready`: no ready posture found") && !err.contains('\n'), "{err}");
 }
 
 /// `[pool.students.NAME]` changes that student's pool only, and names only students.

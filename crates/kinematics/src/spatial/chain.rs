@@ -1,6 +1,7 @@
 //! [`SpatialChain`]: joints, validation, forward kinematics and the geometric Jacobian.
 
 use super::math::{Pose, V3, cross, mat_vec, norm, rot_axis_angle, scale, sub};
+use super::mimic::{Coupling, Mimic};
 use crate::error::KinematicsError;
 
 /// How a joint moves its child link.
@@ -36,6 +37,8 @@ pub struct SpatialJoint {
     /// `(lower, upper)` position limits; `None` for continuous and fixed joints.
     pub limits: Option<(f64, f64)>,
     pub velocity_limit: f64,
+    /// `<mimic>`: the joint follows another ([`super::mimic`]); `None` for an independent joint.
+    pub mimic: Option<Mimic>,
 }
 
 /// A movable joint with every fixed transform since the previous movable joint folded into `pre`.
@@ -47,12 +50,17 @@ pub(super) struct Segment {
 }
 
 /// A serial chain of URDF joints from a base link to a tip link, plus a tool frame after the tip
-/// and a base pose in the world.
+/// and a base pose in the world. Its `q` holds the independent joints: a mimic joint on the path
+/// follows its source ([`super::mimic`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpatialChain {
     joints: Vec<SpatialJoint>,
-    /// Indices into `joints` of the movable joints, in order (the dof).
+    /// Indices into `joints` of the movable joints, in path order (one per segment).
     movable: Vec<usize>,
+    /// How each movable joint takes its value from `q`.
+    coupling: Coupling,
+    /// Per independent joint: its range, within which every joint it drives stays in its own.
+    limits: Vec<(f64, f64)>,
     segments: Vec<Segment>,
     /// Fixed joints after the last movable joint.
     tail: Pose,
@@ -83,7 +91,12 @@ impl SpatialChain {
                 acc = Pose::IDENTITY;
             }
         }
-        Ok(Self { joints, movable, segments, tail: acc, tool: Pose::IDENTITY, base: Pose::IDENTITY })
+        let path: Vec<&SpatialJoint> = movable.iter().map(|&i| &joints[i]).collect();
+        let coupling = Coupling::new(source, &path)?;
+        let own: Vec<(f64, f64)> =
+            path.iter().map(|j| j.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY))).collect();
+        let limits = coupling.dof_limits(source, &path, &own)?;
+        Ok(Self { joints, movable, coupling, limits, segments, tail: acc, tool: Pose::IDENTITY, base: Pose::IDENTITY })
     }
 
     /// Sets the tool frame, an offset (URDF xyz, rpy) after the tip link.
@@ -98,8 +111,15 @@ impl SpatialChain {
         self
     }
 
-    /// Number of movable joints.
+    /// Number of independent joints: the movable joints on the path less the mimic joints that
+    /// follow another joint on it.
     pub fn dof(&self) -> usize {
+        self.coupling.independent.len()
+    }
+
+    /// Number of movable joints on the path, mimic joints included: one frame each in
+    /// [`Self::joint_frames`].
+    pub fn movable_count(&self) -> usize {
         self.movable.len()
     }
 
@@ -108,14 +128,28 @@ impl SpatialChain {
         &self.joints
     }
 
-    /// The movable joints, in the order of `q`.
+    /// The independent joints, in the order of `q`.
     pub fn movable_joints(&self) -> impl Iterator<Item = &SpatialJoint> {
-        self.movable.iter().map(|&i| &self.joints[i])
+        self.coupling.independent.iter().map(|&k| &self.joints[self.movable[k]])
     }
 
-    /// Position limits per dof; `(-inf, inf)` for continuous joints.
+    /// Position limits per dof; `(-inf, inf)` for continuous joints. A joint that drives mimic
+    /// joints gets the range that keeps them within theirs too.
     pub fn position_limits(&self) -> Vec<(f64, f64)> {
-        self.movable_joints().map(|j| j.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY))).collect()
+        self.limits.clone()
+    }
+
+    /// Top speed per dof (URDF `velocity`, rad/s or m/s), tightened so that no mimic joint it
+    /// drives exceeds its own.
+    pub fn velocity_limits(&self) -> Vec<f64> {
+        let path: Vec<&SpatialJoint> = self.movable.iter().map(|&i| &self.joints[i]).collect();
+        self.coupling.dof_velocity_limits(&path)
+    }
+
+    /// Every movable joint's value on the path (mimic joints included) for the dof values `q`.
+    pub fn path_values(&self, q: &[f64]) -> Result<Vec<f64>, KinematicsError> {
+        self.check_dof(q.len())?;
+        Ok(self.coupling.expand(q))
     }
 
     /// `q` with each entry clamped into its joint's position limits.
@@ -129,6 +163,11 @@ impl SpatialChain {
         (&self.segments, self.tail.compose(&self.tool), self.base)
     }
 
+    /// `[dof, movable]` and `[movable]` with `q_movable = q C + o`, when a mimic joint is on the path.
+    pub(super) fn mimic_map(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        self.coupling.any().then(|| self.coupling.linear_map())
+    }
+
     pub(crate) fn check_dof(&self, got: usize) -> Result<(), KinematicsError> {
         if got == self.dof() { Ok(()) } else { Err(KinematicsError::WrongDof { expected: self.dof(), got }) }
     }
@@ -138,13 +177,13 @@ impl SpatialChain {
         Ok(self.joint_frames(q)?.1)
     }
 
-    /// World frame of each movable joint (before its own motion, so its axis is fixed in it)
-    /// and the tool frame.
+    /// World frame of each movable joint on the path, mimic joints included (before its own
+    /// motion, so its axis is fixed in it) and the tool frame.
     pub fn joint_frames(&self, q: &[f64]) -> Result<(Vec<Pose>, Pose), KinematicsError> {
-        self.check_dof(q.len())?;
-        let mut frames = Vec::with_capacity(self.dof());
+        let values = self.path_values(q)?;
+        let mut frames = Vec::with_capacity(self.segments.len());
         let mut t = self.base;
-        for (segment, &qi) in self.segments.iter().zip(q) {
+        for (segment, &qi) in self.segments.iter().zip(&values) {
             t = t.compose(&segment.pre);
             frames.push(t);
             let motion = if segment.prismatic {
@@ -164,15 +203,17 @@ impl SpatialChain {
         Ok(self.jacobian_from_frames(&frames, &tool))
     }
 
+    /// A mimic joint's column adds to its source's, times the multiplier (the chain rule).
     pub(crate) fn jacobian_from_frames(&self, frames: &[Pose], tool: &Pose) -> [Vec<f64>; 6] {
         let mut jac: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; self.dof()]);
-        for (col, (frame, segment)) in frames.iter().zip(&self.segments).enumerate() {
+        for ((frame, segment), drive) in frames.iter().zip(&self.segments).zip(&self.coupling.drives) {
             let z = mat_vec(&frame.rotation, segment.axis);
             let (linear, angular) =
                 if segment.prismatic { (z, [0.0; 3]) } else { (cross(z, sub(tool.position, frame.position)), z) };
+            let col = drive.dof;
             for r in 0..3 {
-                jac[r][col] = linear[r];
-                jac[r + 3][col] = angular[r];
+                jac[r][col] += drive.multiplier * linear[r];
+                jac[r + 3][col] += drive.multiplier * angular[r];
             }
         }
         jac
@@ -212,6 +253,11 @@ fn check_joint(source: &str, joint: &SpatialJoint) -> Result<(), KinematicsError
     }
     if !joint.velocity_limit.is_finite() {
         return Err(non_finite("velocity limit"));
+    }
+    if let Some(m) = &joint.mimic
+        && !(m.multiplier.is_finite() && m.offset.is_finite())
+    {
+        return Err(non_finite("mimic multiplier or offset"));
     }
     Ok(())
 }

@@ -20,6 +20,9 @@ use super::math::{M3, Pose, V3, mat_mul, mat_vec};
 #[derive(Debug, Clone)]
 pub struct TensorSpatialChain {
     dof: usize,
+    /// With a mimic joint on the path: `[dof, movable]` and `[1, movable]`, the path's joint
+    /// values `q C + o` (a linear map, so autodiff carries the chain rule).
+    mimic: Option<(Tensor<2>, Tensor<2>)>,
     /// `[2 dof + 1, 9 dof]`: `[cos q, sin q, 1] W` gives each revolute joint's `R_pre Rot(a, q)`
     /// (row-major, 9 columns per joint); a prismatic joint's block is its constant `R_pre`.
     motion: Tensor<2>,
@@ -77,8 +80,13 @@ impl TensorSpatialChain {
             slides.push(segment.prismatic.then(|| row(mat_vec(&r, a))));
         }
         let rotation = |m: &M3| Self::constant(flat(m).collect(), [1, 3, 3], device, dtype);
+        let mimic = chain.mimic_map().map(|(matrix, offsets)| {
+            let m = offsets.len();
+            (Self::constant(matrix, [chain.dof(), m], device, dtype), Self::constant(offsets, [1, m], device, dtype))
+        });
         Self {
-            dof: n,
+            dof: chain.dof(),
+            mimic,
             motion: Self::constant(weights, [2 * n + 1, 9 * n], device, dtype),
             offsets,
             slides,
@@ -105,8 +113,13 @@ impl TensorSpatialChain {
     /// The tool frame for joint values `q` `[batch, dof]`: positions `[batch, 3]` and rotation
     /// matrices `[batch, 3, 3]` (world frame).
     pub fn pose(&self, q: Tensor<2>) -> (Tensor<2>, Tensor<3>) {
-        let [batch, n] = q.dims();
-        assert_eq!(n, self.dof, "one column of q per movable joint");
+        let [batch, dof] = q.dims();
+        assert_eq!(dof, self.dof, "one column of q per independent joint");
+        let q = match &self.mimic {
+            Some((matrix, offsets)) => q.matmul(matrix.clone()) + offsets.clone(),
+            None => q,
+        };
+        let n = self.offsets.len();
         let ones = Tensor::<2>::ones([batch, 1], (&q.device(), self.dtype));
         let motions = Tensor::cat(vec![q.clone().cos(), q.clone().sin(), ones], 1).matmul(self.motion.clone());
         // The base's rotation and position broadcast over the batch until the first joint.

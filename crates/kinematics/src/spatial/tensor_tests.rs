@@ -15,12 +15,12 @@ fn device() -> Device {
     Device::ndarray()
 }
 
-fn rows_f64(chain: &SpatialChain, rng: &mut Rng, batch: usize) -> Vec<f64> {
+pub(super) fn rows_f64(chain: &SpatialChain, rng: &mut Rng, batch: usize) -> Vec<f64> {
     (0..batch).flat_map(|_| random_q(chain, rng)).collect()
 }
 
 /// The tensor FK in `f64` of `batch` random configurations: `[batch][12]` position and rotation.
-fn tensor_poses(chain: &SpatialChain, q: &[f64], batch: usize) -> Vec<Vec<f64>> {
+pub(super) fn tensor_poses(chain: &SpatialChain, q: &[f64], batch: usize) -> Vec<Vec<f64>> {
     let device = device();
     let tensor = TensorSpatialChain::with_dtype(chain, &device, DType::F64);
     let qt = Tensor::<2>::from_data(TensorData::new(q.to_vec(), [batch, chain.dof()]), (&device, DType::F64));
@@ -76,18 +76,22 @@ fn tensor_fk_matches_k_on_the_robot_files_and_the_test_arm() {
 /// d/dq of sum(w . p) + sum(V : R) by autodiff against central differences of `SpatialChain::fk`.
 #[test]
 fn tensor_fk_gradient_matches_finite_differences() {
-    let device = device().autodiff();
     let chain = SpatialChain::from_urdf_str(ARM, "test_arm.urdf", "base", "flange")
         .unwrap()
         .with_base([0.1, 0.0, 0.2], [0.0, 0.3, 0.0])
         .with_tool([0.0, 0.05, 0.1], [0.2, 0.0, 0.0]);
+    assert_gradient_matches_finite_differences(&chain, 5);
+}
+
+pub(super) fn assert_gradient_matches_finite_differences(chain: &SpatialChain, seed: u64) {
+    let device = device().autodiff();
     let (batch, n) = (8, chain.dof());
-    let mut rng = Rng::seed_from(5);
-    let q = rows_f64(&chain, &mut rng, batch);
+    let mut rng = Rng::seed_from(seed);
+    let q = rows_f64(chain, &mut rng, batch);
     let weights: Vec<f64> = (0..batch * 12).map(|_| rng.uniform(-1.0, 1.0)).collect();
     let objective =
         |qb: &[f64], wb: &[f64]| -> f64 { pose_row(&chain.fk(qb).unwrap()).iter().zip(wb).map(|(x, w)| x * w).sum() };
-    let tensor = TensorSpatialChain::with_dtype(&chain, &device, DType::F64);
+    let tensor = TensorSpatialChain::with_dtype(chain, &device, DType::F64);
     let qt = Tensor::<2>::from_data(TensorData::new(q.clone(), [batch, n]), (&device, DType::F64)).require_grad();
     let w = |cols: std::ops::Range<usize>| -> Tensor<2> {
         let values: Vec<f64> = (0..batch).flat_map(|b| weights[b * 12..b * 12 + 12][cols.clone()].to_vec()).collect();

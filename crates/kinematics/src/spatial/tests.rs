@@ -89,7 +89,7 @@ pub(super) fn k_tip_in_base(kchain: &k::Chain<f64>, chain: &SpatialChain, q: &[f
     }
 }
 
-fn assert_close(a: &Pose, b: &Pose, tol: f64, what: &str) {
+pub(super) fn assert_close(a: &Pose, b: &Pose, tol: f64, what: &str) {
     for i in 0..3 {
         assert!((a.position[i] - b.position[i]).abs() < tol, "{what}: position {:?} vs {:?}", a.position, b.position);
         for j in 0..3 {
@@ -151,12 +151,17 @@ fn spatial_tool_and_base_frames_compose() {
 #[test]
 fn spatial_jacobian_matches_finite_differences() {
     let chain = arm().with_base([0.1, 0.0, 0.2], [0.0, 0.3, 0.0]).with_tool([0.0, 0.05, 0.1], [0.2, 0.0, 0.0]);
-    let mut rng = Rng::seed_from(3);
+    assert_jacobian_matches_finite_differences(&chain, 3);
+}
+
+/// The geometric Jacobian of `chain` against central differences of its FK at 20 random
+/// in-limit configurations.
+pub(super) fn assert_jacobian_matches_finite_differences(chain: &SpatialChain, seed: u64) {
+    let mut rng = Rng::seed_from(seed);
     let h = 1e-6;
     for _ in 0..20 {
-        let q = random_q(&chain, &mut rng);
+        let q = random_q(chain, &mut rng);
         let jac = chain.jacobian(&q).unwrap();
-        let center = chain.fk(&q).unwrap();
         for c in 0..chain.dof() {
             let (mut qp, mut qm) = (q.clone(), q.clone());
             qp[c] += h;
@@ -170,7 +175,6 @@ fn spatial_jacobian_matches_finite_differences() {
                 assert!((jac[r + 3][c] - w[r] / (2.0 * h)).abs() < 1e-6, "angular row {r} col {c}");
             }
         }
-        assert!(center.position.iter().all(|v| v.is_finite()));
     }
 }
 

@@ -110,3 +110,56 @@ fn spatial_error_malformed_xml() {
     let missing = SpatialChain::from_urdf_file("no_such_dir/arm.urdf", "base", "flange").unwrap_err().to_string();
     assert!(missing.starts_with("no_such_dir/arm.urdf: cannot read") && !missing.contains('\n'), "{missing}");
 }
+
+#[test]
+fn spatial_error_revolute_and_prismatic_joints_without_limits() {
+    let limit = r#"<limit lower="-2.5" upper="2.5" effort="10" velocity="2"/>"#;
+    let (err, msg) = message(&edited(limit, ""), "base", "flange", &["j5"]);
+    assert!(matches!(err, KinematicsError::MissingLimit { .. }) && msg.contains("no <limit> element"), "{msg}");
+    assert!(msg.contains("revolute") && msg.contains("continuous"), "{msg}");
+    let text = edited(limit, r#"<limit upper="2.5" effort="10" velocity="2"/>"#);
+    let (_, msg) = message(&text, "base", "flange", &["j5"]);
+    assert!(msg.contains("no <limit> lower;"), "{msg}");
+    let text = edited(r#"lower="-0.2" upper="0.3""#, "");
+    let (_, msg) = message(&text, "base", "flange", &["j3"]);
+    assert!(msg.contains("prismatic") && msg.contains("lower and upper"), "{msg}");
+    // Off the path it does not matter, and a continuous joint needs none.
+    assert_eq!(SpatialChain::from_urdf_str(&edited(limit, ""), FILE, "base", "l4").unwrap().dof(), 4);
+}
+
+#[test]
+fn spatial_error_xacro_files_are_named() {
+    let declared = ARM.replacen(
+        r#"<robot name="test_arm">"#,
+        r#"<robot name="test_arm" xmlns:xacro="http://www.ros.org/wiki/xacro">"#,
+        1,
+    );
+    let macro_call = edited("</robot>", r#"<xacro:include filename="$(find arm)/urdf/gripper.xacro"/></robot>"#);
+    let expression = edited(r#"rpy="-1.5708 0.2 0""#, r#"rpy="${-pi/2} 0.2 0""#);
+    for text in [declared, macro_call, expression] {
+        let (err, msg) = message(&text, "base", "flange", &[]);
+        assert!(matches!(err, KinematicsError::Xacro { .. }) && msg.contains("run xacro first"), "{msg}");
+    }
+}
+
+#[test]
+fn spatial_error_mimic_tags_that_cannot_be_followed() {
+    let j3 = r#"<axis xyz="1 0 0"/><limit lower="-0.2" upper="0.3" effort="10" velocity="0.5"/>"#;
+    let mimic = |of: &str, extra: &str| edited(j3, &format!(r#"{j3}<mimic joint="{of}" multiplier="2"/>{extra}"#));
+    let (err, _) = message(&mimic("j9", ""), "base", "flange", &["j3", "j9"]);
+    assert!(matches!(err, KinematicsError::MimicUnknown { .. }));
+    // j3 follows j2 and j2 follows j3.
+    let text = mimic("j2", "").replacen(
+        r#"<limit lower="-2.0" upper="2.0" effort="10" velocity="2"/>"#,
+        r#"<limit lower="-2.0" upper="2.0" effort="10" velocity="2"/><mimic joint="j3"/>"#,
+        1,
+    );
+    let (err, _) = message(&text, "base", "flange", &["j2"]);
+    assert!(matches!(err, KinematicsError::MimicLoop { .. }));
+    // j3 = 2 j1 within [-0.2, 0.3] needs j1 in [-0.1, 0.15]; j1 limited to [1, 2.9] has none.
+    let text = mimic("j1", "").replacen(r#"lower="-2.9" upper="2.9""#, r#"lower="1" upper="2.9""#, 1);
+    let (err, _) = message(&text, "base", "flange", &["j3", "j1"]);
+    assert!(matches!(err, KinematicsError::MimicLimits { .. }));
+    let limits = SpatialChain::from_urdf_str(&mimic("j1", ""), FILE, "base", "flange").unwrap().position_limits();
+    assert_eq!(limits[0], (-0.1, 0.15));
+}

@@ -1,11 +1,15 @@
 //! Loading a [`SpatialChain`] from URDF text through `urdf-rs`, walking parent links from the
-//! tip back to the base. Meshes, materials, inertials and everything else kinematics does not
-//! need are ignored; `mimic` tags are ignored too (a mimic joint on the path is an independent dof).
+//! tip back to the base. Meshes, materials, inertials, transmissions, `gazebo` and
+//! `ros2_control` tags and everything else kinematics does not need are ignored. A `<mimic>`
+//! joint on the path follows its source ([`super::mimic`]). Refused, each naming the file: a
+//! xacro file (run xacro first), and a revolute or prismatic joint on the path without a
+//! `<limit>` or its `lower` and `upper` (`urdf-rs` would read them as 0, a locked joint).
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::chain::{JointKind, SpatialChain, SpatialJoint};
+use super::mimic::Mimic;
 use crate::error::KinematicsError;
 
 impl SpatialChain {
@@ -21,12 +25,17 @@ impl SpatialChain {
     /// Parses URDF `text` and builds the chain from `base_link` down to `tip_link`; `file` names
     /// the text in error messages.
     pub fn from_urdf_str(text: &str, file: &str, base_link: &str, tip_link: &str) -> Result<Self, KinematicsError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| KinematicsError::MalformedUrdf {
-            file: file.to_string(),
-            message: one_line(&e.to_string()),
-        })?;
+        let malformed = |message: String| KinematicsError::MalformedUrdf { file: file.to_string(), message };
+        let element = text.parse::<xml::Element>();
+        if is_xacro(text, element.as_ref().ok()) {
+            return Err(KinematicsError::Xacro { file: file.to_string() });
+        }
+        let element = element.map_err(|e| malformed(one_line(&e.to_string())))?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| malformed(one_line(&e.to_string())))?;
         let path = joint_path(&robot, file, base_link, tip_link)?;
-        let joints = path.into_iter().map(|j| convert_joint(file, j)).collect::<Result<Vec<_>, _>>()?;
+        let limits = written_limits(&element);
+        let joints =
+            path.into_iter().map(|j| convert_joint(file, &robot, j, &limits)).collect::<Result<Vec<_>, _>>()?;
         Self::from_joints(file, joints)
     }
 }
@@ -77,7 +86,62 @@ fn joint_path<'a>(
     Ok(path)
 }
 
-fn convert_joint(file: &str, joint: &urdf_rs::Joint) -> Result<SpatialJoint, KinematicsError> {
+/// True for a xacro file: the xacro namespace or a `xacro:` element, or a `${...}` expression
+/// in an attribute (text a URDF reader would take for a number or a name).
+fn is_xacro(text: &str, root: Option<&xml::Element>) -> bool {
+    fn expressions(e: &xml::Element) -> bool {
+        e.attributes.values().any(|v| v.contains("${"))
+            || e.children.iter().any(|c| matches!(c, xml::Xml::ElementNode(child) if expressions(child)))
+    }
+    text.contains("xmlns:xacro") || text.contains("<xacro:") || root.is_some_and(expressions)
+}
+
+/// Per joint name: which of `<limit>`'s `lower` and `upper` the file writes (`None`: no `<limit>`).
+fn written_limits(root: &xml::Element) -> HashMap<String, Option<(bool, bool)>> {
+    root.get_children("joint", None)
+        .filter_map(|joint| {
+            let limit = joint
+                .get_child("limit", None)
+                .map(|l| (l.get_attribute("lower", None).is_some(), l.get_attribute("upper", None).is_some()));
+            Some((joint.get_attribute("name", None)?.to_string(), limit))
+        })
+        .collect()
+}
+
+/// `joint`'s `<mimic>` followed through the file's joints to the joint that moves them all:
+/// `q_joint = multiplier * q_source + offset`.
+fn final_mimic(file: &str, robot: &urdf_rs::Robot, joint: &urdf_rs::Joint) -> Result<Option<Mimic>, KinematicsError> {
+    let Some(first) = &joint.mimic else { return Ok(None) };
+    let (mut multiplier, mut offset) = (1.0, 0.0);
+    let mut next = first;
+    let mut seen = vec![joint.name.as_str()];
+    loop {
+        (multiplier, offset) =
+            (multiplier * next.multiplier.unwrap_or(1.0), multiplier * next.offset.unwrap_or(0.0) + offset);
+        let Some(source) = robot.joints.iter().find(|j| j.name == next.joint) else {
+            return Err(KinematicsError::MimicUnknown {
+                file: file.to_string(),
+                joint: joint.name.clone(),
+                source_joint: next.joint.clone(),
+            });
+        };
+        if seen.contains(&source.name.as_str()) {
+            return Err(KinematicsError::MimicLoop { file: file.to_string(), joint: joint.name.clone() });
+        }
+        seen.push(&source.name);
+        match &source.mimic {
+            Some(m) => next = m,
+            None => return Ok(Some(Mimic { joint: source.name.clone(), multiplier, offset })),
+        }
+    }
+}
+
+fn convert_joint(
+    file: &str,
+    robot: &urdf_rs::Robot,
+    joint: &urdf_rs::Joint,
+    written: &HashMap<String, Option<(bool, bool)>>,
+) -> Result<SpatialJoint, KinematicsError> {
     use urdf_rs::JointType as U;
     let kind = match joint.joint_type {
         U::Revolute => JointKind::Revolute,
@@ -92,8 +156,27 @@ fn convert_joint(file: &str, joint: &urdf_rs::Joint) -> Result<SpatialJoint, Kin
             });
         }
     };
-    let limits =
-        matches!(kind, JointKind::Revolute | JointKind::Prismatic).then_some((joint.limit.lower, joint.limit.upper));
+    let limited = matches!(kind, JointKind::Revolute | JointKind::Prismatic);
+    if limited {
+        let missing = match written.get(&joint.name).copied().flatten() {
+            None => Some("element"),
+            Some((false, false)) => Some("lower and upper"),
+            Some((false, true)) => Some("lower"),
+            Some((true, false)) => Some("upper"),
+            Some((true, true)) => None,
+        };
+        if let Some(missing) = missing {
+            let kind = if kind == JointKind::Revolute { "revolute" } else { "prismatic" };
+            return Err(KinematicsError::MissingLimit {
+                file: file.to_string(),
+                joint: joint.name.clone(),
+                kind,
+                missing,
+            });
+        }
+    }
+    let limits = limited.then_some((joint.limit.lower, joint.limit.upper));
+    let mimic = final_mimic(file, robot, joint)?;
     Ok(SpatialJoint {
         name: joint.name.clone(),
         kind,
@@ -102,6 +185,7 @@ fn convert_joint(file: &str, joint: &urdf_rs::Joint) -> Result<SpatialJoint, Kin
         axis: joint.axis.xyz.0,
         limits,
         velocity_limit: joint.limit.velocity,
+        mimic,
     })
 }
 

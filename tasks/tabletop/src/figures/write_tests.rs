@@ -65,6 +65,8 @@ fn records(run: &Run) -> (StudentEval, VaeRecord, BTreeMap<String, TransferRecor
         unreachable_pairs: 4,
         steering_phase: None,
         own_state_rounds: vec![],
+        ready: vec![0.0; 6],
+        found_ready: None,
         final_loss: 0.01,
         loss: vec![1.0, 0.1, 0.01],
         position_mm: vec![30.0, 5.0, 2.0],

@@ -20,6 +20,11 @@ pub struct ExpertRecord {
     pub seconds: f64,
     /// The expert's steps that met a velocity or a position limit.
     pub limit_events: usize,
+    /// The teacher's ready posture (rad), and how it was found when its table gave none.
+    #[serde(default)]
+    pub ready: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub found_ready: Option<crate::ready::FoundReady>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -48,7 +53,14 @@ pub fn gen_expert(run: &Run) -> Result<ExpertRecord> {
     let start = Instant::now();
     let (data, limit_events) = make_dataset(run, arm)?;
     data.save(&run.ctx.dir.dataset(&arm.name))?;
-    let record = ExpertRecord { robot: arm.name.clone(), samples: data.len(), seconds: seconds(start), limit_events };
+    let record = ExpertRecord {
+        robot: arm.name.clone(),
+        samples: data.len(),
+        seconds: seconds(start),
+        limit_events,
+        ready: arm.ready.clone(),
+        found_ready: arm.found_ready.clone(),
+    };
     run.ctx.save_record("expert", &record)?;
     Ok(record)
 }

@@ -35,6 +35,11 @@ pub struct TransferRecord {
     /// the curves.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub own_state_rounds: Vec<OwnStateRound>,
+    /// The student's ready posture (rad), and how it was found when its table gave none.
+    #[serde(default)]
+    pub ready: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub found_ready: Option<crate::ready::FoundReady>,
     pub final_loss: f64,
     /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
     /// the horizon.
@@ -119,6 +124,8 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
         unreachable_pairs,
         steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
         own_state_rounds,
+        ready: run.arms.student(name)?.ready.clone(),
+        found_ready: run.arms.student(name)?.found_ready.clone(),
         final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
         loss: history.iter().map(|r| r.loss).collect(),
         position_mm: history.iter().map(|r| r.part(POSITION_MM)).collect(),
