@@ -134,9 +134,12 @@ fn spatial_error_xacro_files_are_named() {
         r#"<robot name="test_arm" xmlns:xacro="http://www.ros.org/wiki/xacro">"#,
         1,
     );
+    // The declaration alone is no xacro: processed files keep it.
+    assert_eq!(SpatialChain::from_urdf_str(&declared, FILE, "base", "flange").unwrap().dof(), 6);
     let macro_call = edited("</robot>", r#"<xacro:include filename="$(find arm)/urdf/gripper.xacro"/></robot>"#);
     let expression = edited(r#"rpy="-1.5708 0.2 0""#, r#"rpy="${-pi/2} 0.2 0""#);
-    for text in [declared, macro_call, expression] {
+    let argument = edited(r#"xyz="0.02 0.05 0.2""#, r#"xyz="$(arg x) 0.05 0.2""#);
+    for text in [macro_call, expression, argument] {
         let (err, msg) = message(&text, "base", "flange", &[]);
         assert!(matches!(err, KinematicsError::Xacro { .. }) && msg.contains("run xacro first"), "{msg}");
     }

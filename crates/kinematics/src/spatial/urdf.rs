@@ -86,14 +86,15 @@ fn joint_path<'a>(
     Ok(path)
 }
 
-/// True for a xacro file: the xacro namespace or a `xacro:` element, or a `${...}` expression
-/// in an attribute (text a URDF reader would take for a number or a name).
+/// True for a xacro file: a `xacro:` element, or a `${...}` or `$(...)` expression in an
+/// attribute (text a URDF reader would take for a number or a name). The namespace declaration
+/// alone is not enough: processed files and the makers' own often keep it.
 fn is_xacro(text: &str, root: Option<&xml::Element>) -> bool {
     fn expressions(e: &xml::Element) -> bool {
-        e.attributes.values().any(|v| v.contains("${"))
+        e.attributes.values().any(|v| v.contains("${") || v.contains("$("))
             || e.children.iter().any(|c| matches!(c, xml::Xml::ElementNode(child) if expressions(child)))
     }
-    text.contains("xmlns:xacro") || text.contains("<xacro:") || root.is_some_and(expressions)
+    text.contains("<xacro:") || root.is_some_and(expressions)
 }
 
 /// Per joint name: which of `<limit>`'s `lower` and `upper` the file writes (`None`: no `<limit>`).
