@@ -9,10 +9,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_kinematics::{Pose, SpatialChain, SpatialIkOptions, SpatialIkTarget};
+use tsl_kinematics::{Pose, SpatialChain};
 use tsl_rng::Rng;
 
 use crate::limits::ArmMotion;
+pub use crate::placing::Placed;
+use crate::placing::place_on;
 use crate::ready::{FoundReady, find_ready};
 use crate::region::TableRegion;
 
@@ -57,12 +59,6 @@ pub struct SpatialArm {
     pub found_ready: Option<FoundReady>,
     pub posture_noise: f64,
     pub motion: ArmMotion,
-}
-
-/// Whether an IK solve met its tolerances.
-pub struct Placed {
-    pub q: Vec<f64>,
-    pub converged: bool,
 }
 
 impl SpatialArm {
@@ -191,24 +187,4 @@ impl SpatialArm {
             })
             .fold(0.0, f64::max)
     }
-}
-
-/// IK of `chain` onto `target` from `start` within `max_iterations`, pulled towards `rest` in
-/// the null space, to 1e-7 m and rad.
-pub(crate) fn place_on(
-    chain: &SpatialChain,
-    target: &Pose,
-    start: &[f64],
-    rest: &[f64],
-    max_iterations: usize,
-) -> Placed {
-    let options = SpatialIkOptions {
-        max_iterations,
-        position_tolerance: 1e-7,
-        orientation_tolerance: 1e-7,
-        posture: Some((rest.to_vec(), vec![1.0; chain.dof()], 0.1)),
-        ..SpatialIkOptions::default()
-    };
-    let solution = chain.ik(&SpatialIkTarget::pose(*target), start, &options).expect("q has the arm's dof");
-    Placed { q: solution.q, converged: solution.converged }
 }

@@ -28,6 +28,7 @@ pub mod live;
 #[cfg(test)]
 mod live_tests;
 pub mod own_states;
+mod placing;
 pub mod pose_loss;
 pub mod ready;
 pub mod region;

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use tsl_kinematics::SpatialChain;
 use tsl_rng::Rng;
 
-use crate::arm::place_on;
+use crate::placing::place_on;
 use crate::region::TableRegion;
 
 /// IK starts tried.
@@ -97,10 +97,19 @@ fn limit_margin(chain: &SpatialChain, q: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
-    /// The region of the shipped small config.
+    /// The shipped configs' region (written out: loading a config would import the arms, which
+    /// import this file).
     fn region() -> TableRegion {
-        let path = crate::task_tests::config_path();
-        tsl_pipeline::settings::Loaded::<crate::Config>::load(&path).unwrap().config.region
+        TableRegion {
+            inner_radius: 0.45,
+            outer_radius: 0.70,
+            angle_min_deg: -45.0,
+            angle_max_deg: 45.0,
+            table_z: 0.0,
+            height: 0.15,
+            yaw_deg: 0.0,
+            dt: 0.05,
+        }
     }
 
     fn robot(file: &str, base: &str, tip: &str, tool: f64) -> SpatialChain {

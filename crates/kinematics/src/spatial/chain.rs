@@ -1,7 +1,7 @@
 //! [`SpatialChain`]: joints, validation, forward kinematics and the geometric Jacobian.
 
 use super::math::{Pose, V3, cross, mat_vec, norm, rot_axis_angle, scale, sub};
-use super::mimic::{Coupling, Mimic};
+use super::mimic::{Coupling, Mimic, PathJoint};
 use crate::error::KinematicsError;
 
 /// How a joint moves its child link.
@@ -91,11 +91,9 @@ impl SpatialChain {
                 acc = Pose::IDENTITY;
             }
         }
-        let path: Vec<&SpatialJoint> = movable.iter().map(|&i| &joints[i]).collect();
+        let path = path_joints(&joints, &movable);
         let coupling = Coupling::new(source, &path)?;
-        let own: Vec<(f64, f64)> =
-            path.iter().map(|j| j.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY))).collect();
-        let limits = coupling.dof_limits(source, &path, &own)?;
+        let limits = coupling.dof_limits(source, &path)?;
         Ok(Self { joints, movable, coupling, limits, segments, tail: acc, tool: Pose::IDENTITY, base: Pose::IDENTITY })
     }
 
@@ -142,8 +140,7 @@ impl SpatialChain {
     /// Top speed per dof (URDF `velocity`, rad/s or m/s), tightened so that no mimic joint it
     /// drives exceeds its own.
     pub fn velocity_limits(&self) -> Vec<f64> {
-        let path: Vec<&SpatialJoint> = self.movable.iter().map(|&i| &self.joints[i]).collect();
-        self.coupling.dof_velocity_limits(&path)
+        self.coupling.dof_velocity_limits(&path_joints(&self.joints, &self.movable))
     }
 
     /// Every movable joint's value on the path (mimic joints included) for the dof values `q`.
@@ -218,6 +215,22 @@ impl SpatialChain {
         }
         jac
     }
+}
+
+/// The movable joints `movable` of `joints` as the coupling sees them.
+fn path_joints<'a>(joints: &'a [SpatialJoint], movable: &[usize]) -> Vec<PathJoint<'a>> {
+    movable
+        .iter()
+        .map(|&i| {
+            let j = &joints[i];
+            PathJoint {
+                name: &j.name,
+                mimic: j.mimic.as_ref(),
+                limits: j.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY)),
+                velocity_limit: j.velocity_limit,
+            }
+        })
+        .collect()
 }
 
 fn check_joint(source: &str, joint: &SpatialJoint) -> Result<(), KinematicsError> {

@@ -10,7 +10,6 @@
 
 use std::collections::HashMap;
 
-use super::chain::SpatialJoint;
 use crate::error::KinematicsError;
 
 /// `<mimic joint multiplier offset>`: this joint's value is `multiplier * q_joint + offset`.
@@ -19,6 +18,16 @@ pub struct Mimic {
     pub joint: String,
     pub multiplier: f64,
     pub offset: f64,
+}
+
+/// What the coupling needs of one movable joint on the path.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PathJoint<'a> {
+    pub name: &'a str,
+    pub mimic: Option<&'a Mimic>,
+    /// `(-inf, inf)` for a joint without limits.
+    pub limits: (f64, f64),
+    pub velocity_limit: f64,
 }
 
 /// How one movable joint on the path takes its value from `q`.
@@ -41,7 +50,7 @@ pub(super) struct Coupling {
 
 impl Coupling {
     /// The drives of `movable` (the path's movable joints, in order); `source` names the file.
-    pub(super) fn new(source: &str, movable: &[&SpatialJoint]) -> Result<Self, KinematicsError> {
+    pub(super) fn new(source: &str, movable: &[PathJoint<'_>]) -> Result<Self, KinematicsError> {
         let roots =
             movable.iter().enumerate().map(|(k, _)| root_of(source, movable, k)).collect::<Result<Vec<_>, _>>()?;
         // Joints on the path that follow the same joint off it: the first stands for that joint,
@@ -83,16 +92,15 @@ impl Coupling {
         self.drives.iter().map(|d| d.multiplier * q[d.dof] + d.offset).collect()
     }
 
-    /// The range of each independent joint that keeps every joint it drives within its own
-    /// `limits` (one per movable joint, `(-inf, inf)` for none); `movable` names them in errors.
+    /// The range of each independent joint that keeps every joint it drives within its own limits.
     pub(super) fn dof_limits(
         &self,
         source: &str,
-        movable: &[&SpatialJoint],
-        limits: &[(f64, f64)],
+        movable: &[PathJoint<'_>],
     ) -> Result<Vec<(f64, f64)>, KinematicsError> {
         let mut out = vec![(f64::NEG_INFINITY, f64::INFINITY); self.independent.len()];
-        for (k, (d, &(lo, hi))) in self.drives.iter().zip(limits).enumerate() {
+        for (k, (d, joint)) in self.drives.iter().zip(movable).enumerate() {
+            let (lo, hi) = joint.limits;
             if d.multiplier == 0.0 {
                 continue;
             }
@@ -103,8 +111,8 @@ impl Coupling {
             if range.0 > range.1 {
                 return Err(KinematicsError::MimicLimits {
                     file: source.to_string(),
-                    joint: movable[k].name.clone(),
-                    driver: movable[self.independent[d.dof]].name.clone(),
+                    joint: movable[k].name.to_string(),
+                    driver: movable[self.independent[d.dof]].name.to_string(),
                 });
             }
         }
@@ -112,7 +120,7 @@ impl Coupling {
     }
 
     /// Each independent joint's top speed: its own, and every joint it drives at its own.
-    pub(super) fn dof_velocity_limits(&self, movable: &[&SpatialJoint]) -> Vec<f64> {
+    pub(super) fn dof_velocity_limits(&self, movable: &[PathJoint<'_>]) -> Vec<f64> {
         let mut out = vec![f64::INFINITY; self.independent.len()];
         for (d, joint) in self.drives.iter().zip(movable) {
             if d.multiplier != 0.0 {
@@ -142,17 +150,17 @@ enum Root<'a> {
     OffPath { joint: &'a str, multiplier: f64, offset: f64 },
 }
 
-fn root_of<'a>(source: &str, movable: &[&'a SpatialJoint], k: usize) -> Result<Root<'a>, KinematicsError> {
+fn root_of<'a>(source: &str, movable: &[PathJoint<'a>], k: usize) -> Result<Root<'a>, KinematicsError> {
     let (mut root, mut multiplier, mut offset) = (k, 1.0, 0.0);
     let mut seen = vec![k];
-    while let Some(m) = &movable[root].mimic {
+    while let Some(m) = movable[root].mimic {
         // q_k = multiplier * q_root + offset, and q_root = m.multiplier * q_next + m.offset.
         let (next_multiplier, next_offset) = (multiplier * m.multiplier, multiplier * m.offset + offset);
         let Some(next) = movable.iter().position(|j| j.name == m.joint) else {
             return Ok(Root::OffPath { joint: m.joint.as_str(), multiplier: next_multiplier, offset: next_offset });
         };
         if seen.contains(&next) {
-            return Err(KinematicsError::MimicLoop { file: source.to_string(), joint: movable[k].name.clone() });
+            return Err(KinematicsError::MimicLoop { file: source.to_string(), joint: movable[k].name.to_string() });
         }
         seen.push(next);
         (root, multiplier, offset) = (next, next_multiplier, next_offset);
