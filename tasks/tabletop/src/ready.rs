@@ -97,19 +97,8 @@ fn limit_margin(chain: &SpatialChain, q: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
-    /// The shipped configs' region (written out: loading a config would import the arms, which
-    /// import this file).
     fn region() -> TableRegion {
-        TableRegion {
-            inner_radius: 0.45,
-            outer_radius: 0.70,
-            angle_min_deg: -45.0,
-            angle_max_deg: 45.0,
-            table_z: 0.0,
-            height: 0.15,
-            yaw_deg: 0.0,
-            dt: 0.05,
-        }
+        TableRegion::shipped()
     }
 
     fn robot(file: &str, base: &str, tip: &str, tool: f64) -> SpatialChain {

@@ -28,6 +28,21 @@ pub struct TableRegion {
 }
 
 impl TableRegion {
+    /// The shipped configs' region, for tests that need one without loading a config.
+    #[cfg(test)]
+    pub(crate) fn shipped() -> Self {
+        TableRegion {
+            inner_radius: 0.45,
+            outer_radius: 0.70,
+            angle_min_deg: -45.0,
+            angle_max_deg: 45.0,
+            table_z: 0.0,
+            height: 0.15,
+            yaw_deg: 0.0,
+            dt: 0.05,
+        }
+    }
+
     /// A description of the first thing wrong, naming the field.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
     pub fn validate(&self) -> Result<(), String> {

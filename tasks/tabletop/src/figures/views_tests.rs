@@ -10,16 +10,7 @@ use crate::config::{Arms, Config};
 use crate::region::TableRegion;
 
 fn region() -> TableRegion {
-    TableRegion {
-        inner_radius: 0.45,
-        outer_radius: 0.7,
-        angle_min_deg: -45.0,
-        angle_max_deg: 45.0,
-        table_z: 0.0,
-        height: 0.15,
-        yaw_deg: 0.0,
-        dt: 0.05,
-    }
+    TableRegion::shipped()
 }
 
 /// The pixel points of the `k`-th polyline drawn with `stroke`.
