@@ -33,12 +33,19 @@ fn tabletop_run_writes_the_contract_and_is_reproducible() {
         }
         let steering = &s["steering"];
         assert!(steering["all_position_ratio_final"]["p50"].as_f64().is_some(), "{student}: steering");
-        // The limit events' share is over every steered joint step of the student.
+        // The limit events' shares: over every steered joint step of the student, and over the
+        // in-region paths' (whose events are part of all paths').
         let dof = if student == "ur5e" { 6.0 } else { 7.0 };
-        let joint_steps = steering["samples"].as_f64().unwrap() * steering["steps"].as_f64().unwrap() * dof;
-        let share = steering["limit_event_share"].as_f64().unwrap();
-        let events = steering["limit_violations"].as_f64().unwrap();
-        assert!((share - events / joint_steps).abs() < 1e-12, "{student}: share {share}, {events} of {joint_steps}");
+        let steps = steering["samples"].as_f64().unwrap() * steering["steps"].as_f64().unwrap() * dof;
+        let (share, events) =
+            (steering["all_limit_event_share"].as_f64().unwrap(), steering["limit_violations"].as_f64().unwrap());
+        assert!((share - events / steps).abs() < 1e-12, "{student}: share {share}, {events} of {steps}");
+        let inside = &steering["limit_events"];
+        let inside_events = inside["velocity"].as_f64().unwrap() + inside["position"].as_f64().unwrap();
+        let inside_steps = steps * steering["in_region_share"].as_f64().unwrap();
+        let inside_share = steering["limit_event_share"].as_f64().unwrap();
+        assert!(inside_events <= events, "{student}: {inside_events} in region of {events}");
+        assert!((inside_share - inside_events / inside_steps.max(1.0)).abs() < 1e-9, "{student}: {inside_share}");
         let (ours, random) =
             (s["position_mm"]["p50"].as_f64().unwrap(), s["random_init"]["position_mm"]["p50"].as_f64().unwrap());
         assert!(ours * 3.0 < random, "{student}: TSL p50 {ours} mm vs random init {random} mm");
@@ -64,7 +71,7 @@ fn tabletop_run_writes_the_contract_and_is_reproducible() {
 /// ros2_control tags, package:// meshes and a gripper of mimic joints), given only its four keys:
 /// the stage finds its ready posture and records it, and its student beats its random init.
 #[test]
-fn an_arm_given_only_its_four_keys_runs_end_to_end_and_beats_random_init() {
+fn an_arm_given_only_its_four_keys_runs_end_to_end_and_beats_random_init_and_standing_still() {
     let dir = scratch("tabletop-untuned");
     let text = std::fs::read_to_string(common::root().join(CONFIG)).unwrap();
     let (start, end) = (text.find("[students.ur5e]").unwrap(), text.find("[steering]").unwrap());
@@ -91,5 +98,7 @@ fn an_arm_given_only_its_four_keys_runs_end_to_end_and_beats_random_init() {
     let (ours, random) =
         (s["position_mm"]["p50"].as_f64().unwrap(), s["random_init"]["position_mm"]["p50"].as_f64().unwrap());
     assert!(ours * 20.0 < random, "TSL p50 {ours} mm vs random init {random} mm");
+    let still = s["never_moving"]["position_mm"]["p50"].as_f64().unwrap();
+    assert!(ours * 5.0 < still, "TSL p50 {ours} mm vs a student that never moves {still} mm");
     assert_eq!(s["limit_violations"].as_u64(), Some(0), "{s}");
 }

@@ -30,6 +30,9 @@ pub struct DriftReport {
     pub position_events: usize,
     /// Starts whose student IK missed the teacher's pose (they start apart).
     pub unreachable_starts: usize,
+    /// The errors of a student that never moves: its start against the teacher's end, per sample.
+    pub still_position_m: Vec<f64>,
+    pub still_orientation_rad: Vec<f64>,
     pub examples: Vec<PoseExample>,
 }
 
@@ -91,6 +94,8 @@ pub fn evaluate_drift(
         velocity_events,
         position_events,
         unreachable_starts,
+        still_position_m: Vec::with_capacity(samples),
+        still_orientation_rad: Vec::with_capacity(samples),
         examples: Vec::new(),
     };
     for b in 0..samples {
@@ -99,6 +104,9 @@ pub fn evaluate_drift(
         let distance = (0..3).map(|i| (et.position[i] - es.position[i]).powi(2)).sum::<f64>().sqrt();
         report.position_m.push(distance);
         report.orientation_rad.push(geodesic_angle(&et.rotation, &es.rotation));
+        let still = task.student.pose(&sp[0][b * ns..(b + 1) * ns]);
+        report.still_position_m.push((0..3).map(|i| (et.position[i] - still.position[i]).powi(2)).sum::<f64>().sqrt());
+        report.still_orientation_rad.push(geodesic_angle(&et.rotation, &still.rotation));
         if b < keep_examples {
             report.examples.push(PoseExample {
                 teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),

@@ -58,6 +58,14 @@ impl ArmMotion {
         (limited, a.abs() > 1.0, limited != next)
     }
 
+    /// The velocity and position events of one step of `action` from `q`.
+    pub fn events(&self, q: &[f64], action: &[f32]) -> (usize, usize) {
+        (0..q.len()).fold((0, 0), |(v, p), j| {
+            let (_, velocity, position) = self.joint_step(j, q[j], action[j]);
+            (v + usize::from(velocity), p + usize::from(position))
+        })
+    }
+
     /// The action of joint speeds `qdot` (each over its joint's velocity limit).
     pub fn action_of(&self, qdot: &[f64]) -> Vec<f64> {
         qdot.iter().zip(&self.speed).map(|(v, s)| v / s).collect()

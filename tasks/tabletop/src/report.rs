@@ -12,10 +12,10 @@ fn cells(p: &Percentiles, digits: usize) -> [String; 4] {
 }
 
 /// One decoder's position row: mm and / the teacher's reach (p50, p90, p99, max each).
-fn position_row(label: &str, s: &PoseStats) -> Vec<String> {
+fn position_row(label: &str, mm: &Percentiles, ratio: &Percentiles) -> Vec<String> {
     let mut row = vec![label.to_string()];
-    row.extend(cells(&s.position_mm, 2));
-    row.extend(cells(&s.position_ratio, 5));
+    row.extend(cells(mm, 2));
+    row.extend(cells(ratio, 5));
     row
 }
 
@@ -47,13 +47,16 @@ fn ratio_row(label: &str, p: Option<&Percentiles>) -> Vec<String> {
 
 fn steering_block(page: &mut Report, st: &SteeringSummary, dt: f64) {
     page.paragraph(&format!(
-        "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} paths; {:.0} % of them keep the teacher's gripper over the region throughout (the in-region paths). {} limit violations of the TSL student ({:.3} % of its joint steps).",
+        "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} paths; {:.0} % of them keep the teacher's gripper over the region throughout (the in-region paths). Limit events of the TSL student on the in-region paths: {} velocity, {} position ({:.3} % of their joint steps); on all paths {} ({:.3} %).",
         st.steps,
         st.steps as f64 * dt,
         st.samples,
         100.0 * st.in_region_share,
+        st.limit_events.velocity,
+        st.limit_events.position,
+        100.0 * st.limit_event_share,
         st.limit_violations,
-        100.0 * st.limit_event_share
+        100.0 * st.all_limit_event_share
     ));
     let mut rows = vec![
         ratio_row("TSL student, in-region paths", st.position_ratio_final.as_ref()),
@@ -81,7 +84,9 @@ fn student_block(page: &mut Report, name: &str, s: &StudentSummary, dt: f64) {
     if let Some(d) = &s.direct_vae {
         decoders.push(("direct VAE (own latent space)", d));
     }
-    let rows: Vec<_> = decoders.iter().map(|(label, p)| position_row(label, p)).collect();
+    let mut rows: Vec<_> =
+        decoders.iter().map(|(label, p)| position_row(label, &p.position_mm, &p.position_ratio)).collect();
+    rows.push(position_row("never moving", &s.never_moving.position_mm, &s.never_moving.position_ratio));
     page.table(&POSITION_HEADER, &rows);
     let rows: Vec<_> = decoders.iter().map(|(label, p)| orientation_row(label, p)).collect();
     page.table(&ORIENTATION_HEADER, &rows);

@@ -1,6 +1,6 @@
 //! `summary.json`: the run's numbers in the shape other tools read (the output contract:
 //! `students.NAME.{position_mm, position_ratio, orientation_deg, steering, limit_violations,
-//! random_init, direct_vae}`).
+//! random_init, never_moving, direct_vae}`).
 
 use std::collections::BTreeMap;
 
@@ -55,6 +55,26 @@ pub struct PoseStats {
     pub unreachable_starts: usize,
 }
 
+/// The errors of a student that never moves (its start against the teacher's end): what a
+/// decoder must beat to have learnt to move at all.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StillStats {
+    pub position_mm: Percentiles,
+    pub position_ratio: Percentiles,
+    pub orientation_deg: Percentiles,
+}
+
+impl StillStats {
+    pub fn new(report: &DriftReport, reach: f64) -> Result<Self> {
+        let (mm, ratio, deg) = scaled(&report.still_position_m, &report.still_orientation_rad, reach);
+        Ok(Self {
+            position_mm: percentiles(&mm)?,
+            position_ratio: percentiles(&ratio)?,
+            orientation_deg: percentiles(&deg)?,
+        })
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LimitEvents {
     pub velocity: usize,
@@ -89,6 +109,7 @@ pub struct StudentSummary {
     #[serde(flatten)]
     pub tsl: PoseStats,
     pub random_init: PoseStats,
+    pub never_moving: StillStats,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub direct_vae: Option<PoseStats>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
@@ -111,10 +132,13 @@ pub struct SteeringSummary {
     pub orientation_deg_final: Option<Percentiles>,
     /// Over all paths.
     pub all_position_ratio_final: Percentiles,
-    pub limit_violations: usize,
-    /// `limit_violations` over the student's joint steps of every steered path.
-    #[serde(default)]
+    /// The TSL student's limit events over the in-region paths, and their share of those paths'
+    /// joint steps (the steering bar's measure).
+    pub limit_events: LimitEvents,
     pub limit_event_share: f64,
+    /// Its limit events over all paths, and their share of all joint steps.
+    pub limit_violations: usize,
+    pub all_limit_event_share: f64,
     pub random_init_position_ratio_final: Option<Percentiles>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub direct_vae_position_ratio_final: Option<Percentiles>,
@@ -135,6 +159,8 @@ impl SteeringSummary {
         };
         let (_, ratio, deg) = scaled(&tsl.position_m, &tsl.orientation_rad, reach);
         let inside_deg = tsl.in_region_only(&deg);
+        let (velocity, position, inside_steps) = tsl.events_where(|inside| inside);
+        let (all_velocity, all_position, all_steps) = tsl.events_where(|_| true);
         Ok(Self {
             steps,
             samples: tsl.position_m.len(),
@@ -142,8 +168,10 @@ impl SteeringSummary {
             position_ratio_final: in_region(tsl)?,
             orientation_deg_final: if inside_deg.is_empty() { None } else { Some(percentiles(&inside_deg)?) },
             all_position_ratio_final: percentiles(&ratio)?,
-            limit_violations: tsl.velocity_events + tsl.position_events,
-            limit_event_share: (tsl.velocity_events + tsl.position_events) as f64 / tsl.joint_steps.max(1) as f64,
+            limit_events: LimitEvents { velocity, position },
+            limit_event_share: (velocity + position) as f64 / inside_steps.max(1) as f64,
+            limit_violations: all_velocity + all_position,
+            all_limit_event_share: (all_velocity + all_position) as f64 / all_steps.max(1) as f64,
             random_init_position_ratio_final: in_region(random_init)?,
             direct_vae_position_ratio_final: direct.map(in_region).transpose()?.flatten(),
         })

@@ -10,7 +10,7 @@ use tsl_pipeline::settings::Loaded;
 use crate::config::{Arms, Config};
 use crate::drift::{DriftReport, PoseExample};
 use crate::stages::{Context, DecoderEval, Run, StudentEval, TransferRecord, VaeRecord};
-use crate::summary::{PoseStats, StudentSummary, Summary, TeacherSummary, Timings};
+use crate::summary::{PoseStats, StillStats, StudentSummary, Summary, TeacherSummary, Timings};
 
 fn run(out: &Path) -> Run {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tabletop-small.toml");
@@ -30,6 +30,8 @@ fn drift(run: &Run, scale: f64, n: usize) -> DriftReport {
         velocity_events: 0,
         position_events: 3,
         unreachable_starts: 1,
+        still_position_m: (0..n).map(|i| 0.05 + scale * i as f64 / n as f64).collect(),
+        still_orientation_rad: vec![0.02; n],
         examples: vec![PoseExample {
             teacher: vec![t.ready.clone(), nudged(&t.ready)],
             student: vec![s.ready.clone(), nudged(&s.ready)],
@@ -82,6 +84,7 @@ fn summary_of(run: &Run, eval: &StudentEval) -> Summary {
     let student = StudentSummary {
         tsl: stats(&eval.tsl),
         random_init: stats(&eval.random_init),
+        never_moving: StillStats::new(&eval.tsl.drift, reach).unwrap(),
         direct_vae: eval.direct.as_ref().map(stats),
         steering: None,
         samples: 200,
