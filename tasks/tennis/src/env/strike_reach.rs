@@ -322,6 +322,52 @@ mod tests {
         }
     }
 
+    /// The other side of the search: strikes just out of reach are refused. At the stretched
+    /// arm's tip one posture alone touches (a face, or the bat's inner end, would need that end
+    /// beyond the reach of the links before the bat), so the strike's pose is reached
+    /// to within 1e-6 of its edge and its speed to within 0.5 % of that posture's capacity: just
+    /// inside is accepted, just beyond in pose or in speed is refused.
+    #[test]
+    fn strikes_just_out_of_reach_in_pose_or_in_speed_are_refused() {
+        let chain = PlanarChain::new(LINKS.to_vec()).unwrap();
+        let stretched = [0.0; 3];
+        let total: f64 = LINKS.iter().sum();
+        let tip = chain.point_before_effector(&stretched, 0.0);
+        assert!((tip[0] - total).abs() < 1e-12 && tip[1].abs() < 1e-12, "FK of the stretched arm: {tip:?}");
+        let normal = [0.6f64.cos(), 0.6f64.sin()];
+        let joints = chain.joint_positions(&stretched);
+        let capacity = normal_speed_capacity(&joints[..2], joints[2], tip, normal);
+        // Every joint on the x axis: each lever is n_y times the joint's distance to the tip.
+        let levers = normal[1] * (total + (total - LINKS[0]) + LINKS[2]);
+        assert!((capacity - levers).abs() < 1e-12, "{capacity} vs {levers}");
+        let limit = 2.0;
+        let strike = |x: f64, normal_speed: f64| BatStrike {
+            point: [x, 0.0],
+            normal,
+            along: LINKS[2],
+            on_face: false,
+            normal_speed,
+            ..BatStrike::default()
+        };
+        let (yes, pose_only, no) = (
+            StrikeReach { pose: true, speed: true },
+            StrikeReach { pose: true, speed: false },
+            StrikeReach { pose: false, speed: false },
+        );
+        let within = total * (1.0 - 1e-9);
+        assert_eq!(strike_reach(&LINKS, limit, &strike(within, 0.995 * capacity * limit)), yes);
+        assert_eq!(strike_reach(&LINKS, limit, &strike(within, -0.995 * capacity * limit)), yes);
+        assert_eq!(strike_reach(&LINKS, limit, &strike(total + 1e-6, 0.0)), no);
+        assert_eq!(strike_reach(&LINKS, limit, &strike(within, 1.005 * capacity * limit)), pose_only);
+        // No posture of a sampler of the joint space gets its bat's tip beyond the reach.
+        let mut rng = tsl_rng::Rng::seed_from(5);
+        for _ in 0..2000 {
+            let q: Vec<f64> = (0..3).map(|_| rng.uniform(-PI, PI)).collect();
+            let p = chain.point_before_effector(&q, 0.0);
+            assert!(p[0].hypot(p[1]) <= total + 1e-12, "{q:?} reaches {p:?}");
+        }
+    }
+
     /// The capacity is the point's normal speed with every joint at 1 rad/s in its best
     /// direction: checked against finite differences of the forward kinematics.
     #[test]
