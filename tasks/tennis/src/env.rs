@@ -24,7 +24,7 @@ pub use config::{TennisConfig, TennisReward, default_posture};
 pub use physics::BatStrike;
 pub use play::{GameScore, Played, RecordedStep, play_games};
 pub use shots::{Balanced, Shot, balance_shots, height_bin, split_shots};
-pub use strike_reach::{StrikeReach, strike_reach};
+pub use strike_reach::{StrikePosture, StrikeReach, strike_postures, strike_reach};
 
 use physics::Ball;
 use tsl_envs::{StepOutput, VecEnv};
@@ -248,6 +248,13 @@ impl TennisEnv {
         g.steps = 0;
         g.bounces = 0;
         self.update_local(game);
+    }
+
+    /// Game `game`'s observation row, as a step's output holds it.
+    pub fn observation(&self, game: usize) -> Vec<f32> {
+        let mut row = vec![0.0; self.obs_dim()];
+        self.write_obs(game, &mut row);
+        row
     }
 
     fn write_obs(&self, game: usize, row: &mut [f32]) {

@@ -10,6 +10,8 @@
 //!   recorded games ([`transfer::pairs`]), the Eq. 13 loss ([`transfer::loss`]), the ball terms
 //!   ([`transfer::ball`]), its written-out gradient ([`transfer::gradient`]) and the own-state
 //!   rounds ([`transfer::own_states`]); the stage is [`stages::transfer`].
+//! - [`retarget`]: a student's own joint path to the frozen teacher's strikes (issue 40's
+//!   retargeter; its bounds: the `retarget_bound` example).
 //! - [`coachgan`]: the CoachGAN baseline of Sect. 3; [`stages::boost`]: PPO from a TSL student
 //!   against PPO from scratch.
 //! - [`agent`], [`players`], [`hand_players`], [`games`], [`z_curve`]: decoders as controllers and
@@ -38,6 +40,7 @@ pub mod paths;
 pub mod people;
 pub mod players;
 mod report;
+pub mod retarget;
 mod scene;
 pub mod stages;
 pub mod summary;

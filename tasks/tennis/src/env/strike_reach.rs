@@ -66,6 +66,36 @@ pub fn strike_reach(links: &[f64], max_joint_speed: f64, strike: &BatStrike) -> 
     reach
 }
 
+/// One posture that touches a strike's point with its normal: the joint angles (relative, as
+/// the chain's `q`), where the bat touches (the distance from its inner end) and whether with
+/// its face.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrikePosture {
+    pub q: Vec<f64>,
+    pub along: f64,
+    pub on_face: bool,
+}
+
+/// Every posture of the search (see the module doc) that touches `strike` with the arm of
+/// `links`, whatever its speed: the retargeter's candidates.
+pub fn strike_postures(links: &[f64], strike: &BatStrike) -> Vec<StrikePosture> {
+    assert!(links.len() >= 3, "strike_postures needs at least two links before the bat, got {links:?}");
+    let (&bat, before) = links.split_last().expect("checked above");
+    let mut found = vec![];
+    for (wrist, dir, along) in placements(bat, reach_annulus(before), strike) {
+        let on_face = (dir[0] * strike.normal[0] + dir[1] * strike.normal[1]).abs() < 1e-9;
+        for mut joints in reaching_postures(before, wrist) {
+            joints.push(wrist);
+            let mut absolute: Vec<f64> =
+                joints.windows(2).map(|w| (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0])).collect();
+            absolute.push(dir[1].atan2(dir[0]));
+            let q = (0..absolute.len()).map(|k| absolute[k] - if k == 0 { 0.0 } else { absolute[k - 1] }).collect();
+            found.push(StrikePosture { q, along, on_face });
+        }
+    }
+    found
+}
+
 /// The distances from the base that a planar chain of `links` reaches with its end.
 fn reach_annulus(links: &[f64]) -> [f64; 2] {
     let sum: f64 = links.iter().sum();
