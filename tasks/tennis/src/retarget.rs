@@ -59,11 +59,14 @@ pub struct RetargetArm {
 }
 
 /// One way for the student to make a strike: its joints at the start of the strike's step, and
-/// its joint speeds through that step; `exact` when it touches with the teacher's kind of contact.
+/// its joint speeds through that step; where along its bat it touches, with its face or not, and
+/// `exact` when that is the teacher's kind of contact.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Placement {
     pub start: Vec<f64>,
     pub speeds: Vec<f64>,
+    pub along: f64,
+    pub on_face: bool,
     pub exact: bool,
 }
 
@@ -87,7 +90,8 @@ impl RetargetArm {
             .filter_map(|posture| {
                 let speeds = self.strike_speeds(&posture.q, posture.on_face, target)?;
                 let start = posture.q.iter().zip(&speeds).map(|(q, v)| q - v * strike.time).collect();
-                Some(Placement { start, speeds, exact: posture.on_face == strike.on_face })
+                let exact = posture.on_face == strike.on_face;
+                Some(Placement { start, speeds, along: posture.along, on_face: posture.on_face, exact })
             })
             .collect()
     }
@@ -312,5 +316,30 @@ mod tests {
         let apart = |x: [f64; 2], y: [f64; 2]| (x[0] - y[0]).hypot(x[1] - y[1]);
         assert!(apart(s_strike.point, strike.point) < 1e-3 && apart(s_strike.normal, strike.normal) < 1e-3);
         assert!((s_strike.normal_speed - strike.normal_speed).abs() < 1e-3, "{s_strike:?} against {strike:?}");
+    }
+
+    /// A face placement never touches within 5 % of the bat's length of either end, where the
+    /// round end beside the point would meet the ball first; the ends themselves still touch as
+    /// round ends.
+    #[test]
+    fn face_placements_keep_their_point_off_the_bats_ends() {
+        let arm = RetargetArm { links: vec![THIRD; 3], max_joint_speed: 10.0 };
+        let strike = BatStrike {
+            point: [0.45, 0.35],
+            normal: [0.6, 0.8],
+            along: 0.1,
+            on_face: true,
+            normal_speed: 0.5,
+            time: 0.012,
+            ..BatStrike::default()
+        };
+        let target = StrikeTarget { step: 10, strike, point_velocity: [0.3, 0.4], omega: 2.0 };
+        let placements = arm.placements(&target);
+        let faces: Vec<f64> = placements.iter().filter(|p| p.on_face).map(|p| p.along).collect();
+        assert!(faces.len() > 20, "{} face placements", faces.len());
+        let (low, high) = (FACE_MARGIN * THIRD, (1.0 - FACE_MARGIN) * THIRD);
+        assert!(faces.iter().all(|a| (low..=high).contains(a)), "{faces:?}");
+        assert!(faces.iter().any(|a| *a < low + 0.01) && faces.iter().any(|a| *a > high - 0.01), "{faces:?}");
+        assert!(placements.iter().any(|p| !p.on_face), "the round ends touch too");
     }
 }
