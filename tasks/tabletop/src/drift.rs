@@ -101,11 +101,12 @@ pub fn evaluate_drift(
     for b in 0..samples {
         let et = task.teacher.pose(&tp[steps][b * nt..(b + 1) * nt]);
         let es = task.student.pose(&sp[steps][b * ns..(b + 1) * ns]);
-        let distance = (0..3).map(|i| (et.position[i] - es.position[i]).powi(2)).sum::<f64>().sqrt();
+        let apart = |p: &[f64; 3]| (0..3).map(|i| (et.position[i] - p[i]).powi(2)).sum::<f64>().sqrt();
+        let distance = apart(&es.position);
         report.position_m.push(distance);
         report.orientation_rad.push(geodesic_angle(&et.rotation, &es.rotation));
         let still = task.student.pose(&sp[0][b * ns..(b + 1) * ns]);
-        report.still_position_m.push((0..3).map(|i| (et.position[i] - still.position[i]).powi(2)).sum::<f64>().sqrt());
+        report.still_position_m.push(apart(&still.position));
         report.still_orientation_rad.push(geodesic_angle(&et.rotation, &still.rotation));
         if b < keep_examples {
             report.examples.push(PoseExample {

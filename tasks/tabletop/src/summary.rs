@@ -55,18 +55,24 @@ pub struct PoseStats {
     pub unreachable_starts: usize,
 }
 
-/// The errors of a student that never moves (its start against the teacher's end): what a
-/// decoder must beat to have learnt to move at all.
+/// Position and orientation errors alone: those of a student that never moves (`never_moving`:
+/// its start against the teacher's end, what a decoder must beat to have learnt to move at all),
+/// and the error part of every [`PoseStats`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StillStats {
+pub struct PoseErrors {
     pub position_mm: Percentiles,
     pub position_ratio: Percentiles,
     pub orientation_deg: Percentiles,
 }
 
-impl StillStats {
-    pub fn new(report: &DriftReport, reach: f64) -> Result<Self> {
-        let (mm, ratio, deg) = scaled(&report.still_position_m, &report.still_orientation_rad, reach);
+impl PoseErrors {
+    /// The never-moving student's errors of `report`.
+    pub fn never_moving(report: &DriftReport, reach: f64) -> Result<Self> {
+        Self::of(&report.still_position_m, &report.still_orientation_rad, reach)
+    }
+
+    fn of(position_m: &[f64], orientation_rad: &[f64], reach: f64) -> Result<Self> {
+        let (mm, ratio, deg) = scaled(position_m, orientation_rad, reach);
         Ok(Self {
             position_mm: percentiles(&mm)?,
             position_ratio: percentiles(&ratio)?,
@@ -83,11 +89,12 @@ pub struct LimitEvents {
 
 impl PoseStats {
     pub fn new(report: &DriftReport, reach: f64) -> Result<Self> {
-        let (mm, ratio, deg) = scaled(&report.position_m, &report.orientation_rad, reach);
+        let PoseErrors { position_mm, position_ratio, orientation_deg } =
+            PoseErrors::of(&report.position_m, &report.orientation_rad, reach)?;
         Ok(Self {
-            position_mm: percentiles(&mm)?,
-            position_ratio: percentiles(&ratio)?,
-            orientation_deg: percentiles(&deg)?,
+            position_mm,
+            position_ratio,
+            orientation_deg,
             limit_violations: report.velocity_events + report.position_events,
             limit_events: LimitEvents { velocity: report.velocity_events, position: report.position_events },
             unreachable_starts: report.unreachable_starts,
@@ -109,7 +116,7 @@ pub struct StudentSummary {
     #[serde(flatten)]
     pub tsl: PoseStats,
     pub random_init: PoseStats,
-    pub never_moving: StillStats,
+    pub never_moving: PoseErrors,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub direct_vae: Option<PoseStats>,
     #[serde(skip_serializing_if = "Option::is_none", default)]

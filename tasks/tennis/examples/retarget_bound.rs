@@ -12,6 +12,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use tsl_envs::{StepOutput, VecEnv};
+use tsl_kinematics::PlanarChain;
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
 use tsl_tennis::env::{Played, TennisEnv, TennisState};
@@ -33,19 +34,23 @@ fn main() -> Result<()> {
     let cfg = &loaded.config;
     let teacher = run_teacher_agent(&loaded, Path::new(run), kind)?;
     let robot = cfg.student_robot(student)?;
-    let arm = RetargetArm { links: robot.arm.chain.links().to_vec(), max_joint_speed: robot.max_joint_speed };
+    let arm = RetargetArm { chain: robot.arm.chain.clone(), max_joint_speed: robot.max_joint_speed };
+    let teacher_chain = PlanarChain::new(cfg.teacher.links.clone())?;
     let max_steps = cfg.tennis.max_steps;
     let mut sweep_env = cfg.teacher_env(cfg.eval.games_per_z, max_steps)?;
     let curve = sweep_z(&mut sweep_env, &teacher, &cfg.eval.z_grid(), 1);
-    println!("teacher {kind}, student {student} (links {:?}, {} rad/s), {games} games", arm.links, arm.max_joint_speed);
+    println!(
+        "teacher {kind}, student {student} (links {:?}, {} rad/s), {games} games",
+        arm.chain.links(),
+        arm.max_joint_speed
+    );
     for config in cfg.eval.players() {
         let mut env = cfg.teacher_env(games, max_steps)?;
         let mut player = Player::new(config.clone(), curve.clone(), &env, 2);
         let all: Vec<usize> = (0..games).collect();
         let played = play_assisted(&mut env, &teacher, &mut player, SERVES, &all);
         let (mut student_env, _) = cfg.student_env(student, games, max_steps)?;
-        let bound =
-            replay(&mut student_env, &arm, &played, &cfg.teacher.links, cfg.tennis.max_joint_speed, cfg.tennis.dt);
+        let bound = replay(&mut student_env, &arm, &played, &teacher_chain, cfg.tennis.max_joint_speed, cfg.tennis.dt);
         let teacher_contacts: usize = played.scores.iter().map(|s| s.bounces).sum();
         println!(
             "{:>10}: teacher {:.1} contacts a game, replay {:.1} ({:.3} of the teacher's; median game {:.2}); \
@@ -54,7 +59,7 @@ fn main() -> Result<()> {
             teacher_contacts as f64 / games as f64,
             bound.contacts.iter().sum::<usize>() as f64 / games as f64,
             bound.contacts.iter().sum::<usize>() as f64 / teacher_contacts.max(1) as f64,
-            median(&bound.kept_shares),
+            tsl_report::median(&bound.kept_shares),
             bound.planned,
             bound.strikes,
             100.0 * bound.close_steps as f64 / bound.teacher_steps.max(1) as f64,
@@ -93,7 +98,8 @@ fn reattached(
     games: usize,
 ) -> Result<(Vec<usize>, Vec<usize>, Tally)> {
     let max_steps = cfg.tennis.max_steps;
-    let (dt, teacher_speed, links) = (cfg.tennis.dt, cfg.tennis.max_joint_speed, &cfg.teacher.links);
+    let (dt, teacher_speed) = (cfg.tennis.dt, cfg.tennis.max_joint_speed);
+    let links = PlanarChain::new(cfg.teacher.links.clone())?;
     // The serves of the open-loop games, each then played alone in a one-game pair of envs.
     let mut serves_env = cfg.teacher_env(games, max_steps)?;
     serves_env.reset(SERVES, &mut vec![0.0; games * serves_env.obs_dim()]);
@@ -136,7 +142,7 @@ fn reattached(
                 teacher_env.step(&actions, &mut out_t);
                 let speeds: Vec<f64> = actions.iter().map(|a| f64::from(a.clamp(-1.0, 1.0)) * teacher_speed).collect();
                 if let Some(strike) = teacher_env.info()[0].bat_strike {
-                    target = Some(StrikeTarget::of_teacher(before.steps - at, strike, links, &before.q, &speeds));
+                    target = Some(StrikeTarget::of_teacher(before.steps - at, strike, &links, &before.q, &speeds));
                     teacher_arm = teacher_env.state(0).q;
                 } else if out_t.terminated[0] || out_t.truncated[0] {
                     break;
@@ -194,7 +200,7 @@ fn replay(
     env: &mut TennisEnv,
     arm: &RetargetArm,
     played: &Played,
-    teacher_links: &[f64],
+    teacher_chain: &PlanarChain,
     teacher_speed: f64,
     dt: f64,
 ) -> Bound {
@@ -218,8 +224,8 @@ fn replay(
                 .filter_map(|(step, r)| {
                     let speeds: Vec<f64> =
                         r.action.iter().map(|a| f64::from(a.clamp(-1.0, 1.0)) * teacher_speed).collect();
-                    let q: Vec<f64> = r.obs[..teacher_links.len()].iter().map(|&v| f64::from(v)).collect();
-                    r.bat_strike.map(|strike| StrikeTarget::of_teacher(step, strike, teacher_links, &q, &speeds))
+                    let q: Vec<f64> = r.obs[..teacher_chain.dof()].iter().map(|&v| f64::from(v)).collect();
+                    r.bat_strike.map(|strike| StrikeTarget::of_teacher(step, strike, teacher_chain, &q, &speeds))
                 })
                 .collect();
             let plan = arm.plan(&env.state(g).q, &targets, record.len(), dt);
@@ -259,10 +265,4 @@ fn replay(
         }
     }
     bound
-}
-
-fn median(values: &[f64]) -> f64 {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
 }

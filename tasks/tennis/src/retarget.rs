@@ -18,7 +18,7 @@
 //! Only the frozen teacher's games, the simulation's constants and the student's kinematics go
 //! in: no expert data, no reward.
 
-use std::f64::consts::PI;
+use tsl_kinematics::{PlanarChain, wrap_angle};
 
 use crate::env::{BatStrike, strike_postures};
 
@@ -42,19 +42,19 @@ const FACE_MARGIN: f64 = 0.05;
 const INEXACT_COST: f64 = 10.0;
 
 impl StrikeTarget {
-    /// The target of `strike`, made in control step `step` by the teacher arm of `links` whose
+    /// The target of `strike`, made in control step `step` by the teacher arm `teacher` whose
     /// joints started the step at `q` and moved at `speeds` (rad/s) through it.
-    pub fn of_teacher(step: usize, strike: BatStrike, links: &[f64], q: &[f64], speeds: &[f64]) -> Self {
+    pub fn of_teacher(step: usize, strike: BatStrike, teacher: &PlanarChain, q: &[f64], speeds: &[f64]) -> Self {
         let at: Vec<f64> = q.iter().zip(speeds).map(|(q, v)| q + v * strike.time).collect();
-        let point_velocity = point_velocity(&joint_points(links, &at), speeds, strike.point);
+        let point_velocity = point_velocity(&joint_points(teacher, &at), speeds, strike.point);
         Self { step, strike, point_velocity, omega: speeds.iter().sum() }
     }
 }
 
-/// A student arm: its links (the last one the bat) and its joint-speed limit (rad/s).
+/// A student arm: its chain (the last link the bat) and its joint-speed limit (rad/s).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RetargetArm {
-    pub links: Vec<f64>,
+    pub chain: PlanarChain,
     pub max_joint_speed: f64,
 }
 
@@ -82,9 +82,10 @@ impl RetargetArm {
     /// Every placement that makes `target` within the speed limit.
     pub fn placements(&self, target: &StrikeTarget) -> Vec<Placement> {
         let strike = &target.strike;
-        let bat = self.links[self.links.len() - 1];
+        let links = self.chain.links();
+        let bat = links[links.len() - 1];
         let inside = |along: f64| (FACE_MARGIN * bat..=(1.0 - FACE_MARGIN) * bat).contains(&along);
-        strike_postures(&self.links, strike)
+        strike_postures(links, strike)
             .into_iter()
             .filter(|posture| !posture.on_face || inside(posture.along))
             .filter_map(|posture| {
@@ -102,7 +103,7 @@ impl RetargetArm {
     fn strike_speeds(&self, q: &[f64], on_face: bool, target: &StrikeTarget) -> Option<Vec<f64>> {
         let (p, n) = (target.strike.point, target.strike.normal);
         let columns: Vec<[f64; 2]> =
-            joint_points(&self.links, q).iter().map(|j| [-(p[1] - j[1]), p[0] - j[0]]).collect();
+            joint_points(&self.chain, q).iter().map(|j| [-(p[1] - j[1]), p[0] - j[0]]).collect();
         let ones = vec![1.0; q.len()];
         let mut rows: Vec<Vec<f64>> = vec![ones];
         let mut wanted = vec![target.omega];
@@ -175,21 +176,21 @@ impl RetargetArm {
     /// The largest joint move from `a` to `b` (angles wrapped) in `seconds`, as a share of the
     /// limit.
     fn speed_share(&self, a: &[f64], b: &[f64], seconds: f64) -> f64 {
-        let most = a.iter().zip(b).map(|(x, y)| wrap(y - x).abs()).fold(0.0, f64::max);
+        let most = a.iter().zip(b).map(|(x, y)| wrap_angle(y - x).abs()).fold(0.0, f64::max);
         if most == 0.0 { 0.0 } else { most / (seconds * self.max_joint_speed) }
     }
 
     /// The actions of a chosen path: constant speeds into each strike's step, the placement's
     /// speeds through it, still after the last.
     fn actions(&self, start: &[f64], path: &[(&StrikeTarget, &Placement)], steps: usize, dt: f64) -> Vec<Vec<f64>> {
-        let n = self.links.len();
+        let n = self.chain.dof();
         let mut actions = vec![vec![0.0; n]; steps];
         let (mut at, mut free_from) = (start.to_vec(), 0);
         for (target, placement) in path {
             let moves = target.step - free_from;
             if moves > 0 {
                 let speed: Vec<f64> =
-                    at.iter().zip(&placement.start).map(|(a, b)| wrap(b - a) / (moves as f64 * dt)).collect();
+                    at.iter().zip(&placement.start).map(|(a, b)| wrap_angle(b - a) / (moves as f64 * dt)).collect();
                 for action in &mut actions[free_from..target.step] {
                     *action = speed.iter().map(|v| v / self.max_joint_speed).collect();
                 }
@@ -202,14 +203,10 @@ impl RetargetArm {
     }
 }
 
-/// The joints' positions of a planar chain (the base first, the bat's inner end last).
-fn joint_points(links: &[f64], q: &[f64]) -> Vec<[f64; 2]> {
-    let (mut at, mut angle, mut points) = ([0.0f64, 0.0], 0.0f64, vec![[0.0, 0.0]]);
-    for (l, qi) in links.iter().zip(q).take(links.len() - 1) {
-        angle += qi;
-        at = [at[0] + l * angle.cos(), at[1] + l * angle.sin()];
-        points.push(at);
-    }
+/// The joints' positions of `chain` at `q` (the base first, the bat's inner end last).
+fn joint_points(chain: &PlanarChain, q: &[f64]) -> Vec<[f64; 2]> {
+    let mut points = chain.joint_positions(q);
+    points.pop();
     points
 }
 
@@ -248,12 +245,6 @@ fn min_norm(rows: &[Vec<f64>], wanted: &[f64]) -> Option<Vec<f64>> {
     }
     let y: Vec<f64> = (0..k).map(|i| m[i][k] / m[i][i]).collect();
     Some((0..rows[0].len()).map(|j| (0..k).map(|i| y[i] * rows[i][j]).sum()).collect())
-}
-
-/// An angle in (-pi, pi].
-fn wrap(angle: f64) -> f64 {
-    let a = angle.rem_euclid(2.0 * PI);
-    if a > PI { a - 2.0 * PI } else { a }
 }
 
 #[cfg(test)]
@@ -302,13 +293,14 @@ mod tests {
         assert!(step >= 4, "a few steps to move in: {step}");
         let speeds: Vec<f64> = swing.iter().map(|a| a * 5.0).collect();
         let q_at_step: Vec<f64> = teacher_q.iter().zip(&speeds).map(|(q, v)| q + v * 0.02 * step as f64).collect();
-        let target = StrikeTarget::of_teacher(step, strike, &TEACHER, &q_at_step, &speeds);
-        let arm = RetargetArm { links: vec![THIRD; 3], max_joint_speed: 10.0 };
+        let target =
+            StrikeTarget::of_teacher(step, strike, &PlanarChain::new(TEACHER.to_vec()).unwrap(), &q_at_step, &speeds);
+        let arm = RetargetArm { chain: PlanarChain::new(vec![THIRD; 3]).unwrap(), max_joint_speed: 10.0 };
         let start = vec![1.2, -0.9, -0.6];
         let plan = arm.plan(&start, &[target], step + 1, 0.02);
         assert_eq!(plan.strikes_planned, 1);
         assert!(plan.actions.iter().flatten().all(|a| a.abs() <= 1.0 + 1e-12), "{:?}", plan.actions);
-        let mut student = env(&arm.links, &start, ball, velocity, 10.0);
+        let mut student = env(arm.chain.links(), &start, ball, velocity, 10.0);
         let (s_step, s_strike) = first_strike(&mut student, &plan.actions).expect("the student strikes");
         assert_eq!(s_step, step);
         let gap = (s_strike.ball_out[0] - strike.ball_out[0]).hypot(s_strike.ball_out[1] - strike.ball_out[1]);
@@ -323,7 +315,7 @@ mod tests {
     /// round ends.
     #[test]
     fn face_placements_keep_their_point_off_the_bats_ends() {
-        let arm = RetargetArm { links: vec![THIRD; 3], max_joint_speed: 10.0 };
+        let arm = RetargetArm { chain: PlanarChain::new(vec![THIRD; 3]).unwrap(), max_joint_speed: 10.0 };
         let strike = BatStrike {
             point: [0.45, 0.35],
             normal: [0.6, 0.8],

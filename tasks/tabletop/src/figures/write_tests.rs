@@ -10,7 +10,7 @@ use tsl_pipeline::settings::Loaded;
 use crate::config::{Arms, Config};
 use crate::drift::{DriftReport, PoseExample};
 use crate::stages::{Context, DecoderEval, Run, StudentEval, TransferRecord, VaeRecord};
-use crate::summary::{PoseStats, StillStats, StudentSummary, Summary, TeacherSummary, Timings};
+use crate::summary::{PoseErrors, PoseStats, StudentSummary, Summary, TeacherSummary, Timings};
 
 fn run(out: &Path) -> Run {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tabletop-small.toml");
@@ -84,7 +84,7 @@ fn summary_of(run: &Run, eval: &StudentEval) -> Summary {
     let student = StudentSummary {
         tsl: stats(&eval.tsl),
         random_init: stats(&eval.random_init),
-        never_moving: StillStats::new(&eval.tsl.drift, reach).unwrap(),
+        never_moving: PoseErrors::never_moving(&eval.tsl.drift, reach).unwrap(),
         direct_vae: eval.direct.as_ref().map(stats),
         steering: None,
         samples: 200,

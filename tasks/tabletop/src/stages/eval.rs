@@ -13,7 +13,7 @@ use super::transfer::{TransferRecord, load_teacher, tabletop_transfer};
 use super::{Run, seconds};
 use crate::drift::{DriftReport, evaluate_drift};
 use crate::steering::{SteeringReport, evaluate_steering};
-use crate::summary::{PoseStats, SteeringSummary, StillStats, StudentSummary, Summary, TeacherSummary, Timings};
+use crate::summary::{PoseErrors, PoseStats, SteeringSummary, StudentSummary, Summary, TeacherSummary, Timings};
 use crate::transfer::TabletopTransfer;
 
 /// One decoder's reports: fixed z, and steered when the config has `[steering]`.
@@ -83,7 +83,7 @@ fn student_summary(run: &Run, e: &StudentEval, record: &TransferRecord, reach: f
     Ok(StudentSummary {
         tsl: PoseStats::new(&e.tsl.drift, reach)?,
         random_init: PoseStats::new(&e.random_init.drift, reach)?,
-        never_moving: StillStats::new(&e.tsl.drift, reach)?,
+        never_moving: PoseErrors::never_moving(&e.tsl.drift, reach)?,
         direct_vae: e.direct.as_ref().map(|d| PoseStats::new(&d.drift, reach)).transpose()?,
         steering,
         samples: cfg.eval.samples,
