@@ -34,8 +34,7 @@ fn main() -> Result<()> {
     let cfg = &loaded.config;
     let teacher = run_teacher_agent(&loaded, Path::new(run), kind)?;
     let robot = cfg.student_robot(student)?;
-    let arm = RetargetArm { chain: robot.arm.chain.clone(), max_joint_speed: robot.max_joint_speed };
-    let teacher_chain = PlanarChain::new(cfg.teacher.links.clone())?;
+    let (arm, teacher_chain) = (RetargetArm::of(&robot), cfg.teacher_chain()?);
     let max_steps = cfg.tennis.max_steps;
     let mut sweep_env = cfg.teacher_env(cfg.eval.games_per_z, max_steps)?;
     let curve = sweep_z(&mut sweep_env, &teacher, &cfg.eval.z_grid(), 1);

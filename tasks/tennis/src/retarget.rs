@@ -22,6 +22,9 @@ use tsl_kinematics::{PlanarChain, wrap_angle};
 
 use crate::env::{BatStrike, strike_postures};
 
+pub mod distill;
+pub mod labels;
+
 /// One of the teacher's strikes as the retargeter needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrikeTarget {
@@ -70,6 +73,18 @@ pub struct Placement {
     pub exact: bool,
 }
 
+/// The path [`RetargetArm::step_toward`] takes to a strike's placement, each arriving at the
+/// strike's step: at constant speed; as a lag of n steps (each step covers 1/n of the way
+/// left, the last n steps at constant speed); or with the speeds changing linearly into the
+/// placement's own, so that the strike's step continues the approach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Approach {
+    Constant,
+    Lag(usize),
+    Ramp,
+}
+
 /// A planned game: the student's action (joint speeds over the limit) at every step, and how
 /// many of the given strikes the plan makes (a prefix: the first it cannot reach in time ends it).
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +94,11 @@ pub struct RetargetPlan {
 }
 
 impl RetargetArm {
+    /// The retargeter of a Tennis robot: its chain and its joint-speed limit.
+    pub fn of(robot: &crate::transfer::TennisRobot) -> Self {
+        Self { chain: robot.arm.chain.clone(), max_joint_speed: robot.max_joint_speed }
+    }
+
     /// Every placement that makes `target` within the speed limit.
     pub fn placements(&self, target: &StrikeTarget) -> Vec<Placement> {
         let strike = &target.strike;
@@ -171,6 +191,50 @@ impl RetargetArm {
         }
         let path: Vec<(&StrikeTarget, &Placement)> = (0..made).map(|k| (kept[k], &candidates[k][chosen[k]])).collect();
         RetargetPlan { actions: self.actions(start, &path, steps, dt), strikes_planned: made }
+    }
+
+    /// The retargeter's action at joints `q` with `steps_left` steps before the strike's step
+    /// (0: it is the strike's step), over the strike's `placements`, along the path `approach`
+    /// gives toward the cheapest placement reachable in time (the programme's choice for one
+    /// strike), or where none is, toward the nearest at up to full speed. `None` only without
+    /// placements.
+    pub fn step_toward(
+        &self,
+        q: &[f64],
+        placements: &[Placement],
+        steps_left: usize,
+        approach: Approach,
+        dt: f64,
+    ) -> Option<Vec<f64>> {
+        let left = steps_left as f64 * dt;
+        // The speeds (rad/s) of the next step toward `p`, and their largest share of the limit.
+        let next = |p: &Placement| -> (Vec<f64>, f64) {
+            let speeds: Vec<f64> = match approach {
+                _ if steps_left == 0 => p.speeds.clone(),
+                Approach::Constant => q.iter().zip(&p.start).map(|(a, b)| wrap_angle(b - a) / left).collect(),
+                Approach::Lag(steps) => {
+                    let moves = steps.clamp(1, steps_left) as f64 * dt;
+                    q.iter().zip(&p.start).map(|(a, b)| wrap_angle(b - a) / moves).collect()
+                }
+                Approach::Ramp => {
+                    // q(u) = start - speeds u + c u^2 with u the time left; the step's mean speed.
+                    let mean = |(a, (b, v)): (&f64, (&f64, &f64))| {
+                        let c = (-wrap_angle(b - a) + v * left) / (left * left);
+                        v - c * (2.0 * left - dt)
+                    };
+                    q.iter().zip(p.start.iter().zip(&p.speeds)).map(mean).collect()
+                }
+            };
+            let most = speeds.iter().fold(0.0f64, |m, v| m.max(v.abs())) / self.max_joint_speed;
+            (speeds, most)
+        };
+        let cost = |p: &Placement| next(p).1.powi(2) + penalty(p);
+        let distance = |p: &Placement| self.speed_share(q, &p.start, 1.0);
+        let nearest = || placements.iter().min_by(|a, b| distance(a).total_cmp(&distance(b)));
+        // In the strike's step the student is where it got to: the placement nearest it.
+        let in_time = placements.iter().filter(|p| steps_left > 0 && next(p).1 <= 1.0);
+        let best = in_time.min_by(|a, b| cost(a).total_cmp(&cost(b))).or_else(nearest)?;
+        Some(next(best).0.iter().map(|v| (v / self.max_joint_speed).clamp(-1.0, 1.0)).collect())
     }
 
     /// The largest joint move from `a` to `b` (angles wrapped) in `seconds`, as a share of the
@@ -308,6 +372,65 @@ mod tests {
         let apart = |x: [f64; 2], y: [f64; 2]| (x[0] - y[0]).hypot(x[1] - y[1]);
         assert!(apart(s_strike.point, strike.point) < 1e-3 && apart(s_strike.normal, strike.normal) < 1e-3);
         assert!((s_strike.normal_speed - strike.normal_speed).abs() < 1e-3, "{s_strike:?} against {strike:?}");
+    }
+
+    /// Stepping the joints by `step_toward`'s labels reaches the placement's posture exactly at
+    /// the strike's step, whatever the path: at constant speed all the way, on a ramp whose speeds
+    /// change by the same amount each step, or as a lag; in the
+    /// strike's step the label is the placement's speeds. A placement out of reach in time is
+    /// still approached, at full speed.
+    #[test]
+    fn each_approach_reaches_the_placement_at_the_strikes_step_within_the_limit() {
+        let arm = RetargetArm { chain: PlanarChain::new(vec![THIRD; 3]).unwrap(), max_joint_speed: 10.0 };
+        let placement = Placement {
+            start: vec![0.6, -0.4, 0.9],
+            speeds: vec![2.0, -1.0, 3.0],
+            along: 0.2,
+            on_face: true,
+            exact: true,
+        };
+        let (dt, steps) = (0.02, 12);
+        for approach in [Approach::Constant, Approach::Ramp, Approach::Lag(4)] {
+            let mut q = vec![0.2, 0.1, 0.3];
+            let mut labels = vec![];
+            for left in (1..=steps).rev() {
+                let label = arm.step_toward(&q, std::slice::from_ref(&placement), left, approach, dt).unwrap();
+                assert!(label.iter().all(|a| a.abs() <= 1.0), "{approach:?}: {label:?}");
+                q.iter_mut().zip(&label).for_each(|(q, a)| *q += a * 10.0 * dt);
+                labels.push(label);
+            }
+            let off = q.iter().zip(&placement.start).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(off < 1e-9, "{approach:?} ends {off} rad off");
+            let strike = arm.step_toward(&q, std::slice::from_ref(&placement), 0, approach, dt).unwrap();
+            assert_eq!(strike, vec![0.2, -0.1, 0.3], "{approach:?}");
+            let first_change: Vec<f64> = labels[1].iter().zip(&labels[0]).map(|(b, a)| b - a).collect();
+            for pair in labels.windows(2) {
+                let change: Vec<f64> = pair[1].iter().zip(&pair[0]).map(|(b, a)| b - a).collect();
+                match approach {
+                    Approach::Constant => assert!(change.iter().all(|c| c.abs() < 1e-9), "{change:?}"),
+                    Approach::Ramp => {
+                        assert!(change.iter().zip(&first_change).all(|(c, f)| (c - f).abs() < 1e-9), "{change:?}")
+                    }
+                    Approach::Lag(_) => {}
+                }
+            }
+            if let Approach::Lag(n) = approach {
+                // A quarter of the way left each step, so the speeds fall to 3/4, up to the last n.
+                for pair in labels[..=steps - n].windows(2) {
+                    assert!(pair[1].iter().zip(&pair[0]).all(|(b, a)| (b - 0.75 * a).abs() < 1e-9), "{pair:?}");
+                }
+            }
+            if approach == Approach::Ramp {
+                let last = labels.last().unwrap();
+                assert!(last.iter().zip(&strike).all(|(a, s)| (a - s).abs() < 0.1), "into the strike: {last:?}");
+            }
+        }
+        let far = arm.step_toward(&[0.2, 0.1, -2.0], std::slice::from_ref(&placement), 2, Approach::Constant, dt);
+        assert_eq!(far.unwrap()[2], 1.0, "out of reach in time: full speed toward it");
+        // In the strike's step, the placement the student is at gives the speeds, not a slower one.
+        let slower = Placement { start: vec![-1.0, 1.0, -1.0], speeds: vec![0.0; 3], ..placement.clone() };
+        let at = arm.step_toward(&placement.start, &[slower, placement.clone()], 0, Approach::Constant, dt);
+        assert_eq!(at.unwrap(), vec![0.2, -0.1, 0.3]);
     }
 
     /// A face placement never touches within 5 % of the bat's length of either end, where the
