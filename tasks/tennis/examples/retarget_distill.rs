@@ -6,8 +6,9 @@
 //! `cargo run --release -p tsl-tennis --example retarget_distill -- CONFIG RUN_DIR KIND STUDENT
 //! [GAMES] [ROUNDS] [STEPS] [SEED]`, after `tsl train-teacher`. Environment: `APPROACH` (unset:
 //! constant speed; `ramp`; a number n: a lag of n steps), `WIDTH` (hidden width, 128),
-//! `WALK_STD` (the codes' walk, the pool's by default), `EVERY_STEP` (set: the teacher reattached
-//! at every step at the student's posture).
+//! `WALK_STD` (the codes' walk, the pool's by default), `REATTACH` (unset: the teacher's own arm
+//! after each contact; `carried`: the student's posture carried onto it after each contact;
+//! `every_step`: carried at every step).
 
 use std::path::Path;
 
@@ -22,7 +23,7 @@ use tsl_tennis::env::TennisState;
 use tsl_tennis::games::{play_assisted, sweep_z};
 use tsl_tennis::players::Player;
 use tsl_tennis::retarget::distill::{InputScale, LabelledRows, fit_labels};
-use tsl_tennis::retarget::labels::{LabelledGame, Reattached};
+use tsl_tennis::retarget::labels::{LabelledGame, Reattach, Reattached};
 use tsl_tennis::retarget::{Approach, RetargetArm};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
@@ -43,9 +44,15 @@ fn main() -> Result<()> {
     let robot = cfg.student_robot(student)?;
     let (arm, teacher_chain) = (RetargetArm::of(&robot), cfg.teacher_chain()?);
     let teacher_robot = cfg.teacher_robot()?;
-    let every_step = std::env::var("EVERY_STEP").is_ok().then_some((&robot.arm, &teacher_robot.arm));
+    let (student_arm, teacher_arm) = (&robot.arm, &teacher_robot.arm);
+    let reattach = match std::env::var("REATTACH").as_deref() {
+        Ok("carried") => Reattach::CarriedAtContacts { student: student_arm, teacher: teacher_arm },
+        Ok("every_step") => Reattach::CarriedEveryStep { student: student_arm, teacher: teacher_arm },
+        Ok(other) => anyhow::bail!("REATTACH: `carried` or `every_step`, not `{other}`"),
+        Err(_) => Reattach::OwnArm,
+    };
     let labeller = Reattached {
-        every_step,
+        reattach,
         teacher: &teacher,
         teacher_chain: &teacher_chain,
         teacher_speed: cfg.tennis.max_joint_speed,

@@ -2,8 +2,8 @@
 //! student is in, its label is the retargeter's action toward the frozen teacher's next strike.
 //!
 //! The teacher is reattached after every student contact (and whenever its strike passed
-//! unmet): from the student's ball, its arm where its own play left it, it plays on under the
-//! game's codes to its next strike. The ball flies free until the student touches it, so that
+//! unmet): from the student's ball, its arm where its own play left it (or see [`Reattach`]), it
+//! plays on under the game's codes to its next strike. The ball flies free until the student touches it, so that
 //! strike stays the target of every step up to it. The student moves either by the labels
 //! themselves (the reattached bound of `examples/retarget_bound.rs`) or by a decoder, whose
 //! own states then get labels (the own-state rounds, DAgger).
@@ -27,11 +27,19 @@ pub struct Reattached<'a> {
     pub dt: f64,
     /// The path to each strike's placement.
     pub approach: Approach,
-    /// `None`: the teacher is reattached after each student contact, its arm where its own play
-    /// left it, under the game's codes. `Some((student, teacher))`: at every step, at the
-    /// student's posture carried onto the teacher (`lead_posture`, the bats' tips), its code held,
-    /// so that a label depends only on the decoder's inputs.
-    pub every_step: Option<(&'a Arm, &'a Arm)>,
+    /// Where and when the teacher is reattached.
+    pub reattach: Reattach<'a>,
+}
+
+/// How the teacher takes the student's ball: after each student contact (or a strike's step
+/// gone by) under the game's codes, with its arm where its own play left it or at the student's
+/// posture carried onto it (`lead_posture`, the bats' tips); or at every step, at the carried
+/// posture with the code held, so that a label depends only on the decoder's inputs.
+#[derive(Debug, Clone, Copy)]
+pub enum Reattach<'a> {
+    OwnArm,
+    CarriedAtContacts { student: &'a Arm, teacher: &'a Arm },
+    CarriedEveryStep { student: &'a Arm, teacher: &'a Arm },
 }
 
 /// A labelled game: rows of decoder input (the code, then the student's joints and ball) and the
@@ -74,20 +82,25 @@ impl Reattached<'_> {
         loop {
             let (state, obs) = (student_env.state(0), student_env.observation(0));
             let z = code(state.steps);
-            if aim.is_none() || self.every_step.is_some() {
-                let strike = match self.every_step {
-                    None => {
-                        let synced = TennisState { q: teacher_arm.clone(), ..state.clone() };
+            let every_step = matches!(self.reattach, Reattach::CarriedEveryStep { .. });
+            if aim.is_none() || every_step {
+                let carried = |student: &Arm, teacher: &Arm| lead_posture(student, &state.q, teacher, BatPoint::Tip).q;
+                let strike = match self.reattach {
+                    Reattach::CarriedEveryStep { student, teacher } => {
+                        let synced = TennisState { q: carried(student, teacher), ..state.clone() };
+                        self.next_strike(teacher_env, &synced, &|_| z).map(|(target, _)| (target, None))
+                    }
+                    own_or_carried => {
+                        let q = match own_or_carried {
+                            Reattach::CarriedAtContacts { student, teacher } => carried(student, teacher),
+                            _ => teacher_arm.clone(),
+                        };
+                        let synced = TennisState { q, ..state.clone() };
                         let found = self.next_strike(teacher_env, &synced, &code);
                         if found.is_none() {
                             break;
                         }
                         found.map(|(target, after)| (target, Some(after)))
-                    }
-                    Some((student_arm, teacher_robot)) => {
-                        let q = lead_posture(student_arm, &state.q, teacher_robot, BatPoint::Tip).q;
-                        let synced = TennisState { q, ..state.clone() };
-                        self.next_strike(teacher_env, &synced, &|_| z).map(|(target, _)| (target, None))
                     }
                 };
                 aim = strike.map(|(target, after)| {
