@@ -45,24 +45,14 @@ fn main() -> Result<()> {
     let (arm, teacher_chain) = (RetargetArm::of(&robot), cfg.teacher_chain()?);
     let teacher_robot = cfg.teacher_robot()?;
     let (student_arm, teacher_arm) = (&robot.arm, &teacher_robot.arm);
-    let reattach = match std::env::var("REATTACH").as_deref() {
-        Ok("carried") => Reattach::CarriedAtContacts { student: student_arm, teacher: teacher_arm },
-        Ok("every_step") => Reattach::CarriedEveryStep { student: student_arm, teacher: teacher_arm },
-        Ok(other) => anyhow::bail!("REATTACH: `carried` or `every_step`, not `{other}`"),
-        Err(_) => Reattach::OwnArm,
-    };
     let labeller = Reattached {
-        reattach,
+        reattach: reattach_from_env(student_arm, teacher_arm)?,
         teacher: &teacher,
         teacher_chain: &teacher_chain,
         teacher_speed: cfg.tennis.max_joint_speed,
         arm: &arm,
         dt: cfg.tennis.dt,
-        approach: match std::env::var("APPROACH").as_deref() {
-            Ok("ramp") => Approach::Ramp,
-            Ok(n) => Approach::Lag(n.parse()?),
-            Err(_) => Approach::Constant,
-        },
+        approach: approach_from_env()?,
     };
     let device = DeviceKind::Flex.device()?.autodiff();
     let optim = OptimConfig { lr: 5e-3, lr_final_ratio: 0.05, threads: 2, ..OptimConfig::default() };
@@ -110,27 +100,44 @@ fn main() -> Result<()> {
             rows.len(),
             started.elapsed().as_secs_f64() - label_s,
         );
-        // How well the fit holds on each game's first 15 rows (the serve's approach) and on its rest.
-        let (w, o) = (rows.input, rows.output);
-        let (mut first, mut rest) = ((0.0, 0usize), (0.0, 0usize));
-        for g in &labelled {
-            for r in 0..g.actions.len() / o {
-                let out = d.forward(&g.inputs[r * w..(r + 1) * w]);
-                let e: f64 =
-                    out.iter().zip(&g.actions[r * o..(r + 1) * o]).map(|(a, l)| f64::from(a - l).powi(2)).sum();
-                let into = if r < 15 { &mut first } else { &mut rest };
-                *into = (into.0 + e, into.1 + 1);
-            }
-        }
-        println!(
-            "  fit error a row: first 15 rows {:.4}, the rest {:.4}",
-            first.0 / first.1.max(1) as f64,
-            rest.0 / rest.1.max(1) as f64
-        );
+        let (first, rest) = fit_error(&labelled, &d, rows.input, rows.output);
+        println!("  fit error a row: first 15 rows {first:.4}, the rest {rest:.4}");
         (model, decoder) = (Some(m), Some(d));
     }
     let student_agent = DecoderAgent::new(decoder.expect("trained"), arm.chain.dof()).map_err(anyhow::Error::msg)?;
     evaluate(cfg, student, &teacher, &student_agent)
+}
+
+/// The mean squared error of `decoder` on each game's first 15 rows (the serve's approach) and on
+/// the rest.
+fn fit_error(labelled: &[LabelledGame], decoder: &tsl_models::DenseMlp, w: usize, o: usize) -> (f64, f64) {
+    let (mut first, mut rest) = ((0.0, 0usize), (0.0, 0usize));
+    for g in labelled {
+        for r in 0..g.actions.len() / o {
+            let out = decoder.forward(&g.inputs[r * w..(r + 1) * w]);
+            let e: f64 = out.iter().zip(&g.actions[r * o..(r + 1) * o]).map(|(a, l)| f64::from(a - l).powi(2)).sum();
+            let into = if r < 15 { &mut first } else { &mut rest };
+            *into = (into.0 + e, into.1 + 1);
+        }
+    }
+    (first.0 / first.1.max(1) as f64, rest.0 / rest.1.max(1) as f64)
+}
+
+fn approach_from_env() -> Result<Approach> {
+    Ok(match std::env::var("APPROACH").as_deref() {
+        Ok("ramp") => Approach::Ramp,
+        Ok(n) => Approach::Lag(n.parse().context("APPROACH: `ramp` or a number of steps")?),
+        Err(_) => Approach::Constant,
+    })
+}
+
+fn reattach_from_env<'a>(student: &'a tsl_envs::Arm, teacher: &'a tsl_envs::Arm) -> Result<Reattach<'a>> {
+    Ok(match std::env::var("REATTACH").as_deref() {
+        Ok("carried") => Reattach::CarriedAtContacts { student, teacher },
+        Ok("every_step") => Reattach::CarriedEveryStep { student, teacher },
+        Ok(other) => anyhow::bail!("REATTACH: `carried` or `every_step`, not `{other}`"),
+        Err(_) => Reattach::OwnArm,
+    })
 }
 
 /// `games` games, each on a serve of `seed`'s and under its own codes (a game's N(0, 1) level
