@@ -8,7 +8,8 @@
 //! constant speed; `ramp`; a number n: a lag of n steps), `WIDTH` (hidden width, 128),
 //! `WALK_STD` (the codes' walk, the pool's by default), `REATTACH` (unset: the teacher's own arm
 //! after each contact; `carried`: the student's posture carried onto it after each contact;
-//! `every_step`: carried at every step).
+//! `every_step`: carried at every step), `ORACLE` (set: the decoder also sees the teacher's arm where
+//! it was reattached, a diagnostic; the rounds' own games are then the only measure).
 
 use std::path::Path;
 
@@ -53,14 +54,13 @@ fn main() -> Result<()> {
         arm: &arm,
         dt: cfg.tennis.dt,
         approach: approach_from_env()?,
+        sees_teacher_arm: std::env::var("ORACLE").is_ok(),
     };
     let device = DeviceKind::Flex.device()?.autodiff();
     let optim = OptimConfig { lr: 5e-3, lr_final_ratio: 0.05, threads: 2, ..OptimConfig::default() };
-    let mut rows = LabelledRows {
-        input: teacher.latent_dim() + arm.chain.dof() + 4,
-        output: arm.chain.dof(),
-        ..Default::default()
-    };
+    let oracle = if labeller.sees_teacher_arm { teacher_chain.dof() } else { 0 };
+    let (input, output) = (teacher.latent_dim() + oracle + arm.chain.dof() + 4, arm.chain.dof());
+    let mut rows = LabelledRows { input, output, ..Default::default() };
     let (mut model, mut decoder, mut scale) = (None, None, None);
     let width: usize = std::env::var("WIDTH").ok().map(|w| w.parse()).transpose()?.unwrap_or(128);
     let hidden = vec![width; 2];
@@ -70,13 +70,7 @@ fn main() -> Result<()> {
             .as_ref()
             .map(|d: &tsl_models::DenseMlp| DecoderAgent::new(d.clone(), arm.chain.dof()).expect("widths"));
         let labelled = label_games(cfg, student, &labeller, student_agent.as_ref(), games, seed * 1000 + round as u64)?;
-        let contacts: usize = labelled.iter().map(|g| g.contacts).sum();
-        let steps_played: usize = labelled.iter().map(|g| g.steps).sum();
-        let gap: f64 = labelled.iter().map(|g| g.squared_gap).sum::<f64>();
-        let new_rows: usize = labelled.iter().map(|g| g.actions.len()).sum::<usize>() / arm.chain.dof();
-        let inputs: Vec<f32> = labelled.iter().flat_map(|g| g.inputs.iter().copied()).collect();
-        let actions: Vec<f32> = labelled.iter().flat_map(|g| g.actions.iter().copied()).collect();
-        rows.push_round(&inputs, &actions);
+        let (contacts, steps_played, gap) = add_round(&mut rows, &labelled);
         let label_s = started.elapsed().as_secs_f64();
         let fit_steps = if round == 0 { steps } else { steps / 2 };
         let (m, d, fit_loss) = fit_labels(
@@ -94,9 +88,9 @@ fn main() -> Result<()> {
         println!(
             "round {round}: {} playing, {:.1} contacts a game, {:.0} steps a game, squared gap to the labels {:.4} a row; {} rows, loss {fit_loss:.4}; labels {label_s:.1} s, fit {:.1} s",
             if round == 0 { "the retargeter" } else { "the decoder" },
-            contacts as f64 / games as f64,
-            steps_played as f64 / games as f64,
-            gap / new_rows.max(1) as f64,
+            contacts,
+            steps_played,
+            gap,
             rows.len(),
             started.elapsed().as_secs_f64() - label_s,
         );
@@ -105,7 +99,25 @@ fn main() -> Result<()> {
         (model, decoder) = (Some(m), Some(d));
     }
     let student_agent = DecoderAgent::new(decoder.expect("trained"), arm.chain.dof()).map_err(anyhow::Error::msg)?;
+    if labeller.sees_teacher_arm {
+        println!("ORACLE: no player can give the decoder the teacher's arm, so no eval");
+        return Ok(());
+    }
     evaluate(cfg, student, &teacher, &student_agent)
+}
+
+/// Adds a round's games to `rows`; gives their contacts and steps a game, and the squared gap of
+/// the student's actions to the labels a row.
+fn add_round(rows: &mut LabelledRows, labelled: &[LabelledGame]) -> (f64, f64, f64) {
+    let games = labelled.len().max(1) as f64;
+    let contacts = labelled.iter().map(|g| g.contacts).sum::<usize>() as f64 / games;
+    let steps = labelled.iter().map(|g| g.steps).sum::<usize>() as f64 / games;
+    let new_rows = labelled.iter().map(|g| g.actions.len()).sum::<usize>() / rows.output;
+    let gap = labelled.iter().map(|g| g.squared_gap).sum::<f64>() / new_rows.max(1) as f64;
+    let inputs: Vec<f32> = labelled.iter().flat_map(|g| g.inputs.iter().copied()).collect();
+    let actions: Vec<f32> = labelled.iter().flat_map(|g| g.actions.iter().copied()).collect();
+    rows.push_round(&inputs, &actions);
+    (contacts, steps, gap)
 }
 
 /// The mean squared error of `decoder` on each game's first 15 rows (the serve's approach) and on

@@ -29,6 +29,10 @@ pub struct Reattached<'a> {
     pub approach: Approach,
     /// Where and when the teacher is reattached.
     pub reattach: Reattach<'a>,
+    /// A diagnostic, an oracle no deployed student has: each row's input (and the decoder's, when
+    /// one moves the student) holds, after the code, the teacher's joints where it was reattached
+    /// for the strike aimed at (with the teacher reattached after contacts).
+    pub sees_teacher_arm: bool,
 }
 
 /// How the teacher takes the student's ball: after each student contact (or a strike's step
@@ -79,6 +83,7 @@ impl Reattached<'_> {
         let mut teacher_arm = serve.q.clone();
         // The strike aimed at: its step in the game, and its placements.
         let mut aim: Option<(usize, Vec<Placement>)> = None;
+        let mut aimed_from: Vec<f32> = vec![];
         loop {
             let (state, obs) = (student_env.state(0), student_env.observation(0));
             let z = code(state.steps);
@@ -95,6 +100,7 @@ impl Reattached<'_> {
                             Reattach::CarriedAtContacts { student, teacher } => carried(student, teacher),
                             _ => teacher_arm.clone(),
                         };
+                        aimed_from = q.iter().map(|v| *v as f32).collect();
                         let synced = TennisState { q, ..state.clone() };
                         let found = self.next_strike(teacher_env, &synced, &code);
                         if found.is_none() {
@@ -114,12 +120,13 @@ impl Reattached<'_> {
                 self.arm.step_toward(&state.q, placements, at - state.steps, self.approach, self.dt)
             });
             let label: Option<Vec<f32>> = label.map(|l| l.iter().map(|v| *v as f32).collect());
+            let z: Vec<f32> = if self.sees_teacher_arm { [z, &aimed_from].concat() } else { z.to_vec() };
             let action = match student {
-                Some(agent) => agent.act(z, &obs),
+                Some(agent) => agent.act(&z, &obs),
                 None => label.clone().unwrap_or_else(|| vec![0.0; dof]),
             };
             if let Some(label) = &label {
-                game.inputs.extend_from_slice(z);
+                game.inputs.extend_from_slice(&z);
                 game.inputs.extend_from_slice(&obs[..dof + 4]);
                 game.actions.extend_from_slice(label);
                 let gap = |(a, l): (&f32, &f32)| f64::from(a.clamp(-1.0, 1.0) - l).powi(2);
