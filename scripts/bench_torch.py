@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The work of `tsl bench` in PyTorch, for a side-by-side comparison on the same machine.
 
-Each measurement mirrors one of `crates/cli/src/bench.rs` (same layer sizes, batch,
+Each measurement mirrors one of `app/src/bench.rs` (same layer sizes, batch,
 activations, losses and Adam settings); times are medians after 5 warm-up steps:
 
 - cvae_step_ms: one optimiser step of the teacher cVAE at batch 4096 (encoder 10 -> 64, mean

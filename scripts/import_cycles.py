@@ -6,7 +6,7 @@ are left out (a parent and its children). Prints each strongly connected compone
 Usage: python3 scripts/import_cycles.py"""
 import re,os,sys,glob
 ROOT=os.path.join(os.path.dirname(os.path.abspath(__file__)),'..')
-roots=sorted(glob.glob(ROOT+'/crates/*/src')+glob.glob(ROOT+'/tasks/*/src'))
+roots=sorted(glob.glob(ROOT+'/app/src')+glob.glob(ROOT+'/crates/*/src')+glob.glob(ROOT+'/tasks/*/src'))
 total=0
 for root in roots:
     files=[f for f in glob.glob(root+'/**/*.rs',recursive=True)]

@@ -8,7 +8,7 @@ use tsl_tennis::env::TennisConfig;
 
 #[test]
 fn the_tennis_config_sets_the_tasks_defaults() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tennis.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/tennis.toml");
     let loaded = Loaded::<TennisRun>::load(&path).unwrap();
     let mut from_file = loaded.config.tennis.clone();
     let default = TennisConfig::default();
@@ -22,7 +22,7 @@ fn the_tennis_config_sets_the_tasks_defaults() {
 /// Each edit `(from, to, expected)` of the shipped config `name` is refused in one line that
 /// contains `expected`.
 fn assert_edits_refused(name: &str, edits: &[(&str, &str, &str)]) {
-    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs").join(name)).unwrap();
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs").join(name)).unwrap();
     // One folder per call: tests run side by side, and two may edit the same config.
     static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -60,7 +60,7 @@ fn broken_steering_tables_are_refused_naming_the_field() {
 /// models and people's games are kept) does not see them; a setting that moves numbers does.
 #[test]
 fn the_tennis_hash_ignores_ppo_threads_only() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tennis.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/tennis.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let hash_of = |text: &str| Loaded::<TennisRun>::parse(text, &path).unwrap().hash;
     let threads = "\nthreads = 2 ";
@@ -113,7 +113,7 @@ fn broken_ball_terms_are_refused_naming_the_field() {
 #[test]
 fn a_students_own_bat_point_is_its_alone() {
     use tsl_tennis::transfer::BatPoint;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tennis.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/tennis.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let parse = |text: &str| Loaded::<TennisRun>::parse(text, &path).unwrap();
     let own = "\nbat_point = \"tip\" ";

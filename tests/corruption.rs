@@ -64,7 +64,7 @@ fn fixture() -> &'static Fixture {
             let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), 2, &device.clone().autodiff());
             ppo.train(&mut env, Some(&dir.join(format!("{name}.json"))), &mut Silent).unwrap();
         }
-        let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/circle-small.toml");
+        let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/circle-small.toml");
         std::fs::copy(config, dir.join("config.toml")).unwrap();
         Fixture { dir }
     })

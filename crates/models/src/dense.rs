@@ -54,10 +54,9 @@ impl DenseMlp {
 
     /// [`forward`](Self::forward) compiled for AVX's 8-lane registers (the default x86-64 target
     /// has only SSE2's 4). AVX alone, not FMA: every product is rounded before its sum, as on
-    /// SSE2, so both give the same bits. Four own-state replays of 400 games on a
-    /// 10-128-128-5 student (single-row forwards, most of a replay's time) with their pairs took
-    /// 17.1 s with SSE2, 13.7 s with AVX and 10.8 s with AVX and blocks of 64 (medians of 3
-    /// interleaved runs, 2 cores).
+    /// SSE2, so both give the same bits. Single-row forwards are most of an own-state replay's
+    /// time, and AVX (with blocks of 64 outputs) makes them faster: docs/method.md, "Speed" (the
+    /// rollout's plain-Rust forward), and the timings in the history it names.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn forward_avx(&self, input: &[f32]) -> Vec<f32> {

@@ -1,8 +1,8 @@
 //! The students of `tsl run` side by side, each in a child `tsl transfer` process.
 //!
 //! One transfer's small steps keep about one core busy, so on 2 cores the two students
-//! train at once: the default config's 4R transfer took 136.0 s alone and 138.6 s beside the
-//! 3R's (147.3 s) of the default config on 2026-12-17, while the parent trained the direct VAEs. They do so in
+//! train at once, about as fast each as alone, while the parent trains the direct VAEs (the
+//! timings: docs/history/2026-12.md, under 2026-12-17). They do so in
 //! processes of their own, not on threads, because Burn's random stream (weight inits, a
 //! checkpoint's placeholder weights) is one per process: on two threads of one process each
 //! student's weights depended on when the other drew, and in CI a student trained beside another

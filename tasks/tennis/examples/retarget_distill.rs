@@ -9,7 +9,10 @@
 //! `WALK_STD` (the codes' walk, the pool's by default), `REATTACH` (unset: the teacher's own arm
 //! after each contact; `carried`: the student's posture carried onto it after each contact;
 //! `every_step`: carried at every step), `ORACLE` (set: the decoder also sees the teacher's arm where
-//! it was reattached, a diagnostic; the rounds' own games are then the only measure).
+//! it was reattached, a diagnostic; the rounds' own games are then the only measure), `AMBIGUITY`
+//! (set: each round prints its labels' nearest-neighbour gap beside the decoder's), `SERVES`
+//! (set: the serves' rows of round 0 also as a round of their own, drawn as often), `FAMILY`
+//! (`up`, `down`, `face`, `tip`, comma-separated: the placements the labels may aim at).
 
 use std::path::Path;
 
@@ -23,9 +26,10 @@ use tsl_tennis::agent::DecoderAgent;
 use tsl_tennis::env::TennisState;
 use tsl_tennis::games::{play_assisted, sweep_z};
 use tsl_tennis::players::Player;
+use tsl_tennis::retarget::ambiguity::{GameRows, neighbour_gap};
 use tsl_tennis::retarget::distill::{InputScale, LabelledRows, fit_labels};
 use tsl_tennis::retarget::labels::{LabelledGame, Reattach, Reattached};
-use tsl_tennis::retarget::{Approach, RetargetArm};
+use tsl_tennis::retarget::{Approach, Placement, RetargetArm};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
 const EVAL_GAMES: usize = 50;
@@ -55,6 +59,7 @@ fn main() -> Result<()> {
         dt: cfg.tennis.dt,
         approach: approach_from_env()?,
         sees_teacher_arm: std::env::var("ORACLE").is_ok(),
+        keep: &family_from_env()?,
     };
     let device = DeviceKind::Flex.device()?.autodiff();
     let optim = OptimConfig { lr: 5e-3, lr_final_ratio: 0.05, threads: 2, ..OptimConfig::default() };
@@ -70,7 +75,7 @@ fn main() -> Result<()> {
             .as_ref()
             .map(|d: &tsl_models::DenseMlp| DecoderAgent::new(d.clone(), arm.chain.dof()).expect("widths"));
         let labelled = label_games(cfg, student, &labeller, student_agent.as_ref(), games, seed * 1000 + round as u64)?;
-        let (contacts, steps_played, gap) = add_round(&mut rows, &labelled);
+        let (contacts, steps_played, gap) = add_round(&mut rows, &labelled, round == 0);
         let label_s = started.elapsed().as_secs_f64();
         let fit_steps = if round == 0 { steps } else { steps / 2 };
         let (m, d, fit_loss) = fit_labels(
@@ -94,8 +99,7 @@ fn main() -> Result<()> {
             rows.len(),
             started.elapsed().as_secs_f64() - label_s,
         );
-        let (first, rest) = fit_error(&labelled, &d, rows.input, rows.output);
-        println!("  fit error a row: first 15 rows {first:.4}, the rest {rest:.4}");
+        print_fit(&labelled, &d, &rows, scale.as_ref().expect("set by the fit"));
         (model, decoder) = (Some(m), Some(d));
     }
     let student_agent = DecoderAgent::new(decoder.expect("trained"), arm.chain.dof()).map_err(anyhow::Error::msg)?;
@@ -106,9 +110,10 @@ fn main() -> Result<()> {
     evaluate(cfg, student, &teacher, &student_agent)
 }
 
-/// Adds a round's games to `rows`; gives their contacts and steps a game, and the squared gap of
-/// the student's actions to the labels a row.
-fn add_round(rows: &mut LabelledRows, labelled: &[LabelledGame]) -> (f64, f64, f64) {
+/// Adds a round's games to `rows` (in the first round, with `SERVES`, the serves' rows again as a
+/// round of their own); gives their contacts and steps a game, and the squared gap of the
+/// student's actions to the labels a row.
+fn add_round(rows: &mut LabelledRows, labelled: &[LabelledGame], first: bool) -> (f64, f64, f64) {
     let games = labelled.len().max(1) as f64;
     let contacts = labelled.iter().map(|g| g.contacts).sum::<usize>() as f64 / games;
     let steps = labelled.iter().map(|g| g.steps).sum::<usize>() as f64 / games;
@@ -117,7 +122,29 @@ fn add_round(rows: &mut LabelledRows, labelled: &[LabelledGame]) -> (f64, f64, f
     let inputs: Vec<f32> = labelled.iter().flat_map(|g| g.inputs.iter().copied()).collect();
     let actions: Vec<f32> = labelled.iter().flat_map(|g| g.actions.iter().copied()).collect();
     rows.push_round(&inputs, &actions);
+    if first && std::env::var("SERVES").is_ok() {
+        push_serves(rows, labelled);
+    }
     (contacts, steps, gap)
+}
+
+/// The fit's error on the serves' rows and the rest, and with `AMBIGUITY` the labels' gap.
+fn print_fit(labelled: &[LabelledGame], d: &tsl_models::DenseMlp, rows: &LabelledRows, scale: &InputScale) {
+    let (first, rest) = fit_error(labelled, d, rows.input, rows.output);
+    println!("  fit error a row: first 15 rows {first:.4}, the rest {rest:.4}");
+    if std::env::var("AMBIGUITY").is_ok() {
+        print_ambiguity(labelled, scale, d, rows.output);
+    }
+}
+
+/// The first 15 rows of each game (the serve's approach) as a round of their own, so that a
+/// batch draws as many of them as of a whole round.
+fn push_serves(rows: &mut LabelledRows, labelled: &[LabelledGame]) {
+    let (w, o) = (rows.input, rows.output);
+    let first = |x: &[f32], width: usize| x[..(15 * width).min(x.len())].to_vec();
+    let inputs: Vec<f32> = labelled.iter().flat_map(|g| first(&g.inputs, w)).collect();
+    let actions: Vec<f32> = labelled.iter().flat_map(|g| first(&g.actions, o)).collect();
+    rows.push_round(&inputs, &actions);
 }
 
 /// The mean squared error of `decoder` on each game's first 15 rows (the serve's approach) and on
@@ -133,6 +160,47 @@ fn fit_error(labelled: &[LabelledGame], decoder: &tsl_models::DenseMlp, w: usize
         }
     }
     (first.0 / first.1.max(1) as f64, rest.0 / rest.1.max(1) as f64)
+}
+
+/// The labels' nearest-neighbour gap against the decoder's on the serve's approach (rows 0-14)
+/// and the rest, about 1200 rows of each, each row against the round's other games.
+fn print_ambiguity(labelled: &[LabelledGame], scale: &InputScale, d: &tsl_models::DenseMlp, output: usize) {
+    let games: Vec<GameRows> = labelled.iter().map(|g| GameRows { inputs: &g.inputs, labels: &g.actions }).collect();
+    let function = |x: &[f32]| d.forward(x);
+    let rows: usize = labelled.iter().map(|g| g.actions.len() / output).sum();
+    let serves: usize = labelled.iter().map(|g| (g.actions.len() / output).min(15)).sum();
+    let stride = |n: usize| (n / 1200).max(1);
+    for (name, stride, select) in [
+        ("first 15 rows", stride(serves), &(|r: usize| r < 15) as &dyn Fn(usize) -> bool),
+        ("the rest", stride(rows - serves), &|r: usize| r >= 15),
+    ] {
+        let gap = neighbour_gap(&games, scale, output, &function, stride, select);
+        println!(
+            "  nearest other game's row, {name}: labels' gap {:.4}, the decoder's {:.4}, distance {:.3} ({} rows)",
+            gap.labels, gap.function, gap.distance, gap.queries
+        );
+    }
+}
+
+/// `FAMILY`: a comma list of `up` / `down` (the elbow's sign at the placement), `face` / `tip`.
+fn family_from_env() -> Result<impl Fn(&Placement) -> bool + Sync> {
+    let wanted: Vec<String> =
+        std::env::var("FAMILY").map(|f| f.split(',').map(String::from).collect()).unwrap_or_default();
+    for w in &wanted {
+        anyhow::ensure!(
+            ["up", "down", "face", "tip"].contains(&w.as_str()),
+            "FAMILY: up, down, face or tip, not `{w}`"
+        );
+    }
+    Ok(move |p: &Placement| {
+        let elbow = tsl_kinematics::wrap_angle(p.start[1]);
+        wanted.iter().all(|w| match w.as_str() {
+            "up" => elbow > 0.0,
+            "down" => elbow < 0.0,
+            "face" => p.on_face,
+            _ => !p.on_face,
+        })
+    })
 }
 
 fn approach_from_env() -> Result<Approach> {

@@ -22,6 +22,7 @@ use tsl_kinematics::{PlanarChain, wrap_angle};
 
 use crate::env::{BatStrike, strike_postures};
 
+pub mod ambiguity;
 pub mod distill;
 pub mod labels;
 

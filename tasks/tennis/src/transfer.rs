@@ -62,10 +62,10 @@ pub mod parts {
 /// matches the bats' angles, so with the point matched the bats lie on one line from it.
 ///
 /// Where the bats differ in length the choice decides which part of the teacher's bat the
-/// student's covers. The 4R expert trained on 2026-12-17 strikes the ball 0.15-0.22 L back from
-/// its tip (5th-95th percentile of 3373 contacts; bat 0.25 L), beyond the whole length of a 5R's
-/// bat (0.2 L) in 35 % of its contacts: the `oracle --lead` 5R made 20.0
-/// contacts per game with the tips matched and 64.8 with the wrists (the 4R copying itself: 67.0).
+/// student's covers. An expert may strike the ball well back from its bat's tip, beyond the whole
+/// length of a shorter student's bat held tip to tip; then the wrists matched let the student's
+/// bat cover the teacher's strikes. The measurements: docs/method.md, "Tennis: the students, the
+/// transfer of Eq. 13" (design 4, the bats' inner ends matched).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BatPoint {

@@ -64,7 +64,7 @@ impl InputScale {
         Self { mean, std: var.iter().map(|v| v.sqrt().max(1e-6)).collect() }
     }
 
-    fn apply(&self, row: &mut [f32]) {
+    pub(crate) fn apply(&self, row: &mut [f32]) {
         row.iter_mut()
             .zip(self.mean.iter().zip(&self.std))
             .for_each(|(x, (m, s))| *x = ((f64::from(*x) - m) / s) as f32);

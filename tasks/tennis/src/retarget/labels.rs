@@ -33,6 +33,9 @@ pub struct Reattached<'a> {
     /// one moves the student) holds, after the code, the teacher's joints where it was reattached
     /// for the strike aimed at (with the teacher reattached after contacts).
     pub sees_teacher_arm: bool,
+    /// Which of a strike's placements the labels may aim at (all of them where it keeps none): a
+    /// family of postures, so that near states get near labels.
+    pub keep: &'a (dyn Fn(&Placement) -> bool + Sync),
 }
 
 /// How the teacher takes the student's ball: after each student contact (or a strike's step
@@ -113,7 +116,9 @@ impl Reattached<'_> {
                     if let Some(after) = after {
                         teacher_arm = after;
                     }
-                    (state.steps + target.step, self.arm.placements(&target))
+                    let all = self.arm.placements(&target);
+                    let kept: Vec<Placement> = all.iter().filter(|p| (self.keep)(p)).cloned().collect();
+                    (state.steps + target.step, if kept.is_empty() { all } else { kept })
                 });
             }
             let label = aim.as_ref().and_then(|(at, placements)| {

@@ -64,8 +64,9 @@ pub struct TennisTransferRecord {
 }
 
 /// Steps (1 s at 50 Hz) a student must keep, in the median game of its last replay, its bat
-/// point within `max_gap` of the teacher's. On the AVX2 EPYC's teachers (docs/history/2026-12.md) every
-/// student that kept the rally held 75 steps or more, every one that lost it 32 or fewer.
+/// point within `max_gap` of the teacher's. On the teachers it was set on, every student that
+/// kept the rally held 75 steps or more, every one that lost it 32 or fewer (docs/method.md,
+/// "Tennis: a transfer that will lose the rally says so").
 pub const HELD_WARNING_STEPS: f64 = 50.0;
 
 impl TennisTransferRecord {

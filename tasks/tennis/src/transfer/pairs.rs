@@ -319,11 +319,11 @@ pub fn lay_along(
 ///   link points where they start ([`PlanarChain::pose_with_trailing_angles`]).
 ///
 /// A bend that followed the sign of the nR's joint 1 (the rule of the other pairs of arms) would
-/// flip the longer arm's first two links whenever that joint crosses 0: the 4R expert trained on
-/// 2026-12-17 holds joint 1 within 0.1 rad of 0 in 14 % of its states, and with that rule the
-/// 5R oracle of the `oracle --lead` made 0.14 contacts per game against its
-/// teacher's 50.3 (20.0 with this map, and 64.8 with the bats' inner ends matched,
-/// [`BatPoint::Wrist`]; its students with the tips matched: 10.1 and 22.3 with the `const` player).
+/// flip the longer arm's first two links whenever that joint crosses 0, which a 4R expert's arm
+/// may do often; with that rule the 5R oracle of `oracle --lead` kept almost none of its teacher's
+/// contacts, with this map far more (and more again with the bats' inner ends matched,
+/// [`BatPoint::Wrist`]). The measurements: docs/method.md, "Tennis: the students, the transfer
+/// of Eq. 13" (design 1, posture correspondence).
 ///
 /// [`PlanarChain::pose_with_middle_angles`]: tsl_kinematics::PlanarChain::pose_with_middle_angles
 /// [`PlanarChain::pose_with_trailing_angles`]: tsl_kinematics::PlanarChain::pose_with_trailing_angles

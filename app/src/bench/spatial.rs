@@ -20,7 +20,7 @@ use tsl_kinematics::{SpatialChain, TensorSpatialChain};
 use super::WARMUP;
 
 /// The Panda's URDF, built into the binary so `tsl bench` runs from any folder.
-const PANDA_URDF: &str = include_str!("../../../../robots/panda.urdf");
+const PANDA_URDF: &str = include_str!("../../../robots/panda.urdf");
 /// The batch of the FK timing.
 const FK_BATCH: usize = 4096;
 /// Rows of the agreement check.
