@@ -1,12 +1,37 @@
 #!/usr/bin/env python3
-"""Import cycles between the files of each crate: a file's module uses another file's module
-(through `crate::`, `super::` or `self::` paths); edges between a module and its own ancestors
-are left out (a parent and its children). Prints each strongly connected component of more than one file; exits 1 if there is one.
+"""Import cycles in each crate, between its files and between its folders: a file's module uses
+another file's module (through `crate::`, `super::` or `self::` paths); edges between a module
+and its own ancestors are left out (a parent and its children). At the folder level every module
+stands for everything below it, and the modules side by side in one folder must not use each
+other in a circle either (e.g. `stages` using `report` while `report` uses a record defined under
+`stages`). Prints each strongly connected component of more than one module; exits 1 if there is
+one.
 
 Usage: python3 scripts/import_cycles.py"""
 import re,os,sys,glob
 ROOT=os.path.join(os.path.dirname(os.path.abspath(__file__)),'..')
 roots=sorted(glob.glob(ROOT+'/app/src')+glob.glob(ROOT+'/crates/*/src')+glob.glob(ROOT+'/tasks/*/src'))
+def components(edges):
+    """The strongly connected components of more than one node (Tarjan)."""
+    idx={};low={};st=[];on=set();res=[];c=[0]
+    def sc(v):
+        idx[v]=low[v]=c[0];c[0]+=1;st.append(v);on.add(v)
+        for w in edges.get(v,()):
+            if w not in idx: sc(w);low[v]=min(low[v],low[w])
+            elif w in on: low[v]=min(low[v],idx[w])
+        if low[v]==idx[v]:
+            comp=[]
+            while True:
+                w=st.pop();on.discard(w);comp.append(w)
+                if w==v: break
+            if len(comp)>1: res.append(comp)
+    for v in list(edges):
+        if v not in idx: sc(v)
+    return res
+def comp_is_files(comp,mod,d):
+    """A component of leaf files is the file-level check's already."""
+    return all(not any(m[:d]==x and len(m)>d for m in mod) for x in comp)
+sys.setrecursionlimit(10000)
 total=0
 for root in roots:
     files=[f for f in glob.glob(root+'/**/*.rs',recursive=True)]
@@ -40,24 +65,21 @@ for root in roots:
                 t=resolve(base+parts+g)
                 if t!=m and not (m[:len(t)]==t) and not (t[:len(m)]==m):
                     edges[m].add(t)
-    # tarjan
-    idx={};low={};st=[];on=set();res=[];c=[0]
-    sys.setrecursionlimit(10000)
-    def sc(v):
-        idx[v]=low[v]=c[0];c[0]+=1;st.append(v);on.add(v)
-        for w in edges[v]:
-            if w not in idx: sc(w);low[v]=min(low[v],low[w])
-            elif w in on: low[v]=min(low[v],idx[w])
-        if low[v]==idx[v]:
-            comp=[]
-            while True:
-                w=st.pop();on.discard(w);comp.append(w)
-                if w==v: break
-            if len(comp)>1: res.append(comp)
-    for v in edges:
-        if v not in idx: sc(v)
-    for comp in res:
+    for comp in components(edges):
         total+=1
         print(os.path.relpath(root,ROOT),':',' <-> '.join('/'.join(x) or 'lib' for x in comp))
+    # Folders: each module's edges lifted to the children of the folder both ends sit in.
+    depth=max(len(m) for m in mod)
+    for d in range(1,depth+1):
+        lifted={}
+        for m,ts in edges.items():
+            for t in ts:
+                if len(m)>=d and len(t)>=d and m[:d-1]==t[:d-1] and m[:d]!=t[:d]:
+                    lifted.setdefault(m[:d],set()).add(t[:d])
+                    lifted.setdefault(t[:d],set())
+        for comp in components(lifted):
+            if comp_is_files(comp,mod,d): continue
+            total+=1
+            print(os.path.relpath(root,ROOT),': folders',' <-> '.join('/'.join(x) for x in comp))
 print('cycles:',total)
 sys.exit(1 if total else 0)

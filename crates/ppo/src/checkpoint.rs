@@ -22,7 +22,16 @@ use crate::PpoError;
 use crate::config::PpoConfig;
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::Policy;
-use crate::trainer::selection::EvalPoint;
+
+/// One point of a run's evaluation curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalPoint {
+    pub update: usize,
+    pub env_steps: usize,
+    /// What the selection's scorer returned (higher is better).
+    pub score: f64,
+}
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

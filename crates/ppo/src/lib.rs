@@ -25,6 +25,7 @@ mod policy;
 mod trainer;
 
 pub use buffer::{RolloutBuffer, compute_gae};
+pub use checkpoint::EvalPoint;
 pub use checkpoint::{PpoCheckpointMeta, UpdateRecord, load_policy, save_policy};
 pub use config::PpoConfig;
 pub use loss::{
@@ -33,7 +34,7 @@ pub use loss::{
 };
 pub use normalizer::{RewardScaler, RunningNorm};
 pub use policy::{DensePolicy, Policy, entropy, log_prob, log_prob_plain};
-pub use trainer::selection::{EvalPoint, Selection, best_point, reached};
+pub use trainer::selection::{Selection, best_point, reached};
 pub use trainer::{Agent, Ppo, TrainSummary, evaluate};
 
 /// Errors of PPO training and checkpoints.

@@ -11,14 +11,16 @@ use tsl_envs::{StepOutput, VecEnv};
 use tsl_models::{Mlp, OptimConfig, Progress, Trainer};
 
 use crate::PpoError;
-use crate::checkpoint::{PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy};
+use crate::checkpoint::{
+    EvalPoint, PpoCheckpointMeta, UpdateRecord, load_optimizer, load_policy, save_optimizer, save_policy,
+};
 use crate::config::PpoConfig;
 use crate::loss::LossWeights;
 use crate::normalizer::{RewardScaler, RunningNorm};
 use crate::policy::{DensePolicy, Policy};
 use minibatch::MinibatchStats;
 use rollout::Games;
-use selection::{EvalPoint, Selection, reached};
+use selection::{Selection, reached};
 
 mod minibatch;
 mod rollout;

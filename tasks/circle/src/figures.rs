@@ -11,7 +11,7 @@ use tsl_report::{
 };
 
 use crate::config::Config;
-use crate::stages::{Context, StudentEval, TransferRecord, VaeRecord};
+use crate::records::{Context, StudentEval, TransferRecord, VaeRecord};
 
 fn curve(name: &str, ys: &[f64]) -> Series {
     Series { name: name.to_string(), points: ys.iter().enumerate().map(|(i, y)| (i as f64 + 1.0, *y)).collect() }

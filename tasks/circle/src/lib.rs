@@ -7,7 +7,8 @@
 //!   its start pools and the steering phase; [`drift`]: the Fig. 10 measurement; [`steering`]:
 //!   steering for seconds with a z that moves every step (beyond the paper).
 //! - [`stages`]: expert, teacher, transfer, direct VAEs and evaluation; [`config`]: the run's
-//!   TOML; [`summary`], [`figures`] and [`report`]: what a run writes.
+//!   TOML; [`records`]: the run's context and what each stage records, below the stages and
+//!   what reads them; [`summary`], [`figures`] and [`report`]: what a run writes.
 //! - [`live`]: the scene of `tsl play`.
 //! - [`Circle`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
@@ -21,6 +22,7 @@ pub mod figures;
 pub mod live;
 #[cfg(test)]
 mod live_tests;
+pub mod records;
 mod report;
 mod scene;
 pub mod stages;

@@ -4,7 +4,7 @@ use anyhow::Result;
 use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
-use crate::stages::Context;
+use crate::records::Context;
 use crate::summary::Summary;
 
 fn row(label: &str, p: &Percentiles) -> Vec<String> {

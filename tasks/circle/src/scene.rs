@@ -7,7 +7,7 @@ use tsl_models::{Decoder, DenseMlp, Expectation, MlpShape, load_decoder};
 use tsl_pipeline::{PlaySetup, SceneRequest, require, unknown_agent};
 
 use crate::live::{CircleAgent, CircleLive};
-use crate::stages::Context;
+use crate::records::Context;
 use crate::stages::transfer::load_teacher;
 
 /// The scene with `request.agent` in control, and its recording's header.

@@ -10,7 +10,7 @@ use tsl_report::{HistogramSeries, Series, histogram, line_chart, percentiles, si
 
 use crate::arm::SpatialArm;
 use crate::drift::DriftReport;
-use crate::stages::{Run, StudentEval, TransferRecord, VaeRecord};
+use crate::records::{Run, StudentEval, TransferRecord, VaeRecord};
 
 mod views;
 #[cfg(test)]

@@ -11,7 +11,8 @@
 //!   [`steering`]: steering with a z that moves every step; [`own_states`]: pairs at the states
 //!   the student reaches when steered (beyond the paper).
 //! - [`stages`]: expert, teacher, transfer, direct VAEs and evaluation; [`config`]: the run's
-//!   TOML; [`summary`], [`figures`] and [`report`]: what a run writes.
+//!   TOML; [`records`]: the run's context and what each stage records, below the stages and
+//!   what reads them; [`summary`], [`figures`] and [`report`]: what a run writes.
 //! - [`live`]: the scene of `tsl play` (top and front views; `scene.rs` loads its agents).
 //! - [`Tabletop`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
@@ -31,6 +32,7 @@ pub mod own_states;
 mod placing;
 pub mod pose_loss;
 pub mod ready;
+pub mod records;
 pub mod region;
 mod report;
 mod scene;

@@ -4,7 +4,7 @@ use anyhow::Result;
 use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
-use crate::stages::Run;
+use crate::records::Run;
 use crate::summary::{PoseStats, SteeringSummary, StudentSummary, Summary};
 
 fn cells(p: &Percentiles, digits: usize) -> [String; 4] {

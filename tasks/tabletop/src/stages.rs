@@ -9,22 +9,15 @@ mod transfer;
 use anyhow::Result;
 use tsl_pipeline::{StudentJobs, train_students};
 
-pub use eval::{DecoderEval, StudentEval, eval};
-pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
-pub use transfer::{TransferRecord, load_teacher, tabletop_transfer, transfer};
+pub use eval::eval;
+pub use teacher::{direct_vae, gen_expert, train_teacher};
+pub use transfer::{load_teacher, tabletop_transfer, transfer};
 
-use crate::config::{Arms, Config};
+pub use crate::records::{Context, DecoderEval, ExpertRecord, Run, StudentEval, TransferRecord, VaeRecord};
+
 use crate::summary::Summary;
 
-/// The stages' context: a tabletop run's.
-pub type Context = tsl_pipeline::Context<Config>;
 pub(crate) use tsl_pipeline::seconds;
-
-/// A run: its context and its arms, loaded from their URDFs.
-pub struct Run {
-    pub ctx: Context,
-    pub arms: Arms,
-}
 
 /// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when
 /// enabled), then the evaluation, which writes summary.json, the figures and report.html.

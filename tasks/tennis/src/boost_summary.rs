@@ -11,7 +11,7 @@ use tsl_report::Report;
 use tsl_report::{Band, curves_with_bands, side_by_side};
 
 use crate::config::TennisRun;
-use crate::stages::boost::{BoostRecord, BoostRun, CurvePoint};
+use crate::records::{BoostRecord, BoostRun, CurvePoint};
 
 /// One student's boost against scratch (`summary.json` `boost.NAME`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -39,6 +39,7 @@ mod live_tests;
 pub mod paths;
 pub mod people;
 pub mod players;
+pub mod records;
 mod report;
 pub mod retarget;
 mod scene;

@@ -12,9 +12,7 @@ use tsl_report::{
 };
 
 use crate::config::TennisRun;
-use crate::stages::agents::{RANDOM_INIT, agent_name};
-use crate::stages::played::TennisEvalRecord;
-use crate::stages::teacher::TennisTeacherRecord;
+use crate::records::{RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
 use crate::summary::TennisSummary;
 
 /// A curve of `ys` against 1, 2, ... (epochs or steps).

@@ -10,7 +10,7 @@ use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
-use crate::stages::agents::{agent_name, random_student_name, student_name};
+use crate::records::{agent_name, random_student_name, student_name};
 use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 
 /// The scene with `request.agent` in control, and its recording's header.

@@ -10,20 +10,21 @@ pub mod dataset;
 pub mod eval;
 pub mod expert_eval;
 pub mod expert_training;
-pub mod played;
 pub mod teacher;
 pub mod transfer;
 
+pub use crate::records::{AgentGames, TennisEvalRecord};
+pub use crate::records::{AimScale, TennisTeacherRecord};
+pub use crate::records::{BoostRecord, BoostRun, CurvePoint};
 pub use agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
-pub use boost::{BoostRecord, BoostRun, CurvePoint, boost};
+pub use boost::boost;
 pub use coachgan::NoContacts;
 pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
 pub use dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
 pub use eval::eval_tennis;
 pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
 pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
-pub use played::{AgentGames, TennisEvalRecord};
-pub use teacher::{AimScale, TennisTeacherRecord, train_tennis_teachers};
+pub use teacher::train_tennis_teachers;
 pub use transfer::{TennisTransferRecord, transfer_tennis};
 
 use anyhow::Result;

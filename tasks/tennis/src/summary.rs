@@ -4,6 +4,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::records::NoisePoint;
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TennisSummary {
     pub task: String,
@@ -126,15 +128,6 @@ pub struct StudentRow {
 pub struct TipDistanceRow {
     pub after_10: Option<f64>,
     pub after_25: Option<f64>,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct NoisePoint {
-    /// Standard deviation of the noise on every joint speed, rad/s.
-    pub noise_std: f64,
-    /// The bat tip's displacement per step that the noise caused, mean over the games' steps, cm.
-    pub tip_noise_cm: f64,
-    pub mean_bounces: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -8,20 +8,9 @@
 
 use std::path::PathBuf;
 
-use serde::{Deserialize, Serialize};
-
 use super::{Agent, Ppo};
 use crate::PpoError;
-
-/// One point of a run's evaluation curve.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EvalPoint {
-    pub update: usize,
-    pub env_steps: usize,
-    /// What the selection's scorer returned (higher is better).
-    pub score: f64,
-}
+use crate::checkpoint::EvalPoint;
 
 /// How a run chooses the policy it keeps.
 pub struct Selection<'a> {

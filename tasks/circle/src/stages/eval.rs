@@ -9,23 +9,13 @@ use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_pipeline::require;
 use tsl_report::percentiles;
 
-use super::teacher::{ExpertRecord, VaeRecord};
-use super::transfer::{TransferRecord, circle_transfer, load_teacher};
-use super::{Context, seconds};
+use super::seconds;
+use super::transfer::{circle_transfer, load_teacher};
 use crate::drift::{DriftReport, evaluate_drift};
+use crate::records::{Context, ExpertRecord, StudentEval, TransferRecord, VaeRecord};
 use crate::steering::evaluate_steering;
 use crate::steering_summary::{SteeringEvals, SteeringSummary};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
-
-/// The drift of one student and of its baselines, on identical starts and codes.
-pub struct StudentEval {
-    pub name: String,
-    pub tsl: DriftReport,
-    pub random_init: DriftReport,
-    pub direct: Option<DriftReport>,
-    /// The steering evaluation, when the config has `[steering]`.
-    pub steering: Option<SteeringEvals>,
-}
 
 fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEval>> {
     let cfg = &ctx.config.config;

@@ -10,14 +10,14 @@ pub(crate) mod transfer;
 use anyhow::Result;
 use tsl_pipeline::{StudentJobs, train_students};
 
-pub use eval::{StudentEval, eval};
-pub use teacher::{ExpertRecord, VaeRecord, direct_vae, gen_expert, train_teacher};
-pub use transfer::{TransferRecord, transfer};
+pub use eval::eval;
+pub use teacher::{direct_vae, gen_expert, train_teacher};
+pub use transfer::transfer;
+
+pub use crate::records::{Context, ExpertRecord, StudentEval, TransferRecord, VaeRecord};
 
 use crate::summary::Summary;
 
-/// The stages' context: a Circle run's.
-pub type Context = tsl_pipeline::Context<crate::config::Config>;
 pub(crate) use tsl_pipeline::seconds;
 
 /// Every stage in order: expert, teacher, each student's transfer (and its direct VAE when

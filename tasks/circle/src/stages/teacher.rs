@@ -5,33 +5,13 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use burn::module::Module;
-use serde::{Deserialize, Serialize};
 use tsl_envs::{Arm, Dataset};
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, EpochLosses, PairData, save_checkpoint, to_vec, train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, PairData, save_checkpoint, to_vec, train_vae,
 };
 
-use super::{Context, seconds};
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ExpertRecord {
-    pub robot: String,
-    pub samples: usize,
-    pub seconds: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct VaeRecord {
-    pub robot: String,
-    pub seconds: f64,
-    /// For a direct VAE: the expert data generation time included in `seconds`.
-    pub expert_seconds: f64,
-    pub final_reconstruction_loss: f64,
-    pub final_kl: f64,
-    pub epochs: EpochLosses,
-    /// Encoder means of a random batch of the data (Fig. 9, right).
-    pub latent_means: Vec<Vec<f32>>,
-}
+use super::seconds;
+use crate::records::{Context, ExpertRecord, VaeRecord};
 
 fn make_dataset(ctx: &Context, arm: &Arm) -> Result<Dataset> {
     let cfg = &ctx.config.config;

@@ -4,32 +4,14 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
-use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
 use tsl_pipeline::require;
 use tsl_transfer::{TransferTask, refine_student, train_student};
 
-use super::{Context, seconds};
+use super::seconds;
 use crate::config::Config;
+use crate::records::{Context, TransferRecord};
 use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TransferRecord {
-    pub student: String,
-    /// Pool building and training.
-    pub seconds: f64,
-    pub pool_seconds: f64,
-    pub steps: usize,
-    pub horizon: usize,
-    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
-    /// steps follow the first phase's in `loss` and `distance_ratio`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steering_phase: Option<(usize, usize)>,
-    pub final_loss: f64,
-    /// Per step: TSL loss and mean effector distance after the horizon / L.
-    pub loss: Vec<f64>,
-    pub distance_ratio: Vec<f64>,
-}
 
 /// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
 pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {

@@ -9,7 +9,7 @@ use tsl_pipeline::settings::Loaded;
 
 use crate::config::{Arms, Config};
 use crate::drift::{DriftReport, PoseExample};
-use crate::stages::{Context, DecoderEval, Run, StudentEval, TransferRecord, VaeRecord};
+use crate::records::{Context, DecoderEval, Run, StudentEval, TransferRecord, VaeRecord};
 use crate::summary::{PoseErrors, PoseStats, StudentSummary, Summary, TeacherSummary, Timings};
 
 fn run(out: &Path) -> Run {

@@ -8,27 +8,13 @@ use anyhow::Result;
 use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_pipeline::require;
 
-use super::teacher::{ExpertRecord, VaeRecord};
-use super::transfer::{TransferRecord, load_teacher, tabletop_transfer};
-use super::{Run, seconds};
-use crate::drift::{DriftReport, evaluate_drift};
-use crate::steering::{SteeringReport, evaluate_steering};
+use super::seconds;
+use super::transfer::{load_teacher, tabletop_transfer};
+use crate::drift::evaluate_drift;
+use crate::records::{DecoderEval, ExpertRecord, Run, StudentEval, TransferRecord, VaeRecord};
+use crate::steering::evaluate_steering;
 use crate::summary::{PoseErrors, PoseStats, SteeringSummary, StudentSummary, Summary, TeacherSummary, Timings};
 use crate::transfer::TabletopTransfer;
-
-/// One decoder's reports: fixed z, and steered when the config has `[steering]`.
-pub struct DecoderEval {
-    pub drift: DriftReport,
-    pub steering: Option<SteeringReport>,
-}
-
-/// A student and its baselines, on identical starts and codes.
-pub struct StudentEval {
-    pub name: String,
-    pub tsl: DecoderEval,
-    pub random_init: DecoderEval,
-    pub direct: Option<DecoderEval>,
-}
 
 fn evaluate(
     run: &Run,

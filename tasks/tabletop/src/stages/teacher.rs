@@ -6,37 +6,12 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use burn::module::Module;
-use serde::{Deserialize, Serialize};
 use tsl_envs::Dataset;
-use tsl_models::{Architecture, CheckpointMeta, CvaeShape, EpochLosses, PairData, save_checkpoint, train_vae};
+use tsl_models::{Architecture, CheckpointMeta, CvaeShape, PairData, save_checkpoint, train_vae};
 
-use super::{Run, seconds};
+use super::seconds;
 use crate::arm::SpatialArm;
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ExpertRecord {
-    pub robot: String,
-    pub samples: usize,
-    pub seconds: f64,
-    /// The expert's steps that met a velocity or a position limit.
-    pub limit_events: usize,
-    /// The teacher's ready posture (rad), and how it was found when its table gave none.
-    #[serde(default)]
-    pub ready: Vec<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub found_ready: Option<crate::ready::FoundReady>,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct VaeRecord {
-    pub robot: String,
-    pub seconds: f64,
-    /// For a direct VAE: the expert data generation time included in `seconds`.
-    pub expert_seconds: f64,
-    pub final_reconstruction_loss: f64,
-    pub final_kl: f64,
-    pub epochs: EpochLosses,
-}
+use crate::records::{ExpertRecord, Run, VaeRecord};
 
 fn make_dataset(run: &Run, arm: &SpatialArm) -> Result<(Dataset, usize)> {
     let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);

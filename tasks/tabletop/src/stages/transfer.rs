@@ -6,47 +6,16 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
-use serde::{Deserialize, Serialize};
 use tsl_models::{
     Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, StepRecord, load_decoder, save_checkpoint,
 };
 use tsl_pipeline::require;
 use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
 
-use super::{Run, seconds};
+use super::seconds;
 use crate::own_states::{OwnStateRound, own_state_pairs};
+use crate::records::{Run, TransferRecord};
 use crate::transfer::{ORIENTATION_DEG, POSITION_MM, TabletopTransfer};
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TransferRecord {
-    pub student: String,
-    /// Pool building and training.
-    pub seconds: f64,
-    pub pool_seconds: f64,
-    pub steps: usize,
-    pub horizon: usize,
-    /// Start pairs whose student IK missed the teacher's pose (both phases).
-    pub unreachable_pairs: usize,
-    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
-    /// steps follow the first phase's in the curves.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steering_phase: Option<(usize, usize)>,
-    /// The rounds of pairs at the student's own states (`[own_states]`); their steps follow in
-    /// the curves.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub own_state_rounds: Vec<OwnStateRound>,
-    /// The student's ready posture (rad), and how it was found when its table gave none.
-    #[serde(default)]
-    pub ready: Vec<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub found_ready: Option<crate::ready::FoundReady>,
-    pub final_loss: f64,
-    /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
-    /// the horizon.
-    pub loss: Vec<f64>,
-    pub position_mm: Vec<f64>,
-    pub orientation_deg: Vec<f64>,
-}
 
 /// Loads the teacher's decoder, refusing a checkpoint of another arm or task.
 pub fn load_teacher(run: &Run, device: &burn::tensor::Device) -> Result<Decoder> {

@@ -13,20 +13,7 @@ use super::Context;
 use crate::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::paths::TennisPaths;
-
-/// The name an agent has in the records and figures.
-pub fn agent_name(kind: &str) -> String {
-    format!("teacher {kind}")
-}
-pub const RANDOM_INIT: &str = "random init";
-
-pub fn student_name(kind: &str, name: &str) -> String {
-    format!("student {kind}/{name}")
-}
-
-pub fn random_student_name(name: &str) -> String {
-    format!("random init {name}")
-}
+pub use crate::records::{RANDOM_INIT, agent_name, random_student_name, student_name};
 
 pub(crate) fn load_teacher_agent(
     ctx: &Context<TennisRun>,

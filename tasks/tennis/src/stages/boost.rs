@@ -22,7 +22,6 @@
 use std::path::PathBuf;
 
 use anyhow::{Context as _, Result, bail};
-use serde::{Deserialize, Serialize};
 use tsl_envs::VecEnv;
 use tsl_models::{DenseMlp, LayerWeights, Mlp, compose_affine_input};
 use tsl_ppo::{Agent, Ppo, RunningNorm};
@@ -32,41 +31,7 @@ use super::{Context, ExpertReport};
 use crate::config::{BoostConfig, TennisRun};
 use crate::env::{TennisEnv, play_games};
 use crate::paths::TennisPaths;
-
-/// One point of a learning curve: the policy after `updates` updates on the same serves (no
-/// clock, so two runs of a config write the same `curve.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurvePoint {
-    pub updates: usize,
-    pub env_steps: usize,
-    /// Wall contacts per 30 s game and the paper's reward per game, means over the games.
-    pub mean_bounces: f64,
-    pub mean_reward: f64,
-}
-
-/// One run: `boost` (the actor from the TSL student) or `scratch`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct BoostRun {
-    pub mode: String,
-    pub seed: u64,
-    pub curve: Vec<CurvePoint>,
-    /// Env steps of the first curve point at 10 contacts per game, and at the 4R expert's.
-    pub steps_to_10: Option<usize>,
-    pub steps_to_expert: Option<usize>,
-    pub train_s: f64,
-}
-
-/// `records/boost_NAME.json`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct BoostRecord {
-    pub student: String,
-    pub teacher: String,
-    /// Env steps of every run (calibration included).
-    pub budget_env_steps: usize,
-    /// The 4R expert's contacts per game (`expert.json`), the second goal.
-    pub expert_mean_bounces: f64,
-    pub runs: Vec<BoostRun>,
-}
+use crate::records::{BoostRecord, BoostRun, CurvePoint};
 
 const MODES: [&str; 2] = ["boost", "scratch"];
 

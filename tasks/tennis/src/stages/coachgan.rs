@@ -25,7 +25,6 @@ use tsl_rng::Rng;
 
 use super::agents::{load_student_agent, student_name};
 use super::expert_training::load_expert;
-use super::played::TennisEvalRecord;
 use super::{Context, seconds};
 use crate::coachgan::isv::{IsvSample, intercept, isv_samples};
 use crate::coachgan::{
@@ -37,6 +36,7 @@ use crate::env::play_games;
 use crate::games::play_assisted;
 use crate::paths::TennisPaths;
 use crate::players::{Player, PlayerConfig};
+use crate::records::TennisEvalRecord;
 use crate::report::epochs;
 use crate::z_curve::ZCurve;
 

@@ -20,8 +20,6 @@ use super::agents::{
 use super::coachgan::CoachGanStudentRecord;
 use super::dataset::TennisDatasetsRecord;
 use super::expert_training::load_expert;
-use super::played::{AgentGames, TennisEvalRecord, TipDistance};
-use super::teacher::TennisTeacherRecord;
 use super::teacher::teacher_records;
 use super::transfer::TennisTransferRecord;
 use super::{Context, seconds};
@@ -32,6 +30,7 @@ use crate::env::play_games;
 use crate::games::{play_assisted, replay_codes, sweep_z};
 use crate::people::{self, PersonRow};
 use crate::players::{Player, PlayerConfig};
+use crate::records::{AgentGames, TennisEvalRecord, TennisTeacherRecord, TipDistance};
 use crate::summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
     ZCurvePoint,

@@ -10,11 +10,9 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use burn::module::Module;
-use serde::{Deserialize, Serialize};
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, CvaeShape, EpochLosses, PairData, save_checkpoint, to_vec, train_labelled_decoder,
-    train_vae,
+    Architecture, CheckpointMeta, CvaeShape, PairData, save_checkpoint, to_vec, train_labelled_decoder, train_vae,
 };
 use tsl_rng::Rng;
 
@@ -22,32 +20,10 @@ use super::{Context, seconds};
 use crate::agent::DecoderAgent;
 use crate::config::{LatentSource, TeacherKind, TennisRun};
 use crate::paths::TennisPaths;
+use crate::records::{AimScale, TennisTeacherRecord};
 
 /// Rows of Fig. 12's code distribution (the paper's batch of 2048).
 const LATENT_BATCH: usize = 2048;
-
-/// What training one Tennis teacher measured (`records/teacher_KIND.json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TennisTeacherRecord {
-    pub kind: String,
-    pub latent: LatentSource,
-    pub seconds: f64,
-    pub samples: usize,
-    pub final_reconstruction_loss: f64,
-    pub final_kl: f64,
-    pub epochs: EpochLosses,
-    /// z of a random batch of the data (Fig. 12 right): the encoder's means (`encoder`) or the
-    /// standardised labels (`aim`).
-    pub latent_batch: Vec<f32>,
-    /// `aim`: z = (impact height - mean) / std over the training rows, in m.
-    pub aim_scale: Option<AimScale>,
-}
-
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub struct AimScale {
-    pub mean: f64,
-    pub std: f64,
-}
 
 /// The teacher's training rows: decoder states (observation less the target), actions, and the
 /// impact height of each row's shot.

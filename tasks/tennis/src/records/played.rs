@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::summary::NoisePoint;
+use super::NoisePoint;
 use crate::z_curve::ZPoint;
 
 /// Every game of one agent, kept for the figures (`records/eval_tennis.json`).

@@ -1,0 +1,89 @@
+//! The run's context and the records its stages write (each stage's `records/NAME.json`): below
+//! both the stages that write them and the summary, figures and report that read them.
+
+use serde::{Deserialize, Serialize};
+use tsl_models::EpochLosses;
+
+use crate::config::{Arms, Config};
+use crate::drift::DriftReport;
+use crate::own_states::OwnStateRound;
+use crate::steering::SteeringReport;
+
+/// The stages' context: a tabletop run's.
+pub type Context = tsl_pipeline::Context<Config>;
+
+/// A run: its context and its arms, loaded from their URDFs.
+pub struct Run {
+    pub ctx: Context,
+    pub arms: Arms,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ExpertRecord {
+    pub robot: String,
+    pub samples: usize,
+    pub seconds: f64,
+    /// The expert's steps that met a velocity or a position limit.
+    pub limit_events: usize,
+    /// The teacher's ready posture (rad), and how it was found when its table gave none.
+    #[serde(default)]
+    pub ready: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub found_ready: Option<crate::ready::FoundReady>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct VaeRecord {
+    pub robot: String,
+    pub seconds: f64,
+    /// For a direct VAE: the expert data generation time included in `seconds`.
+    pub expert_seconds: f64,
+    pub final_reconstruction_loss: f64,
+    pub final_kl: f64,
+    pub epochs: EpochLosses,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TransferRecord {
+    pub student: String,
+    /// Pool building and training.
+    pub seconds: f64,
+    pub pool_seconds: f64,
+    pub steps: usize,
+    pub horizon: usize,
+    /// Start pairs whose student IK missed the teacher's pose (both phases).
+    pub unreachable_pairs: usize,
+    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
+    /// steps follow the first phase's in the curves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_phase: Option<(usize, usize)>,
+    /// The rounds of pairs at the student's own states (`[own_states]`); their steps follow in
+    /// the curves.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub own_state_rounds: Vec<OwnStateRound>,
+    /// The student's ready posture (rad), and how it was found when its table gave none.
+    #[serde(default)]
+    pub ready: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub found_ready: Option<crate::ready::FoundReady>,
+    pub final_loss: f64,
+    /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
+    /// the horizon.
+    pub loss: Vec<f64>,
+    pub position_mm: Vec<f64>,
+    pub orientation_deg: Vec<f64>,
+}
+
+/// One decoder's reports: fixed z, and steered when the config has `[steering]`.
+pub struct DecoderEval {
+    pub drift: DriftReport,
+    pub steering: Option<SteeringReport>,
+}
+
+/// A student and its baselines, on identical starts and codes.
+pub struct StudentEval {
+    pub name: String,
+    pub tsl: DecoderEval,
+    pub random_init: DecoderEval,
+    pub direct: Option<DecoderEval>,
+}
