@@ -33,6 +33,8 @@ use tsl_tennis::retarget::{Approach, Placement, RetargetArm};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
 const EVAL_GAMES: usize = 50;
+/// Each game's first rows, the serve's approach, reported (and with `SERVES` drawn) apart.
+const SERVE_ROWS: usize = 15;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -141,7 +143,7 @@ fn print_fit(labelled: &[LabelledGame], d: &tsl_models::DenseMlp, rows: &Labelle
 /// batch draws as many of them as of a whole round.
 fn push_serves(rows: &mut LabelledRows, labelled: &[LabelledGame]) {
     let (w, o) = (rows.input, rows.output);
-    let first = |x: &[f32], width: usize| x[..(15 * width).min(x.len())].to_vec();
+    let first = |x: &[f32], width: usize| x[..(SERVE_ROWS * width).min(x.len())].to_vec();
     let inputs: Vec<f32> = labelled.iter().flat_map(|g| first(&g.inputs, w)).collect();
     let actions: Vec<f32> = labelled.iter().flat_map(|g| first(&g.actions, o)).collect();
     rows.push_round(&inputs, &actions);
@@ -155,7 +157,7 @@ fn fit_error(labelled: &[LabelledGame], decoder: &tsl_models::DenseMlp, w: usize
         for r in 0..g.actions.len() / o {
             let out = decoder.forward(&g.inputs[r * w..(r + 1) * w]);
             let e: f64 = out.iter().zip(&g.actions[r * o..(r + 1) * o]).map(|(a, l)| f64::from(a - l).powi(2)).sum();
-            let into = if r < 15 { &mut first } else { &mut rest };
+            let into = if r < SERVE_ROWS { &mut first } else { &mut rest };
             *into = (into.0 + e, into.1 + 1);
         }
     }
@@ -168,11 +170,11 @@ fn print_ambiguity(labelled: &[LabelledGame], scale: &InputScale, d: &tsl_models
     let games: Vec<GameRows> = labelled.iter().map(|g| GameRows { inputs: &g.inputs, labels: &g.actions }).collect();
     let function = |x: &[f32]| d.forward(x);
     let rows: usize = labelled.iter().map(|g| g.actions.len() / output).sum();
-    let serves: usize = labelled.iter().map(|g| (g.actions.len() / output).min(15)).sum();
+    let serves: usize = labelled.iter().map(|g| (g.actions.len() / output).min(SERVE_ROWS)).sum();
     let stride = |n: usize| (n / 1200).max(1);
     for (name, stride, select) in [
-        ("first 15 rows", stride(serves), &(|r: usize| r < 15) as &dyn Fn(usize) -> bool),
-        ("the rest", stride(rows - serves), &|r: usize| r >= 15),
+        ("first 15 rows", stride(serves), &(|r: usize| r < SERVE_ROWS) as &dyn Fn(usize) -> bool),
+        ("the rest", stride(rows - serves), &|r: usize| r >= SERVE_ROWS),
     ] {
         let gap = neighbour_gap(&games, scale, output, &function, stride, select);
         println!(

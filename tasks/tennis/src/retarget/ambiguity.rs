@@ -53,12 +53,10 @@ pub fn neighbour_gap(
     for (g, game) in games.iter().enumerate() {
         let rows = game.inputs.len() / width;
         for r in (0..rows).step_by(stride.max(1)).filter(|&r| select(r)) {
-            let query = &standard[g][r * width..(r + 1) * width];
+            let query = row(&standard[g], r, width);
             let Some((h, s, d2)) = nearest_elsewhere(&standard, g, query) else { continue };
-            let row = |k: usize, x: &[f32]| x[k * output..(k + 1) * output].to_vec();
-            let raw = |k: usize, x: &[f32]| x[k * width..(k + 1) * width].to_vec();
-            labels += half_squared(&row(r, game.labels), &row(s, games[h].labels));
-            outputs += half_squared(&function(&raw(r, game.inputs)), &function(&raw(s, games[h].inputs)));
+            labels += half_squared(row(game.labels, r, output), row(games[h].labels, s, output));
+            outputs += half_squared(&function(row(game.inputs, r, width)), &function(row(games[h].inputs, s, width)));
             distance += d2.sqrt();
             queries += 1;
         }
@@ -80,6 +78,11 @@ fn nearest_elsewhere(standard: &[Vec<f32>], own: usize, query: &[f32]) -> Option
         }
     }
     best
+}
+
+/// Row `k` of the row-major `x`, `width` wide.
+fn row(x: &[f32], k: usize, width: usize) -> &[f32] {
+    &x[k * width..(k + 1) * width]
 }
 
 fn half_squared(a: &[f32], b: &[f32]) -> f64 {
