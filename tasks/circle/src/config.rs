@@ -122,6 +122,19 @@ impl TeacherRobot {
     }
 }
 
+impl tsl_arm_task::VaeSettings for Config {
+    fn task(&self) -> &str {
+        &self.task
+    }
+    fn teacher_training(&self) -> &VaeTrainingConfig {
+        &self.teacher_training
+    }
+    /// For Fig. 9's latent map.
+    fn records_latent_means(&self) -> bool {
+        true
+    }
+}
+
 impl RunSettings for Config {
     fn validate(&self) -> Result<()> {
         if self.task != "circle" {

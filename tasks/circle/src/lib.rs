@@ -12,7 +12,8 @@
 //! - [`live`]: the scene of `tsl play`.
 //! - [`Circle`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
-//! Depends on the task-independent crates: `envs`, `kinematics`, `models`, `transfer`,
+//! Depends on the arm tasks' skeleton `arm_task` (the live frame, the VAE stages) and the
+//! task-independent crates: `envs`, `kinematics`, `models`, `transfer`,
 //! `report`, `assist`, `pipeline`, `artifacts` and `rng`.
 
 pub mod config;

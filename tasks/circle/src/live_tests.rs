@@ -5,7 +5,7 @@ use tsl_envs::Arm;
 use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 
 use crate::env::CircleTask;
-use crate::live::{CircleAgent, CircleLive};
+use crate::live::{CircleAgent, CircleLive, ghost_distance, joints};
 
 pub(crate) fn decoder(seed: u64, input: usize, output: usize) -> DenseMlp {
     let device = DeviceKind::Ndarray.device().unwrap();
@@ -32,27 +32,27 @@ fn step(z: &[f64]) -> LiveInput {
 #[test]
 fn the_circle_ghost_starts_on_the_agents_effector_and_follows_the_same_z() {
     let mut scene = circle(true);
-    assert!(scene.ghost_distance().unwrap() < 1e-6, "both arms start on one effector point");
-    let start = scene.joints();
+    assert!(ghost_distance(&scene).unwrap() < 1e-6, "both arms start on one effector point");
+    let start = joints(&scene);
     for _ in 0..10 {
         scene.apply(&step(&[1.0, -0.5])).unwrap();
     }
-    assert_ne!(scene.joints(), start, "z moves the arm");
+    assert_ne!(joints(&scene), start, "z moves the arm");
     let (trace, ghost_trace) = scene.traces();
     assert_eq!((trace.len(), ghost_trace.len()), (11, 11));
-    assert!(scene.ghost_distance().unwrap() > 0.0, "two different decoders drift apart");
+    assert!(ghost_distance(&scene).unwrap() > 0.0, "two different decoders drift apart");
     // A switch hands the arm over where it is; the ghost is put back on it.
-    let effector = *scene.joints().last().unwrap();
+    let effector = *joints(&scene).last().unwrap();
     scene.apply(&LiveInput::Switch { agent: "teacher".into() }).unwrap();
     assert_eq!(scene.agent(), "teacher");
-    let now = *scene.joints().last().unwrap();
+    let now = *joints(&scene).last().unwrap();
     assert!((now[0] - effector[0]).hypot(now[1] - effector[1]) < 1e-6);
-    assert!(scene.ghost_distance().unwrap() < 1e-6);
+    assert!(ghost_distance(&scene).unwrap() < 1e-6);
     assert!(scene.apply(&LiveInput::Switch { agent: "6r".into() }).unwrap_err().contains("unknown agent `6r`"));
     // A reset draws a new start from the session's seed.
     scene.apply(&LiveInput::Reset).unwrap();
-    assert_ne!(*scene.joints().last().unwrap(), now);
-    assert!(circle(false).ghost_distance().is_none());
+    assert_ne!(*joints(&scene).last().unwrap(), now);
+    assert!(ghost_distance(&circle(false)).is_none());
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! both the stages that write them and the summary, figures and report that read them.
 
 use serde::{Deserialize, Serialize};
-use tsl_models::EpochLosses;
+pub use tsl_arm_task::VaeRecord;
 
 use crate::drift::DriftReport;
 use crate::steering_summary::SteeringEvals;
@@ -15,19 +15,6 @@ pub struct ExpertRecord {
     pub robot: String,
     pub samples: usize,
     pub seconds: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct VaeRecord {
-    pub robot: String,
-    pub seconds: f64,
-    /// For a direct VAE: the expert data generation time included in `seconds`.
-    pub expert_seconds: f64,
-    pub final_reconstruction_loss: f64,
-    pub final_kl: f64,
-    pub epochs: EpochLosses,
-    /// Encoder means of a random batch of the data (Fig. 9, right).
-    pub latent_means: Vec<Vec<f32>>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

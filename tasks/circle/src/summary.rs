@@ -1,29 +1,13 @@
 //! `summary.json`: the run's numbers in the shape other tools read (the output contract).
 
-use std::collections::BTreeMap;
-
 use serde::{Deserialize, Serialize};
 use tsl_report::Percentiles;
 
 use crate::steering_summary::SteeringSummary;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    pub task: String,
-    pub device: String,
-    pub seed: u64,
-    pub timings_s: Timings,
-    pub teacher: TeacherSummary,
-    pub students: BTreeMap<String, StudentSummary>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Timings {
-    pub expert: f64,
-    pub teacher: f64,
-    pub transfer: BTreeMap<String, f64>,
-    pub eval: f64,
-}
+/// A Circle run's `summary.json`.
+pub type Summary = tsl_arm_task::Summary<TeacherSummary, StudentSummary>;
+pub use tsl_arm_task::Timings;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TeacherSummary {

@@ -188,3 +188,15 @@ impl SpatialArm {
             .fold(0.0, f64::max)
     }
 }
+
+impl tsl_arm_task::ArmBody for SpatialArm {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dof(&self) -> usize {
+        SpatialArm::dof(self)
+    }
+    fn body(&self) -> Vec<f64> {
+        SpatialArm::body(self)
+    }
+}

@@ -185,6 +185,15 @@ impl PoolConfig {
 /// A tabletop run's config.
 pub type LoadedConfig = Loaded<Config>;
 
+impl tsl_arm_task::VaeSettings for Config {
+    fn task(&self) -> &str {
+        &self.task
+    }
+    fn teacher_training(&self) -> &VaeTrainingConfig {
+        &self.teacher_training
+    }
+}
+
 impl RunSettings for Config {
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
     fn validate(&self) -> Result<()> {

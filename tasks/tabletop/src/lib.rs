@@ -16,7 +16,8 @@
 //! - [`live`]: the scene of `tsl play` (top and front views; `scene.rs` loads its agents).
 //! - [`Tabletop`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
-//! Depends on the task-independent crates: `kinematics` (spatial chains, the tensor FK), `envs`
+//! Depends on the arm tasks' skeleton `arm_task` (the live frame, the VAE stages) and the
+//! task-independent crates: `kinematics` (spatial chains, the tensor FK), `envs`
 //! (datasets), `models`, `transfer`, `report`, `assist`, `pipeline`, `artifacts` and `rng`.
 
 pub mod arm;

@@ -11,7 +11,7 @@ use tsl_transfer::JointStep;
 use tsl_transfer::testing::device_rng;
 
 use crate::config::{Arms, Config};
-use crate::live::{TabletopAgent, TabletopLive, TabletopState, Views};
+use crate::live::{TabletopAgent, TabletopLive, TabletopState, Views, ghost_distance, points, pose, shapes};
 
 fn loaded() -> (Config, Arms) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/tabletop-small.toml");
@@ -80,25 +80,25 @@ fn a_step_moves_the_student_by_its_decoder_within_its_limits() {
 #[test]
 fn the_ghost_starts_on_the_agents_gripper_and_a_switch_hands_over_the_pose() {
     let mut live = scene(true, None);
-    let (d, a) = live.ghost_distance().unwrap();
+    let (d, a) = ghost_distance(&live).unwrap();
     assert!(d < 1e-5 && a < 1e-4, "both grippers start on one pose: {d} m, {a} rad");
-    assert!(live.region().contains(live.pose().position), "the start lies over the region");
+    assert!(live.region().contains(pose(&live).position), "the start lies over the region");
     for _ in 0..10 {
         live.apply(&step(&[1.0, -0.5])).unwrap();
     }
-    assert!(live.ghost_distance().unwrap().0 > 1e-4, "two different decoders drift apart");
+    assert!(ghost_distance(&live).unwrap().0 > 1e-4, "two different decoders drift apart");
     let (ghost_trace, trace) = (live.traces().1.len(), live.traces().0.len());
     assert_eq!((trace, ghost_trace), (11, 11));
-    let before = live.pose().position;
+    let before = pose(&live).position;
     live.apply(&LiveInput::Switch { agent: "teacher".into() }).unwrap();
     assert_eq!(live.agent(), "teacher");
-    let now = live.pose().position;
+    let now = pose(&live).position;
     assert!((0..3).all(|i| (now[i] - before[i]).abs() < 1e-4), "{now:?} vs {before:?}");
-    assert!(live.ghost_distance().unwrap().0 < 1e-4);
+    assert!(ghost_distance(&live).unwrap().0 < 1e-4);
     assert!(live.apply(&LiveInput::Switch { agent: "gen3".into() }).unwrap_err().contains("unknown agent `gen3`"));
     live.apply(&LiveInput::Reset).unwrap();
-    assert_ne!(live.pose().position, now, "a reset draws a new start");
-    assert!(scene(false, None).ghost_distance().is_none());
+    assert_ne!(pose(&live).position, now, "a reset draws a new start");
+    assert!(ghost_distance(&scene(false, None)).is_none());
 }
 
 #[test]
@@ -109,7 +109,7 @@ fn the_picture_shows_the_arms_from_above_and_from_the_front() {
     let p = [0.5, -0.2, 0.3];
     assert_eq!(v.top(p), [0.5, -0.2]);
     assert_eq!(v.front(p), [0.5 + 1.6 * r.outer_radius, 0.3 - r.table_z - 0.65 * r.outer_radius]);
-    let shapes = live.shapes();
+    let shapes = shapes(&live);
     let lines: Vec<&Vec<[f64; 2]>> = shapes
         .iter()
         .filter_map(|s| match s {
@@ -123,11 +123,11 @@ fn the_picture_shows_the_arms_from_above_and_from_the_front() {
     // The table in the front view, at the table's height.
     assert!(lines[1].iter().all(|p| (p[1] - v.front([0.0, 0.0, r.table_z])[1]).abs() < 1e-12));
     // The agent's arm, last drawn: the top view, then the front view; its last point is the tool.
-    let tool = live.pose().position;
+    let tool = pose(&live).position;
     let n = lines.len();
     assert_eq!(*lines[n - 3].last().unwrap(), v.top(tool));
     assert_eq!(*lines[n - 1].last().unwrap(), v.front(tool));
-    let points = live.active().points(live.q());
+    let points = points(&live.active().arm, live.q());
     assert_eq!(lines[n - 1].len(), points.len(), "one point per joint origin and the tool");
 }
 

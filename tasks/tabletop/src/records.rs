@@ -2,7 +2,7 @@
 //! both the stages that write them and the summary, figures and report that read them.
 
 use serde::{Deserialize, Serialize};
-use tsl_models::EpochLosses;
+pub use tsl_arm_task::VaeRecord;
 
 use crate::config::{Arms, Config};
 use crate::drift::DriftReport;
@@ -30,17 +30,6 @@ pub struct ExpertRecord {
     pub ready: Vec<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub found_ready: Option<crate::ready::FoundReady>,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct VaeRecord {
-    pub robot: String,
-    pub seconds: f64,
-    /// For a direct VAE: the expert data generation time included in `seconds`.
-    pub expert_seconds: f64,
-    pub final_reconstruction_loss: f64,
-    pub final_kl: f64,
-    pub epochs: EpochLosses,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

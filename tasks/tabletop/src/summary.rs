@@ -2,8 +2,6 @@
 //! `students.NAME.{position_mm, position_ratio, orientation_deg, steering, limit_violations,
 //! random_init, never_moving, direct_vae}`).
 
-use std::collections::BTreeMap;
-
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_report::{Percentiles, percentiles};
@@ -11,23 +9,9 @@ use tsl_report::{Percentiles, percentiles};
 use crate::drift::DriftReport;
 use crate::steering::SteeringReport;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    pub task: String,
-    pub device: String,
-    pub seed: u64,
-    pub timings_s: Timings,
-    pub teacher: TeacherSummary,
-    pub students: BTreeMap<String, StudentSummary>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Timings {
-    pub expert: f64,
-    pub teacher: f64,
-    pub transfer: BTreeMap<String, f64>,
-    pub eval: f64,
-}
+/// A tabletop run's `summary.json`.
+pub type Summary = tsl_arm_task::Summary<TeacherSummary, StudentSummary>;
+pub use tsl_arm_task::Timings;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TeacherSummary {

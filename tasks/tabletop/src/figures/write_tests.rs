@@ -57,6 +57,7 @@ fn records(run: &Run) -> (StudentEval, VaeRecord, BTreeMap<String, TransferRecor
         final_reconstruction_loss: 0.1,
         final_kl: 0.03,
         epochs,
+        latent_means: Vec::new(),
     };
     let transfer = TransferRecord {
         student: "ur5e".into(),

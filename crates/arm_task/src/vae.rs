@@ -1,0 +1,136 @@
+//! The conditional VAEs of an arm task (Eq. 1-4): the teacher's on its IK expert's dataset
+//! (Sect. 4.1), and for the comparison of Sect. 6.3 a student arm's own ("direct").
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use burn::module::Module;
+use tsl_envs::Dataset;
+use tsl_models::{
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, PairData, VaeTrainingConfig, save_checkpoint, to_vec,
+    train_vae,
+};
+use tsl_pipeline::{Context, RunSettings, seconds};
+
+use crate::records::VaeRecord;
+
+/// What the VAE stages read of an arm task's config.
+pub trait VaeSettings: RunSettings {
+    /// The config's `task` value, written into every checkpoint.
+    fn task(&self) -> &str;
+    fn teacher_training(&self) -> &VaeTrainingConfig;
+    /// Whether a VAE's record keeps its encoder means of a random batch (for a figure of them).
+    fn records_latent_means(&self) -> bool {
+        false
+    }
+}
+
+/// What the VAE stages read of an arm: its name, its joints and its body (the numbers a dataset
+/// and a checkpoint are checked against).
+pub trait ArmBody {
+    fn name(&self) -> &str;
+    fn dof(&self) -> usize;
+    fn body(&self) -> Vec<f64>;
+}
+
+/// A VAE trained on `data` for `arm` and saved at `path`, and its record.
+pub fn fit_vae<C: VaeSettings>(
+    ctx: &Context<C>,
+    arm: &impl ArmBody,
+    data: &Dataset,
+    path: &Path,
+    trained_by: &str,
+) -> Result<(ConditionalVae, VaeRecord)> {
+    let cfg = &ctx.config.config;
+    let training = cfg.teacher_training().clone();
+    let start = Instant::now();
+    let device = ctx.device()?.autodiff();
+    let n = arm.dof();
+    let shape = CvaeShape::paper(n, n, training.latent_dim);
+    let pairs = PairData { states: &data.states, actions: &data.actions, state_dim: n, action_dim: n };
+    let label = format!("{trained_by} {}", arm.name());
+    let seed = ctx.seed_for(&label);
+    let (vae, epochs) = train_vae(&pairs, &shape, &training, &device, seed, &label, &mut ctx.bars.clone())?;
+    let seconds = seconds(start);
+    let meta = CheckpointMeta {
+        task: cfg.task().to_string(),
+        robot: arm.name().to_string(),
+        links: arm.body(),
+        latent_dim: training.latent_dim,
+        architecture: Architecture::Cvae(shape),
+        config_hash: ctx.config.hash.clone(),
+        trained_by: trained_by.to_string(),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    };
+    let vae = vae.valid();
+    save_checkpoint(&vae, path, meta)?;
+    let record = VaeRecord {
+        robot: arm.name().to_string(),
+        seconds,
+        expert_seconds: 0.0,
+        final_reconstruction_loss: *epochs.reconstruction.last().unwrap_or(&f64::NAN),
+        final_kl: *epochs.kl.last().unwrap_or(&f64::NAN),
+        epochs,
+        latent_means: Vec::new(),
+    };
+    let record = match cfg.records_latent_means() {
+        true => VaeRecord { latent_means: latent_means(&vae, &pairs, training.batch, seed, &ctx.device()?), ..record },
+        false => record,
+    };
+    Ok((vae, record))
+}
+
+/// The encoder's means on a random batch of `data` (its rows drawn from `seed`).
+fn latent_means(
+    vae: &ConditionalVae,
+    data: &PairData,
+    batch: usize,
+    seed: u64,
+    device: &burn::tensor::Device,
+) -> Vec<Vec<f32>> {
+    let mut rng = tsl_rng::Rng::seed_from(seed ^ 1);
+    let rows: Vec<usize> = (0..batch.min(data.len())).map(|_| rng.below(data.len())).collect();
+    let (s, a) = data.gather(&rows, device);
+    let (mean, _) = vae.encode(s, a);
+    let latent = mean.dims()[1];
+    to_vec(mean).chunks(latent).map(<[f32]>::to_vec).collect()
+}
+
+/// The teacher's expert dataset, as `tsl gen-expert` wrote it.
+pub fn teacher_dataset<C: VaeSettings>(ctx: &Context<C>, arm: &impl ArmBody) -> Result<Dataset> {
+    Dataset::load(&ctx.dir.dataset(arm.name()), arm.name(), &arm.body()).context("run `tsl gen-expert` first")
+}
+
+/// The "no transfer" route for a student `arm`: its own expert data (`make_data`) and its own VAE,
+/// timed together (the expert generation is cheap for IK, but it is part of the route); the
+/// record is saved as `direct_NAME`.
+pub fn direct_vae<C: VaeSettings>(
+    ctx: &Context<C>,
+    arm: &impl ArmBody,
+    make_data: impl FnOnce() -> Result<Dataset>,
+) -> Result<VaeRecord> {
+    let name = arm.name();
+    let start = Instant::now();
+    let data = make_data()?;
+    let expert_seconds = seconds(start);
+    let (_, mut record) = fit_vae(ctx, arm, &data, &ctx.dir.direct(name), "direct")?;
+    record.expert_seconds = expert_seconds;
+    record.seconds += expert_seconds;
+    ctx.save_record(&format!("direct_{name}"), &record)?;
+    Ok(record)
+}
+
+/// The planar arms of Circle: their links are their body.
+impl ArmBody for tsl_envs::Arm {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dof(&self) -> usize {
+        tsl_envs::Arm::dof(self)
+    }
+    fn body(&self) -> Vec<f64> {
+        self.chain.links().to_vec()
+    }
+}
