@@ -3,8 +3,12 @@
 
 use std::collections::BTreeMap;
 
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_models::EpochLosses;
+use tsl_pipeline::Context;
+
+use crate::vae::VaeSettings;
 
 /// What training a VAE recorded (`records/teacher.json`, `records/direct_NAME.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -22,6 +26,16 @@ pub struct VaeRecord {
     pub latent_means: Vec<Vec<f32>>,
 }
 
+impl VaeRecord {
+    /// The line `tsl train-teacher` prints.
+    pub fn line(&self) -> String {
+        format!(
+            "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
+            self.final_reconstruction_loss, self.final_kl, self.seconds
+        )
+    }
+}
+
 /// `summary.json`: the run's numbers in the shape other tools read. `T` and `S` are the task's
 /// teacher and student summaries.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,6 +48,27 @@ pub struct Summary<T, S> {
     pub students: BTreeMap<String, S>,
 }
 
+impl<T: Serialize, S: Serialize> Summary<T, S> {
+    /// The summary of a run of `ctx`, written to its `summary.json`.
+    pub fn write<C: VaeSettings>(
+        ctx: &Context<C>,
+        timings_s: Timings,
+        teacher: T,
+        students: BTreeMap<String, S>,
+    ) -> Result<Self> {
+        let summary = Self {
+            task: ctx.config.config.task().to_string(),
+            device: ctx.device_kind.to_string(),
+            seed: ctx.seed,
+            timings_s,
+            teacher,
+            students,
+        };
+        tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+        Ok(summary)
+    }
+}
+
 /// Each stage's wall time (s); `transfer` by student.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Timings {
@@ -41,4 +76,19 @@ pub struct Timings {
     pub teacher: f64,
     pub transfer: BTreeMap<String, f64>,
     pub eval: f64,
+}
+
+impl Timings {
+    /// The report's table of them: stage, seconds.
+    pub fn rows(&self) -> Vec<Vec<String>> {
+        let mut rows = vec![
+            vec!["expert".into(), format!("{:.2}", self.expert)],
+            vec!["teacher".into(), format!("{:.2}", self.teacher)],
+        ];
+        for (name, s) in &self.transfer {
+            rows.push(vec![format!("transfer {name}"), format!("{s:.2}")]);
+        }
+        rows.push(vec!["eval".into(), format!("{:.2}", self.eval)]);
+        rows
+    }
 }

@@ -8,8 +8,8 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, PairData, VaeTrainingConfig, save_checkpoint, to_vec,
-    train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, PairData, VaeTrainingConfig, save_checkpoint,
+    to_vec, train_vae,
 };
 use tsl_pipeline::{Context, RunSettings, seconds};
 
@@ -133,4 +133,23 @@ impl ArmBody for tsl_envs::Arm {
     fn body(&self) -> Vec<f64> {
         self.chain.links().to_vec()
     }
+}
+
+/// Saves a trained `student` decoder for `arm` (trained by the TSL) as the run's
+/// `students/NAME`, with the metadata it is checked against when loaded.
+pub fn save_student<C: VaeSettings>(ctx: &Context<C>, arm: &impl ArmBody, student: &Decoder) -> Result<()> {
+    let cfg = &ctx.config.config;
+    let meta = CheckpointMeta {
+        task: cfg.task().to_string(),
+        robot: arm.name().to_string(),
+        links: arm.body(),
+        latent_dim: cfg.teacher_training().latent_dim,
+        architecture: Architecture::Decoder(student.shape()),
+        config_hash: ctx.config.hash.clone(),
+        trained_by: "tsl".into(),
+        weights_file: String::new(),
+        weights_hash: String::new(),
+    };
+    save_checkpoint(student, &ctx.dir.student(arm.name()), meta)?;
+    Ok(())
 }

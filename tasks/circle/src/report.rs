@@ -28,14 +28,7 @@ pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()>
         summary.seed,
         cfg.teacher.robot
     ));
-    let t = &summary.timings_s;
-    let mut times =
-        vec![vec!["expert".into(), format!("{:.2}", t.expert)], vec!["teacher".into(), format!("{:.2}", t.teacher)]];
-    for (name, s) in &t.transfer {
-        times.push(vec![format!("transfer {name}"), format!("{s:.2}")]);
-    }
-    times.push(vec!["eval".into(), format!("{:.2}", t.eval)]);
-    page.heading("Timings (s)").table(&["stage", "seconds"], &times);
+    page.heading("Timings (s)").table(&["stage", "seconds"], &summary.timings_s.rows());
     for (name, s) in &summary.students {
         page.heading(&format!("Student {name}"));
         page.paragraph(&format!(
@@ -70,7 +63,7 @@ pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()>
         if let Some(secs) = s.direct_vae_train_s {
             page.paragraph(&format!(
                 "Direct VAE route (own expert data + VAE training): {secs:.2} s; TSL transfer: {:.2} s.",
-                t.transfer.get(name).copied().unwrap_or(f64::NAN)
+                summary.timings_s.transfer.get(name).copied().unwrap_or(f64::NAN)
             ));
         }
     }

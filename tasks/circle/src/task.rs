@@ -45,11 +45,7 @@ impl TaskRun for CircleRun {
     }
 
     fn train_teacher(&self) -> Result<String> {
-        let r = stages::train_teacher(&self.0)?;
-        Ok(format!(
-            "teacher: reconstruction {:.4}, KL {:.4}, {:.1} s",
-            r.final_reconstruction_loss, r.final_kl, r.seconds
-        ))
+        Ok(stages::train_teacher(&self.0)?.line())
     }
 
     fn transfer(&self, student: &str) -> Result<String> {

@@ -111,14 +111,7 @@ pub fn write(run: &Run, summary: &Summary, figures: &[Figure]) -> Result<()> {
         teacher.final_reconstruction_loss,
         teacher.final_kl
     ));
-    let t = &summary.timings_s;
-    let mut times =
-        vec![vec!["expert".into(), format!("{:.2}", t.expert)], vec!["teacher".into(), format!("{:.2}", t.teacher)]];
-    for (name, s) in &t.transfer {
-        times.push(vec![format!("transfer {name}"), format!("{s:.2}")]);
-    }
-    times.push(vec!["eval".into(), format!("{:.2}", t.eval)]);
-    page.heading("Timings (s)").table(&["stage", "seconds"], &times);
+    page.heading("Timings (s)").table(&["stage", "seconds"], &summary.timings_s.rows());
     for (name, s) in &summary.students {
         student_block(&mut page, name, s, cfg.region.dt);
     }

@@ -108,23 +108,11 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
             directs.insert(e.name.clone(), d);
         }
     }
-    let summary = Summary {
-        task: ctx.config.config.task.clone(),
-        device: ctx.device_kind.to_string(),
-        seed: ctx.seed,
-        timings_s: Timings {
-            expert: expert.seconds,
-            teacher: teacher.seconds,
-            transfer: transfer_times,
-            eval: eval_seconds,
-        },
-        teacher: TeacherSummary {
-            final_reconstruction_loss: teacher.final_reconstruction_loss,
-            final_kl: teacher.final_kl,
-        },
-        students: summaries,
-    };
-    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+    let timings =
+        Timings { expert: expert.seconds, teacher: teacher.seconds, transfer: transfer_times, eval: eval_seconds };
+    let losses =
+        TeacherSummary { final_reconstruction_loss: teacher.final_reconstruction_loss, final_kl: teacher.final_kl };
+    let summary = Summary::write(ctx, timings, losses, summaries)?;
     let written = crate::figures::write_all(ctx, &teacher, &transfers, &directs, &evals)?;
     crate::report::write(ctx, &summary, &written)?;
     Ok(summary)

@@ -4,7 +4,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
-use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, load_decoder, save_checkpoint};
+use tsl_arm_task::vae::save_student;
+use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_pipeline::require;
 use tsl_transfer::{TransferTask, refine_student, train_student};
 
@@ -65,18 +66,7 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
         history.extend(more);
     }
     let seconds = seconds(start);
-    let meta = CheckpointMeta {
-        task: cfg.task.clone(),
-        robot: name.to_string(),
-        links: task.student.chain.links().to_vec(),
-        latent_dim: cfg.teacher_training.latent_dim,
-        architecture: Architecture::Decoder(student.shape()),
-        config_hash: ctx.config.hash.clone(),
-        trained_by: "tsl".into(),
-        weights_file: String::new(),
-        weights_hash: String::new(),
-    };
-    save_checkpoint(&student.valid(), &ctx.dir.student(name), meta)?;
+    save_student(ctx, &task.student, &student.valid())?;
     let record = TransferRecord {
         student: name.to_string(),
         seconds,

@@ -103,26 +103,16 @@ pub fn eval(run: &Run, students: &[String]) -> Result<Summary> {
         summaries.insert(e.name.clone(), student_summary(run, e, &record, reach)?);
         transfers.insert(e.name.clone(), record);
     }
-    let summary = Summary {
-        task: ctx.config.config.task.clone(),
-        device: ctx.device_kind.to_string(),
-        seed: ctx.seed,
-        timings_s: Timings {
-            expert: expert.seconds,
-            teacher: teacher_record.seconds,
-            transfer: times,
-            eval: eval_seconds,
-        },
-        teacher: TeacherSummary {
-            robot: run.arms.teacher.name.clone(),
-            reach_m: reach,
-            final_reconstruction_loss: teacher_record.final_reconstruction_loss,
-            final_kl: teacher_record.final_kl,
-            expert_limit_events: expert.limit_events,
-        },
-        students: summaries,
+    let timings =
+        Timings { expert: expert.seconds, teacher: teacher_record.seconds, transfer: times, eval: eval_seconds };
+    let teacher = TeacherSummary {
+        robot: run.arms.teacher.name.clone(),
+        reach_m: reach,
+        final_reconstruction_loss: teacher_record.final_reconstruction_loss,
+        final_kl: teacher_record.final_kl,
+        expert_limit_events: expert.limit_events,
     };
-    tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
+    let summary = Summary::write(ctx, timings, teacher, summaries)?;
     let written = crate::figures::write_all(run, &teacher_record, &transfers, &evals)?;
     crate::report::write(run, &summary, &written)?;
     Ok(summary)

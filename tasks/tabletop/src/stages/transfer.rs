@@ -6,9 +6,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
-use tsl_models::{
-    Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, StepRecord, load_decoder, save_checkpoint,
-};
+use tsl_arm_task::vae::save_student;
+use tsl_models::{Decoder, DenseMlp, Expectation, StepRecord, load_decoder};
 use tsl_pipeline::require;
 use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
 
@@ -72,18 +71,7 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
         own_state_rounds(run, &task, &teacher, &mut pool, (student, history), &device)?;
     pool_seconds += own_pool_seconds;
     let seconds = seconds(start);
-    let meta = CheckpointMeta {
-        task: cfg.task.clone(),
-        robot: name.to_string(),
-        links: task.student.body(),
-        latent_dim: cfg.teacher_training.latent_dim,
-        architecture: Architecture::Decoder(student.shape()),
-        config_hash: ctx.config.hash.clone(),
-        trained_by: "tsl".into(),
-        weights_file: String::new(),
-        weights_hash: String::new(),
-    };
-    save_checkpoint(&student.valid(), &ctx.dir.student(name), meta)?;
+    save_student(ctx, &task.student, &student.valid())?;
     let record = TransferRecord {
         student: name.to_string(),
         seconds,
