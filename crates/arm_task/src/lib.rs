@@ -7,16 +7,20 @@
 //!   agents, the teacher's ghost, starts, switches and traces, and `tsl play`'s [`LiveScene`]
 //!   (tsl_assist) for every arm task.
 //!
+//! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
+//!   both decode ([`ArmPair`]).
 //! - [`vae`]: the teacher's and the direct VAEs (Eq. 1-4), trained and recorded; [`records`]:
 //!   those records and the frame of `summary.json`.
 //!
 //! Depends on `assist` (the live scene's contract), `models` (the decoders and VAEs), `envs`
-//! (datasets), `pipeline` (the run's context) and `rng`.
+//! (datasets), `transfer` (its errors, the hand), `pipeline` (the run's context) and `rng`.
 
+pub mod cases;
 pub mod live;
 pub mod records;
 pub mod vae;
 
+pub use cases::{ArmPair, Cases};
 pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
 pub use records::{Summary, Timings, VaeRecord};
 pub use vae::{ArmBody, VaeSettings};

@@ -2,6 +2,8 @@
 //! the same z for `steps` successive actions with no correction, and the distance between the
 //! effectors at the end is reported as a fraction of the body length L.
 
+use tsl_arm_task::ArmPair;
+use tsl_arm_task::cases::{case_path, fixed_z_cases};
 use tsl_envs::Arm;
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
@@ -41,13 +43,11 @@ pub fn evaluate_drift(
     seed: u64,
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {
-    let (teacher_starts, student_starts, mut rng) = coinciding_starts(task, teacher, student, samples, seed)?;
+    let (cases, codes) = fixed_z_cases(task, teacher, student, samples, seed)?;
     let (teacher_arm, student_arm) = (&task.teacher, &task.student);
-    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
-    let latent = teacher.input_dim() - nt;
-    let codes = rng.normals_f32(samples * latent);
-    let tp = decode_rollout(teacher, &teacher_starts, &codes, nt, steps, task.motion());
-    let sp = decode_rollout(student, &student_starts, &codes, ns, steps, task.motion());
+    let (nt, ns, latent) = (teacher_arm.dof(), student_arm.dof(), cases.latent);
+    let tp = decode_rollout(teacher, &cases.teacher_starts, &codes, nt, steps, task.motion());
+    let sp = decode_rollout(student, &cases.student_starts, &codes, ns, steps, task.motion());
     let length = teacher_arm.total_length();
     let effector = |arm: &Arm, path: &[Vec<f64>], n: usize, step: usize, b: usize| {
         arm.chain.effector(&path[step][b * n..(b + 1) * n])
@@ -62,8 +62,8 @@ pub fn evaluate_drift(
         report.travel_ratio.push(travel / length);
         if b < keep_examples {
             report.examples.push(DriftExample {
-                teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),
-                student: sp.iter().map(|s| s[b * ns..(b + 1) * ns].to_vec()).collect(),
+                teacher: case_path(&tp, b, nt),
+                student: case_path(&sp, b, ns),
                 code: codes[b * latent..(b + 1) * latent].to_vec(),
                 distance_ratio: distance,
             });
@@ -72,42 +72,30 @@ pub fn evaluate_drift(
     Ok(report)
 }
 
-/// Refuses a student decoder whose widths do not fit `task.student` and the teacher's code.
-fn check_student(task: &CircleTransfer, teacher: &DenseMlp, student: &DenseMlp) -> Result<(), TransferError> {
-    let ns = task.student.dof();
-    let latent = teacher.input_dim().saturating_sub(task.teacher.dof());
-    if student.input_dim() != latent + ns || student.output_dim() != ns {
-        return Err(TransferError::Config(format!(
-            "the student decoder takes {} inputs and gives {}; robot `{}` needs {} and {}",
-            student.input_dim(),
-            student.output_dim(),
-            task.student.name,
-            latent + ns,
-            ns
-        )));
+impl ArmPair for CircleTransfer {
+    fn teacher_dof(&self) -> usize {
+        self.teacher.dof()
     }
-    Ok(())
-}
-
-/// Checks the student's widths, then draws `samples` teacher starts in the task region from
-/// `seed` and the student's IK posture on each one's effector point (row-major `[samples, dof]`
-/// each); returns them with the random stream, which goes on to draw the codes.
-pub(crate) fn coinciding_starts(
-    task: &CircleTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
-    samples: usize,
-    seed: u64,
-) -> Result<(Vec<f64>, Vec<f64>, Rng), TransferError> {
-    check_student(task, teacher, student)?;
-    let (teacher_arm, student_arm) = (&task.teacher, &task.student);
-    let mut rng = Rng::seed_from(seed);
-    let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
-    let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
-    for _ in 0..samples {
-        let q = task.region.sample_start(teacher_arm, &mut rng)?;
-        student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
-        teacher_starts.extend(q);
+    fn student_dof(&self) -> usize {
+        self.student.dof()
     }
-    Ok((teacher_starts, student_starts, rng))
+    fn student_name(&self) -> &str {
+        &self.student.name
+    }
+    fn dt(&self) -> f64 {
+        self.region.dt
+    }
+    /// Teacher starts in the task region, and the student's IK posture on each one's effector
+    /// point (a planar arm's IK within its reach does not miss).
+    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
+        let (teacher_arm, student_arm) = (&self.teacher, &self.student);
+        let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
+        let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
+        for _ in 0..samples {
+            let q = self.region.sample_start(teacher_arm, rng)?;
+            student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
+            teacher_starts.extend(q);
+        }
+        Ok((teacher_starts, student_starts, 0))
+    }
 }

@@ -13,6 +13,7 @@
 //! over all steps and paths. A redundant student that spends its speed there drifts in posture
 //! while its effector follows.
 
+use tsl_arm_task::cases::steered_cases;
 use tsl_kinematics::PlanarChain;
 use tsl_models::DenseMlp;
 use tsl_transfer::HandConfig;
@@ -20,7 +21,6 @@ use tsl_transfer::JointMotion;
 use tsl_transfer::TransferError;
 use tsl_transfer::parallel_steered;
 
-use crate::drift::coinciding_starts;
 use crate::transfer::CircleTransfer;
 
 /// What [`evaluate_steering`] measured.
@@ -68,14 +68,12 @@ pub fn evaluate_steering(
     steps: usize,
     seed: u64,
 ) -> Result<SteeringReport, TransferError> {
-    let (teacher_starts, student_starts, mut rng) = coinciding_starts(task, teacher, student, samples, seed)?;
+    let (cases, codes) = steered_cases(task, teacher, student, hand, (samples, steps), seed)?;
     let (teacher_arm, student_arm) = (&task.teacher, &task.student);
-    let (nt, ns) = (teacher_arm.dof(), student_arm.dof());
-    let latent = teacher.input_dim() - nt;
-    let codes = hand.codes(samples, steps, latent, task.region.dt, &mut rng);
+    let (nt, ns, latent) = (teacher_arm.dof(), student_arm.dof(), cases.latent);
     let motion = task.motion();
-    let tp = parallel_steered(teacher, &teacher_starts, &codes, nt, latent, motion);
-    let sp = parallel_steered(student, &student_starts, &codes, ns, latent, motion);
+    let tp = parallel_steered(teacher, &cases.teacher_starts, &codes, nt, latent, motion);
+    let sp = parallel_steered(student, &cases.student_starts, &codes, ns, latent, motion);
     let length = teacher_arm.total_length();
     let effector = |chain: &PlanarChain, block: &[f64], n: usize, b: usize| chain.effector(&block[b * n..(b + 1) * n]);
     let distance_ratio = (1..=steps)

@@ -3,6 +3,8 @@
 //! distance (m, and / the teacher's reach) and the orientation error (the geodesic angle) between
 //! them are measured at the end. The student's limit events are counted over every step.
 
+use tsl_arm_task::ArmPair;
+use tsl_arm_task::cases::{case_path, fixed_z_cases};
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 use tsl_transfer::{TransferError, parallel_map, parallel_rollout};
@@ -36,35 +38,30 @@ pub struct DriftReport {
     pub examples: Vec<PoseExample>,
 }
 
-/// Coinciding starts: `samples` teacher starts in the region from `seed`, and the student's IK
-/// from its ready posture onto each one's gripper pose; returns them (row-major), the number of
-/// student solves that missed, and the random stream, which goes on to draw the codes.
-pub fn coinciding_starts(
-    task: &TabletopTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
-    samples: usize,
-    seed: u64,
-) -> Result<(Vec<f64>, Vec<f64>, usize, Rng), TransferError> {
-    let (nt, ns) = (task.teacher.dof(), task.student.dof());
-    let latent = teacher.input_dim().saturating_sub(nt);
-    if student.input_dim() != latent + ns || student.output_dim() != ns {
-        return Err(TransferError::Config(format!(
-            "the student decoder takes {} inputs and gives {}; arm `{}` needs {} and {}",
-            student.input_dim(),
-            student.output_dim(),
-            task.student.name,
-            latent + ns,
-            ns
-        )));
+impl ArmPair for TabletopTransfer {
+    fn teacher_dof(&self) -> usize {
+        self.teacher.dof()
     }
-    let mut rng = Rng::seed_from(seed);
-    let teacher_starts = task.teacher_starts(samples, &mut rng)?;
-    let placed = parallel_map(teacher_starts.chunks(nt).collect::<Vec<_>>().as_slice(), |_, q| {
-        Ok::<_, TransferError>(task.student.place_near_ready(&task.teacher.pose(q)))
-    })?;
-    let missed = placed.iter().filter(|p| !p.converged).count();
-    Ok((teacher_starts, placed.into_iter().flat_map(|p| p.q).collect(), missed, rng))
+    fn student_dof(&self) -> usize {
+        self.student.dof()
+    }
+    fn student_name(&self) -> &str {
+        &self.student.name
+    }
+    fn dt(&self) -> f64 {
+        self.region.dt
+    }
+    /// Teacher starts in the region, and the student's IK from its ready posture onto each one's
+    /// gripper pose; a solve that misses counts.
+    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
+        let nt = self.teacher.dof();
+        let teacher_starts = self.teacher_starts(samples, rng)?;
+        let placed = parallel_map(teacher_starts.chunks(nt).collect::<Vec<_>>().as_slice(), |_, q| {
+            Ok::<_, TransferError>(self.student.place_near_ready(&self.teacher.pose(q)))
+        })?;
+        let missed = placed.iter().filter(|p| !p.converged).count();
+        Ok((teacher_starts, placed.into_iter().flat_map(|p| p.q).collect(), missed))
+    }
 }
 
 /// Evaluates `student` against `teacher` on `samples` coinciding starts, `steps` actions each
@@ -78,11 +75,10 @@ pub fn evaluate_drift(
     seed: u64,
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {
-    let (teacher_starts, student_starts, unreachable_starts, mut rng) =
-        coinciding_starts(task, teacher, student, samples, seed)?;
-    let (nt, ns) = (task.teacher.dof(), task.student.dof());
-    let latent = teacher.input_dim() - nt;
-    let codes = rng.normals_f32(samples * latent);
+    let (cases, codes) = fixed_z_cases(task, teacher, student, samples, seed)?;
+    let (teacher_starts, student_starts, unreachable_starts) =
+        (cases.teacher_starts, cases.student_starts, cases.unreachable);
+    let (nt, ns, latent) = (task.teacher.dof(), task.student.dof(), cases.latent);
     let counter = LimitCounter::default();
     let counted = CountedMotion { motion: &task.student.motion, counter: &counter };
     let tp = parallel_rollout(teacher, &teacher_starts, &codes, nt, latent, steps, &task.teacher.motion);
@@ -110,8 +106,8 @@ pub fn evaluate_drift(
         report.still_orientation_rad.push(geodesic_angle(&et.rotation, &still.rotation));
         if b < keep_examples {
             report.examples.push(PoseExample {
-                teacher: tp.iter().map(|s| s[b * nt..(b + 1) * nt].to_vec()).collect(),
-                student: sp.iter().map(|s| s[b * ns..(b + 1) * ns].to_vec()).collect(),
+                teacher: case_path(&tp, b, nt),
+                student: case_path(&sp, b, ns),
                 code: codes[b * latent..(b + 1) * latent].to_vec(),
                 position_m: distance,
             });

@@ -5,10 +5,10 @@
 //! A path counts as *in the region* when the teacher's gripper stays over the region for the
 //! whole sequence: outside it the teacher's own behaviour is extrapolation.
 
+use tsl_arm_task::cases::steered_cases;
 use tsl_models::DenseMlp;
 use tsl_transfer::{HandConfig, TransferError, parallel_steered};
 
-use crate::drift::coinciding_starts;
 use crate::limits::ArmMotion;
 use crate::pose_loss::geodesic_angle;
 use crate::transfer::TabletopTransfer;
@@ -57,12 +57,10 @@ pub fn evaluate_steering(
     steps: usize,
     seed: u64,
 ) -> Result<SteeringReport, TransferError> {
-    let (teacher_starts, student_starts, _, mut rng) = coinciding_starts(task, teacher, student, samples, seed)?;
-    let (nt, ns) = (task.teacher.dof(), task.student.dof());
-    let latent = teacher.input_dim() - nt;
-    let codes = hand.codes(samples, steps, latent, task.region.dt, &mut rng);
-    let tp = parallel_steered(teacher, &teacher_starts, &codes, nt, latent, &task.teacher.motion);
-    let sp = parallel_steered(student, &student_starts, &codes, ns, latent, &task.student.motion);
+    let (cases, codes) = steered_cases(task, teacher, student, hand, (samples, steps), seed)?;
+    let (nt, ns, latent) = (task.teacher.dof(), task.student.dof(), cases.latent);
+    let tp = parallel_steered(teacher, &cases.teacher_starts, &codes, nt, latent, &task.teacher.motion);
+    let sp = parallel_steered(student, &cases.student_starts, &codes, ns, latent, &task.student.motion);
     let (velocity_events, position_events) = events_per_path(student, &sp, &codes, &task.student.motion);
     let mut report = SteeringReport {
         position_m: vec![],
