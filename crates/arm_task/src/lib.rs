@@ -9,6 +9,7 @@
 //!
 //! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
 //!   both decode ([`ArmPair`]).
+//! - [`transfer`]: the TSL's phases for any arm ([`PooledTransfer`]) and their record.
 //! - [`vae`]: the teacher's and the direct VAEs (Eq. 1-4), trained and recorded; [`records`]:
 //!   those records and the frame of `summary.json`.
 //!
@@ -18,9 +19,11 @@
 pub mod cases;
 pub mod live;
 pub mod records;
+pub mod transfer;
 pub mod vae;
 
 pub use cases::{ArmPair, Cases};
 pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
 pub use records::{Summary, Timings, VaeRecord};
+pub use transfer::{PooledTransfer, SteeringPhase, Trained, TransferRecord};
 pub use vae::{ArmBody, VaeSettings};

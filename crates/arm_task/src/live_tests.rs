@@ -31,7 +31,7 @@ impl LiveArmTask for Line {
         q[0] + offset
     }
     fn place(offset: &f64, target: &f64) -> Result<Vec<f64>, String> {
-        if target.abs() > 100.0 { Err("out of reach".into()) } else { Ok(vec![target - offset]) }
+        Ok(vec![target - offset])
     }
     fn start(&self, teacher: &f64, active: Option<&f64>, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>), String> {
         let point = rng.uniform(-1.0, 1.0);

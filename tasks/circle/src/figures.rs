@@ -77,7 +77,7 @@ fn student_figures(
     if let Some(t) = transfer {
         let series = [
             curve("TSL loss (Eq. 12)", &t.loss),
-            curve("mean effector distance after the horizon / L", &t.distance_ratio),
+            curve("mean effector distance after the horizon / L", &t.task.distance_ratio),
         ];
         out.save(
             &format!("tsl_loss_{name}"),

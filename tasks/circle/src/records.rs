@@ -17,21 +17,13 @@ pub struct ExpertRecord {
     pub seconds: f64,
 }
 
+/// A Circle transfer's record.
+pub type TransferRecord = tsl_arm_task::TransferRecord<TransferCurves>;
+
+/// What a Circle transfer records beside the TSL loss.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TransferRecord {
-    pub student: String,
-    /// Pool building and training.
-    pub seconds: f64,
-    pub pool_seconds: f64,
-    pub steps: usize,
-    pub horizon: usize,
-    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
-    /// steps follow the first phase's in `loss` and `distance_ratio`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steering_phase: Option<(usize, usize)>,
-    pub final_loss: f64,
-    /// Per step: TSL loss and mean effector distance after the horizon / L.
-    pub loss: Vec<f64>,
+pub struct TransferCurves {
+    /// Per step: the mean effector distance after the horizon / L.
     pub distance_ratio: Vec<f64>,
 }
 

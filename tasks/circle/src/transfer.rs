@@ -175,6 +175,16 @@ impl CircleTransfer {
     }
 }
 
+impl tsl_arm_task::PooledTransfer for CircleTransfer {
+    type Pool = PoolConfig;
+    fn pool(&self) -> &PoolConfig {
+        &self.pool
+    }
+    fn with_pool(&self, pool: PoolConfig) -> Self {
+        Self { pool, ..self.clone() }
+    }
+}
+
 impl TransferTask for CircleTransfer {
     type Source = DenseMlp;
     /// The effector distance `[batch, 1]` (Eq. 5, 7, 11).

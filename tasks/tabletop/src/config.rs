@@ -67,10 +67,10 @@ pub struct SteeringTraining {
     pub optim: OptimConfig,
 }
 
-impl SteeringTraining {
+impl tsl_arm_task::SteeringPhase<PoolConfig> for SteeringTraining {
     /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
     /// student's widths are the first phase's) and its pool.
-    pub fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
+    fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
         let training = TransferConfig {
             steps: self.steps,
             batch: self.batch,

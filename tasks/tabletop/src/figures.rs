@@ -72,11 +72,12 @@ fn tsl_curve(out: &mut FigureWriter, t: &TransferRecord) -> Result<()> {
         let series = [curve("TSL loss (Eq. 12)", &t.loss)];
         panels.push(line_chart(&format!("TSL loss ({name})"), "optimiser step", "loss (log)", &series, true)?);
     }
-    let errors: Vec<Series> = [("position (mm)", &t.position_mm), ("orientation (degrees)", &t.orientation_deg)]
-        .into_iter()
-        .filter(|(_, ys)| !ys.is_empty())
-        .map(|(label, ys)| curve(label, ys))
-        .collect();
+    let errors: Vec<Series> =
+        [("position (mm)", &t.task.position_mm), ("orientation (degrees)", &t.task.orientation_deg)]
+            .into_iter()
+            .filter(|(_, ys)| !ys.is_empty())
+            .map(|(label, ys)| curve(label, ys))
+            .collect();
     if !errors.is_empty() {
         let title = format!("Errors after the horizon ({name})");
         panels.push(line_chart(&title, "optimiser step", "mm, degrees (log)", &errors, true)?);

@@ -32,20 +32,14 @@ pub struct ExpertRecord {
     pub found_ready: Option<crate::ready::FoundReady>,
 }
 
+/// A tabletop transfer's record.
+pub type TransferRecord = tsl_arm_task::TransferRecord<TransferExtras>;
+
+/// What a tabletop transfer records beside the TSL loss.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TransferRecord {
-    pub student: String,
-    /// Pool building and training.
-    pub seconds: f64,
-    pub pool_seconds: f64,
-    pub steps: usize,
-    pub horizon: usize,
+pub struct TransferExtras {
     /// Start pairs whose student IK missed the teacher's pose (both phases).
     pub unreachable_pairs: usize,
-    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
-    /// steps follow the first phase's in the curves.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steering_phase: Option<(usize, usize)>,
     /// The rounds of pairs at the student's own states (`[own_states]`); their steps follow in
     /// the curves.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -55,10 +49,7 @@ pub struct TransferRecord {
     pub ready: Vec<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub found_ready: Option<crate::ready::FoundReady>,
-    pub final_loss: f64,
-    /// Per step: the TSL loss, and the mean position (mm) and orientation (degrees) errors after
-    /// the horizon.
-    pub loss: Vec<f64>,
+    /// Per step: the mean position (mm) and orientation (degrees) errors after the horizon.
     pub position_mm: Vec<f64>,
     pub orientation_deg: Vec<f64>,
 }

@@ -51,7 +51,8 @@ impl TaskRun for TabletopRun {
 
     fn transfer(&self, student: &str) -> Result<String> {
         let r = stages::transfer(&self.0, student)?;
-        let (mm, deg) = (r.position_mm.last().copied().unwrap_or(f64::NAN), r.orientation_deg.last().copied());
+        let (mm, deg) =
+            (r.task.position_mm.last().copied().unwrap_or(f64::NAN), r.task.orientation_deg.last().copied());
         Ok(format!(
             "transfer {student}: final TSL loss {:.3e}, {mm:.3} mm, {:.3} deg after the horizon, {:.1} s",
             r.final_loss,

@@ -174,6 +174,16 @@ impl TabletopTransfer {
     }
 }
 
+impl tsl_arm_task::PooledTransfer for TabletopTransfer {
+    type Pool = PoolConfig;
+    fn pool(&self) -> &PoolConfig {
+        &self.pool
+    }
+    fn with_pool(&self, pool: PoolConfig) -> Self {
+        Self { pool, ..self.clone() }
+    }
+}
+
 impl TransferTask for TabletopTransfer {
     type Source = DenseMlp;
     type Terms = PoseTerms;

@@ -4,14 +4,14 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
+use tsl_arm_task::transfer::train_phases;
 use tsl_arm_task::vae::save_student;
 use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
 use tsl_pipeline::require;
-use tsl_transfer::{TransferTask, refine_student, train_student};
 
 use super::seconds;
 use crate::config::Config;
-use crate::records::{Context, TransferRecord};
+use crate::records::{Context, TransferCurves, TransferRecord};
 use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
@@ -35,49 +35,14 @@ pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
     let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
-    let pool = task.start_pairs(
-        &teacher,
-        cfg.transfer.horizon,
-        &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}"))),
-    )?;
-    let mut pool_seconds = seconds(start);
-    let (mut student, mut history) = train_student(
-        &task,
-        &pool,
-        &cfg.transfer,
-        &device,
-        ctx.seed_for(&format!("tsl {name}")),
-        &mut ctx.bars.clone(),
-    )?;
-    if let Some(phase) = &cfg.steering_training {
-        let (training, pool_config) = phase.phase(&cfg.transfer, &cfg.pool);
-        let steered = CircleTransfer { pool: pool_config, ..task.clone() };
-        let pool_start = Instant::now();
-        let pool = steered.start_pairs(
-            &teacher,
-            training.horizon,
-            &mut tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}"))),
-        )?;
-        pool_seconds += seconds(pool_start);
-        let seed = ctx.seed_for(&format!("steering tsl {name}"));
-        let (refined, more) =
-            refine_student(&steered, &pool, &training, student, &device, seed, &mut ctx.bars.clone())?;
-        student = refined;
-        history.extend(more);
-    }
+    let steering = cfg.steering_training.as_ref();
+    let trained = train_phases(ctx, &task, &teacher, &cfg.transfer, steering, &device)?;
     let seconds = seconds(start);
-    save_student(ctx, &task.student, &student.valid())?;
-    let record = TransferRecord {
-        student: name.to_string(),
-        seconds,
-        pool_seconds,
-        steps: cfg.transfer.steps,
-        horizon: cfg.transfer.horizon,
-        steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
-        final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
-        loss: history.iter().map(|r| r.loss).collect(),
-        distance_ratio: history.iter().map(|r| r.part(DISTANCE_RATIO)).collect(),
-    };
+    save_student(ctx, &task.student, &trained.student.valid())?;
+    let curves = TransferCurves { distance_ratio: trained.history.iter().map(|r| r.part(DISTANCE_RATIO)).collect() };
+    let phase = steering.map(|t| (t.steps, t.horizon));
+    let times = (seconds, trained.pool_seconds);
+    let record = TransferRecord::new(name, times, &cfg.transfer, phase, &trained.history, curves);
     ctx.save_record(&format!("transfer_{name}"), &record)?;
     Ok(record)
 }

@@ -9,7 +9,7 @@ use tsl_pipeline::settings::Loaded;
 
 use crate::config::{Arms, Config};
 use crate::drift::{DriftReport, PoseExample};
-use crate::records::{Context, DecoderEval, Run, StudentEval, TransferRecord, VaeRecord};
+use crate::records::{Context, DecoderEval, Run, StudentEval, TransferExtras, TransferRecord, VaeRecord};
 use crate::summary::{PoseErrors, PoseStats, StudentSummary, Summary, TeacherSummary, Timings};
 
 fn run(out: &Path) -> Run {
@@ -65,15 +65,17 @@ fn records(run: &Run) -> (StudentEval, VaeRecord, BTreeMap<String, TransferRecor
         pool_seconds: 0.5,
         steps: 3,
         horizon: 1,
-        unreachable_pairs: 4,
         steering_phase: None,
-        own_state_rounds: vec![],
-        ready: vec![0.0; 6],
-        found_ready: None,
         final_loss: 0.01,
         loss: vec![1.0, 0.1, 0.01],
-        position_mm: vec![30.0, 5.0, 2.0],
-        orientation_deg: vec![3.0, 1.0, 0.5],
+        task: TransferExtras {
+            unreachable_pairs: 4,
+            own_state_rounds: vec![],
+            ready: vec![0.0; 6],
+            found_ready: None,
+            position_mm: vec![30.0, 5.0, 2.0],
+            orientation_deg: vec![3.0, 1.0, 0.5],
+        },
     };
     (eval, teacher, BTreeMap::from([("ur5e".to_string(), transfer)]))
 }

@@ -74,7 +74,7 @@ fn student_summary(run: &Run, e: &StudentEval, record: &TransferRecord, reach: f
         steering,
         samples: cfg.eval.samples,
         steps: cfg.eval.steps,
-        unreachable_pairs: record.unreachable_pairs,
+        unreachable_pairs: record.task.unreachable_pairs,
     })
 }
 

@@ -6,14 +6,15 @@ use std::time::Instant;
 
 use anyhow::Result;
 use burn::module::Module;
+use tsl_arm_task::transfer::train_phases;
 use tsl_arm_task::vae::save_student;
 use tsl_models::{Decoder, DenseMlp, Expectation, StepRecord, load_decoder};
 use tsl_pipeline::require;
-use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
+use tsl_transfer::{StartPool, TransferConfig, refine_student};
 
 use super::seconds;
 use crate::own_states::{OwnStateRound, own_state_pairs};
-use crate::records::{Run, TransferRecord};
+use crate::records::{Run, TransferExtras, TransferRecord};
 use crate::transfer::{ORIENTATION_DEG, POSITION_MM, TabletopTransfer};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another arm or task.
@@ -47,47 +48,25 @@ pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
     let teacher = DenseMlp::from_mlp(load_teacher(run, &device)?.mlp());
-    let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}")));
-    let mut pool = task.start_pairs(&teacher, cfg.transfer.horizon, &mut rng)?;
-    let mut pool_seconds = seconds(start);
-    let seed = ctx.seed_for(&format!("tsl {name}"));
-    let (mut student, mut history) = train_student(&task, &pool, &cfg.transfer, &device, seed, &mut ctx.bars.clone())?;
-    let mut unreachable_pairs = pool.unreachable;
-    if let Some(phase) = &cfg.steering_training {
-        let (training, pool_config) = phase.phase(&cfg.transfer, &task.pool);
-        let steered = TabletopTransfer { pool: pool_config, ..task.clone() };
-        let pool_start = Instant::now();
-        let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}")));
-        let pool = steered.start_pairs(&teacher, training.horizon, &mut rng)?;
-        pool_seconds += seconds(pool_start);
-        unreachable_pairs += pool.unreachable;
-        let seed = ctx.seed_for(&format!("steering tsl {name}"));
-        let (refined, more) =
-            refine_student(&steered, &pool, &training, student, &device, seed, &mut ctx.bars.clone())?;
-        student = refined;
-        history.extend(more);
-    }
+    let steering = cfg.steering_training.as_ref();
+    let trained = train_phases(ctx, &task, &teacher, &cfg.transfer, steering, &device)?;
+    let mut pool = trained.pool;
     let (student, history, own_state_rounds, own_pool_seconds) =
-        own_state_rounds(run, &task, &teacher, &mut pool, (student, history), &device)?;
-    pool_seconds += own_pool_seconds;
+        own_state_rounds(run, &task, &teacher, &mut pool, (trained.student, trained.history), &device)?;
     let seconds = seconds(start);
     save_student(ctx, &task.student, &student.valid())?;
-    let record = TransferRecord {
-        student: name.to_string(),
-        seconds,
-        pool_seconds,
-        steps: cfg.transfer.steps,
-        horizon: cfg.transfer.horizon,
-        unreachable_pairs,
-        steering_phase: cfg.steering_training.as_ref().map(|t| (t.steps, t.horizon)),
+    let arm = run.arms.student(name)?;
+    let extras = TransferExtras {
+        unreachable_pairs: trained.unreachable_pairs,
         own_state_rounds,
-        ready: run.arms.student(name)?.ready.clone(),
-        found_ready: run.arms.student(name)?.found_ready.clone(),
-        final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
-        loss: history.iter().map(|r| r.loss).collect(),
+        ready: arm.ready.clone(),
+        found_ready: arm.found_ready.clone(),
         position_mm: history.iter().map(|r| r.part(POSITION_MM)).collect(),
         orientation_deg: history.iter().map(|r| r.part(ORIENTATION_DEG)).collect(),
     };
+    let phase = steering.map(|t| (t.steps, t.horizon));
+    let times = (seconds, trained.pool_seconds + own_pool_seconds);
+    let record = TransferRecord::new(name, times, &cfg.transfer, phase, &history, extras);
     ctx.save_record(&format!("transfer_{name}"), &record)?;
     Ok(record)
 }

@@ -1,0 +1,117 @@
+//! The transfer stage of an arm task: the TSL (Eq. 5-12) on the teacher's start pairs, then,
+//! where the config has one, the steering phase (Eq. 12 unrolled over a moving z, from a pool
+//! of its own), and the record both write (`records/transfer_NAME.json`).
+
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+use tsl_models::{Decoder, DenseMlp, StepRecord};
+use tsl_pipeline::{Context, RunSettings, seconds};
+use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
+
+/// A transfer task whose start pairs follow a pool config, so that a second phase can draw its
+/// own.
+pub trait PooledTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
+    type Pool;
+    fn pool(&self) -> &Self::Pool;
+    fn with_pool(&self, pool: Self::Pool) -> Self;
+}
+
+/// The steering phase of a config (`[steering_training]`).
+pub trait SteeringPhase<P> {
+    /// The phase's training settings and its pool, made from the first phase's.
+    fn phase(&self, first: &TransferConfig, first_pool: &P) -> (TransferConfig, P);
+}
+
+/// A student after the TSL's phases.
+pub struct Trained {
+    pub student: Decoder,
+    /// Every step of both phases, in order.
+    pub history: Vec<StepRecord>,
+    /// The first phase's pairs (later rounds may add to them).
+    pub pool: StartPool,
+    /// Seconds spent making pairs.
+    pub pool_seconds: f64,
+    /// Pairs of both phases whose student IK missed the teacher's effector.
+    pub unreachable_pairs: usize,
+}
+
+/// Trains the student of `task` from `teacher`: the TSL on the teacher's pairs, then the
+/// steering phase when `steering` is given. Seeds come from the run and the student's name.
+pub fn train_phases<C: RunSettings, T: PooledTransfer>(
+    ctx: &Context<C>,
+    task: &T,
+    teacher: &DenseMlp,
+    transfer: &TransferConfig,
+    steering: Option<&impl SteeringPhase<T::Pool>>,
+    device: &burn::tensor::Device,
+) -> Result<Trained> {
+    let name = task.student_name().to_string();
+    let start = Instant::now();
+    let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("pool {name}")));
+    let pool = task.start_pairs(teacher, transfer.horizon, &mut rng)?;
+    let mut pool_seconds = seconds(start);
+    let seed = ctx.seed_for(&format!("tsl {name}"));
+    let (mut student, mut history) = train_student(task, &pool, transfer, device, seed, &mut ctx.bars.clone())?;
+    let mut unreachable_pairs = pool.unreachable;
+    if let Some(phase) = steering {
+        let (training, pool_config) = phase.phase(transfer, task.pool());
+        let steered = task.with_pool(pool_config);
+        let pool_start = Instant::now();
+        let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}")));
+        let pool = steered.start_pairs(teacher, training.horizon, &mut rng)?;
+        pool_seconds += seconds(pool_start);
+        unreachable_pairs += pool.unreachable;
+        let seed = ctx.seed_for(&format!("steering tsl {name}"));
+        let (refined, more) = refine_student(&steered, &pool, &training, student, device, seed, &mut ctx.bars.clone())?;
+        student = refined;
+        history.extend(more);
+    }
+    Ok(Trained { student, history, pool, pool_seconds, unreachable_pairs })
+}
+
+/// What a transfer recorded; `E` holds the task's own curves and extras, written beside these.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TransferRecord<E> {
+    pub student: String,
+    /// Pool building and training.
+    pub seconds: f64,
+    pub pool_seconds: f64,
+    pub steps: usize,
+    pub horizon: usize,
+    /// The steering phase's steps and horizon, when the config has `[steering_training]`; its
+    /// steps follow the first phase's in the curves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering_phase: Option<(usize, usize)>,
+    pub final_loss: f64,
+    /// The TSL loss per step.
+    pub loss: Vec<f64>,
+    #[serde(flatten)]
+    pub task: E,
+}
+
+impl<E> TransferRecord<E> {
+    /// The record of `history`, trained with `transfer` (and a steering phase of
+    /// `steering_phase` steps and horizon) in `seconds`, of which `pool_seconds` making pairs.
+    pub fn new(
+        student: &str,
+        (seconds, pool_seconds): (f64, f64),
+        transfer: &TransferConfig,
+        steering_phase: Option<(usize, usize)>,
+        history: &[StepRecord],
+        task: E,
+    ) -> Self {
+        Self {
+            student: student.to_string(),
+            seconds,
+            pool_seconds,
+            steps: transfer.steps,
+            horizon: transfer.horizon,
+            steering_phase,
+            final_loss: history.last().map(|r| r.loss).unwrap_or(f64::NAN),
+            loss: history.iter().map(|r| r.loss).collect(),
+            task,
+        }
+    }
+}
