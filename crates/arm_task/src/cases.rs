@@ -7,17 +7,7 @@ use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 use tsl_transfer::{HandConfig, TransferError};
 
-/// What the evaluations read of a teacher-student pair of an arm task.
-pub trait ArmPair {
-    fn teacher_dof(&self) -> usize;
-    fn student_dof(&self) -> usize;
-    fn student_name(&self) -> &str;
-    /// The control period (s).
-    fn dt(&self) -> f64;
-    /// `samples` teacher starts in the region drawn from `rng`, the student's joints on each
-    /// one's effector (both row-major `[samples, dof]`), and how many student solves missed.
-    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError>;
-}
+use crate::transfer::ArmTransfer;
 
 /// Coinciding starts and the size of the code both decoders take.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,13 +23,13 @@ pub struct Cases {
 /// coinciding starts from `seed`; returns them with the random stream, which goes on to draw the
 /// codes.
 pub fn coinciding_cases(
-    pair: &impl ArmPair,
+    pair: &impl ArmTransfer,
     teacher: &DenseMlp,
     student: &DenseMlp,
     samples: usize,
     seed: u64,
 ) -> Result<(Cases, Rng), TransferError> {
-    let ns = pair.student_dof();
+    let ns = pair.student_state_dim();
     let latent = teacher.input_dim().saturating_sub(pair.teacher_dof());
     if student.input_dim() != latent + ns || student.output_dim() != ns {
         return Err(TransferError::Config(format!(
@@ -58,7 +48,7 @@ pub fn coinciding_cases(
 
 /// Fig. 10's cases: coinciding starts, and one code z ~ N(0, I) per case (row-major).
 pub fn fixed_z_cases(
-    pair: &impl ArmPair,
+    pair: &impl ArmTransfer,
     teacher: &DenseMlp,
     student: &DenseMlp,
     samples: usize,
@@ -72,7 +62,7 @@ pub fn fixed_z_cases(
 /// The steering evaluation's cases: coinciding starts, and per step the codes of every case as
 /// `hand` moves them over `steps` steps.
 pub fn steered_cases(
-    pair: &impl ArmPair,
+    pair: &impl ArmTransfer,
     teacher: &DenseMlp,
     student: &DenseMlp,
     hand: &HandConfig,

@@ -8,14 +8,25 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Decoder, DenseMlp, StepRecord};
 use tsl_pipeline::{Context, RunSettings, seconds};
-use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
+use tsl_transfer::{StartPool, TransferConfig, TransferError, TransferTask, refine_student, train_student};
 
-/// A transfer task whose start pairs follow a pool config, so that a second phase can draw its
-/// own.
-pub trait PooledTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
+/// The transfer task of an arm task, as its stages and evaluations read it: a teacher-student
+/// pair whose start pairs follow a pool config (so that a second phase can draw its own), and
+/// whose arms can start on one effector.
+pub trait ArmTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
     type Pool;
     fn pool(&self) -> &Self::Pool;
     fn with_pool(&self, pool: Self::Pool) -> Self;
+    fn teacher_dof(&self) -> usize;
+    /// The control period (s).
+    fn dt(&self) -> f64;
+    /// `samples` teacher starts in the region drawn from `rng`, the student's joints on each
+    /// one's effector (both row-major `[samples, dof]`), and how many student solves missed.
+    fn coinciding_starts(
+        &self,
+        samples: usize,
+        rng: &mut tsl_rng::Rng,
+    ) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError>;
 }
 
 /// The steering phase of a config (`[steering_training]`).
@@ -39,7 +50,7 @@ pub struct Trained {
 
 /// Trains the student of `task` from `teacher`: the TSL on the teacher's pairs, then the
 /// steering phase when `steering` is given. Seeds come from the run and the student's name.
-pub fn train_phases<C: RunSettings, T: PooledTransfer>(
+pub fn train_phases<C: RunSettings, T: ArmTransfer>(
     ctx: &Context<C>,
     task: &T,
     teacher: &DenseMlp,

@@ -2,11 +2,9 @@
 //! the same z for `steps` successive actions with no correction, and the distance between the
 //! effectors at the end is reported as a fraction of the body length L.
 
-use tsl_arm_task::ArmPair;
 use tsl_arm_task::cases::{case_path, fixed_z_cases};
 use tsl_envs::Arm;
 use tsl_models::DenseMlp;
-use tsl_rng::Rng;
 use tsl_transfer::TransferError;
 use tsl_transfer::decode_rollout;
 
@@ -70,32 +68,4 @@ pub fn evaluate_drift(
         }
     }
     Ok(report)
-}
-
-impl ArmPair for CircleTransfer {
-    fn teacher_dof(&self) -> usize {
-        self.teacher.dof()
-    }
-    fn student_dof(&self) -> usize {
-        self.student.dof()
-    }
-    fn student_name(&self) -> &str {
-        &self.student.name
-    }
-    fn dt(&self) -> f64 {
-        self.region.dt
-    }
-    /// Teacher starts in the task region, and the student's IK posture on each one's effector
-    /// point (a planar arm's IK within its reach does not miss).
-    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
-        let (teacher_arm, student_arm) = (&self.teacher, &self.student);
-        let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
-        let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
-        for _ in 0..samples {
-            let q = self.region.sample_start(teacher_arm, rng)?;
-            student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
-            teacher_starts.extend(q);
-        }
-        Ok((teacher_starts, student_starts, 0))
-    }
 }

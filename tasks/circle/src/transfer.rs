@@ -175,13 +175,32 @@ impl CircleTransfer {
     }
 }
 
-impl tsl_arm_task::PooledTransfer for CircleTransfer {
+impl tsl_arm_task::ArmTransfer for CircleTransfer {
     type Pool = PoolConfig;
     fn pool(&self) -> &PoolConfig {
         &self.pool
     }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
+    }
+    fn teacher_dof(&self) -> usize {
+        self.teacher.dof()
+    }
+    fn dt(&self) -> f64 {
+        self.region.dt
+    }
+    /// Teacher starts in the task region, and the student's IK posture on each one's effector
+    /// point (a planar arm's IK within its reach does not miss).
+    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
+        let (teacher_arm, student_arm) = (&self.teacher, &self.student);
+        let mut teacher_starts = Vec::with_capacity(samples * teacher_arm.dof());
+        let mut student_starts = Vec::with_capacity(samples * student_arm.dof());
+        for _ in 0..samples {
+            let q = self.region.sample_start(teacher_arm, rng)?;
+            student_starts.extend(student_arm.reach(teacher_arm.chain.effector(&q))?);
+            teacher_starts.extend(q);
+        }
+        Ok((teacher_starts, student_starts, 0))
     }
 }
 

@@ -3,11 +3,9 @@
 //! distance (m, and / the teacher's reach) and the orientation error (the geodesic angle) between
 //! them are measured at the end. The student's limit events are counted over every step.
 
-use tsl_arm_task::ArmPair;
 use tsl_arm_task::cases::{case_path, fixed_z_cases};
 use tsl_models::DenseMlp;
-use tsl_rng::Rng;
-use tsl_transfer::{TransferError, parallel_map, parallel_rollout};
+use tsl_transfer::{TransferError, parallel_rollout};
 
 use crate::limits::{CountedMotion, LimitCounter};
 use crate::pose_loss::geodesic_angle;
@@ -36,32 +34,6 @@ pub struct DriftReport {
     pub still_position_m: Vec<f64>,
     pub still_orientation_rad: Vec<f64>,
     pub examples: Vec<PoseExample>,
-}
-
-impl ArmPair for TabletopTransfer {
-    fn teacher_dof(&self) -> usize {
-        self.teacher.dof()
-    }
-    fn student_dof(&self) -> usize {
-        self.student.dof()
-    }
-    fn student_name(&self) -> &str {
-        &self.student.name
-    }
-    fn dt(&self) -> f64 {
-        self.region.dt
-    }
-    /// Teacher starts in the region, and the student's IK from its ready posture onto each one's
-    /// gripper pose; a solve that misses counts.
-    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
-        let nt = self.teacher.dof();
-        let teacher_starts = self.teacher_starts(samples, rng)?;
-        let placed = parallel_map(teacher_starts.chunks(nt).collect::<Vec<_>>().as_slice(), |_, q| {
-            Ok::<_, TransferError>(self.student.place_near_ready(&self.teacher.pose(q)))
-        })?;
-        let missed = placed.iter().filter(|p| !p.converged).count();
-        Ok((teacher_starts, placed.into_iter().flat_map(|p| p.q).collect(), missed))
-    }
 }
 
 /// Evaluates `student` against `teacher` on `samples` coinciding starts, `steps` actions each

@@ -1,6 +1,7 @@
 //! `report.html`: every figure of the run and its numbers on one page.
 
 use anyhow::Result;
+use tsl_arm_task::report::write_page;
 use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
@@ -96,30 +97,15 @@ fn student_block(page: &mut Report, name: &str, s: &StudentSummary, dt: f64) {
 }
 
 pub fn write(run: &Run, summary: &Summary, figures: &[Figure]) -> Result<()> {
-    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
     let teacher = &summary.teacher;
-    let mut page = Report::new(&format!("tsl run: {} task, teacher {}", summary.task, teacher.robot));
-    page.paragraph(&format!(
-        "Config {} (hash {}), device {}, seed {}. A teacher VAE learned the IK expert of the {} arm ({} of the expert's steps met a limit); each student decoder learned from the frozen teacher decoder alone through the Task-Specific Loss, by the spatial FK. The teacher's reach, the unit of every ratio: {:.4} m. Final teacher losses: reconstruction {:.5}, KL {:.5}.",
-        ctx.config.path.display(),
-        ctx.config.hash,
-        summary.device,
-        summary.seed,
+    let about = format!(
+        "A teacher VAE learned the IK expert of the {} arm ({} of the expert's steps met a limit); each student decoder learned from the frozen teacher decoder alone through the Task-Specific Loss, by the spatial FK. The teacher's reach, the unit of every ratio: {:.4} m. Final teacher losses: reconstruction {:.5}, KL {:.5}.",
         teacher.robot,
         teacher.expert_limit_events,
         teacher.reach_m,
         teacher.final_reconstruction_loss,
         teacher.final_kl
-    ));
-    page.heading("Timings (s)").table(&["stage", "seconds"], &summary.timings_s.rows());
-    for (name, s) in &summary.students {
-        student_block(&mut page, name, s, cfg.region.dt);
-    }
-    page.heading("Figures");
-    for f in figures {
-        page.figure(&f.path, &f.caption);
-    }
-    page.json("summary.json", &serde_json::to_value(summary)?);
-    tsl_artifacts::write_atomic(&ctx.dir.report(), page.render().as_bytes())?;
-    Ok(())
+    );
+    let dt = run.ctx.config.config.region.dt;
+    write_page(&run.ctx, summary, (&teacher.robot, &about), figures, |page, name, s| student_block(page, name, s, dt))
 }

@@ -174,13 +174,30 @@ impl TabletopTransfer {
     }
 }
 
-impl tsl_arm_task::PooledTransfer for TabletopTransfer {
+impl tsl_arm_task::ArmTransfer for TabletopTransfer {
     type Pool = PoolConfig;
     fn pool(&self) -> &PoolConfig {
         &self.pool
     }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
+    }
+    fn teacher_dof(&self) -> usize {
+        self.teacher.dof()
+    }
+    fn dt(&self) -> f64 {
+        self.region.dt
+    }
+    /// Teacher starts in the region, and the student's IK from its ready posture onto each one's
+    /// gripper pose; a solve that misses counts.
+    fn coinciding_starts(&self, samples: usize, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError> {
+        let nt = self.teacher.dof();
+        let teacher_starts = self.teacher_starts(samples, rng)?;
+        let placed = parallel_map(teacher_starts.chunks(nt).collect::<Vec<_>>().as_slice(), |_, q| {
+            Ok::<_, TransferError>(self.student.place_near_ready(&self.teacher.pose(q)))
+        })?;
+        let missed = placed.iter().filter(|p| !p.converged).count();
+        Ok((teacher_starts, placed.into_iter().flat_map(|p| p.q).collect(), missed))
     }
 }
 
