@@ -7,7 +7,8 @@
 //! (d) PPO end to end on the Tennis task with the settings of `configs/tennis.toml` (64 4R games,
 //! 128-step rollouts, 4 epochs of 4 minibatches, 64-64 networks): rollout plus update, per update,
 //! and the update alone; (e) the Panda's batched spatial FK forward and backward at batch 4096
-//! (module `spatial`). `scripts/bench_torch.py` does the same work in PyTorch.
+//! (module `spatial`). `scripts/bench_torch.py` does the same work in PyTorch. The task loops,
+//! (b) and (d), live in their tasks (`tsl_circle::bench`, `tsl_tennis::bench`).
 
 mod spatial;
 
@@ -18,18 +19,10 @@ use std::time::Instant;
 use anyhow::Result;
 use burn::tensor::Device;
 use serde::Serialize;
-use tsl_circle::env::CircleTask;
-use tsl_circle::transfer::{CircleTransfer, PoolConfig};
-use tsl_envs::Arm;
-use tsl_envs::VecEnv;
-use tsl_kinematics::PlanarChain;
 use tsl_models::{
-    CvaeShape, Decoder, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, Progress, VaeTrainingConfig,
-    matrix, train_vae,
+    CvaeShape, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, StepClock, VaeTrainingConfig, matrix,
+    train_vae,
 };
-use tsl_ppo::{Ppo, PpoConfig};
-use tsl_tennis::env::{TennisConfig, TennisEnv};
-use tsl_transfer::{TransferConfig, TransferTask, train_student};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
@@ -53,25 +46,9 @@ pub struct BenchResult {
     pub steps: usize,
 }
 
-/// Records when each training step ends.
-struct StepClock {
-    ends: Vec<Instant>,
-}
-
-impl Progress for StepClock {
-    fn begin(&mut self, _: &str, _: usize) {
-        self.ends.push(Instant::now());
-    }
-    fn step(&mut self, _: usize, _: f64) {
-        self.ends.push(Instant::now());
-    }
-    fn end(&mut self) {}
-}
-
 /// Median duration (ms) of the steps after `warmup`.
 fn median_step_ms(clock: &StepClock, warmup: usize) -> f64 {
-    let ms: Vec<f64> = clock.ends.windows(2).skip(warmup).map(|w| (w[1] - w[0]).as_secs_f64() * 1e3).collect();
-    tsl_report::median(&ms)
+    tsl_report::median(&clock.step_ms(warmup))
 }
 
 /// Steps of each loop before the timed ones.
@@ -114,34 +91,14 @@ fn cvae_step(ad: &Device, rng: &mut tsl_rng::Rng, optim: &OptimConfig, steps: us
     let data = PairData { states: &states, actions: &actions, state_dim: 5, action_dim: 5 };
     let vae_cfg =
         VaeTrainingConfig { epochs: WARMUP + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
-    let mut clock = StepClock { ends: Vec::new() };
+    let mut clock = StepClock::default();
     train_vae(&data, &CvaeShape::paper(5, 5, 2), &vae_cfg, ad, 1, "bench cvae", &mut clock)?;
     Ok(median_step_ms(&clock, WARMUP))
 }
 
-/// (b) The median TSL step (ms): an untrained 5R teacher, a 4R student, a pool of one batch.
+/// (b) The median TSL step (ms): Circle's, an untrained 5R teacher and a 4R student.
 fn tsl_step(device: &Device, ad: &Device, rng: &mut tsl_rng::Rng, optim: &OptimConfig, steps: usize) -> Result<f64> {
-    let batch = BATCH;
-    let task = CircleTask::paper();
-    let teacher_arm = Arm::new("5r", vec![0.2; 5], None, task.middle_radius(), 1.0)?;
-    let student_arm = Arm::new("4r", vec![0.25; 4], None, task.middle_radius(), 1.0)?;
-    device.seed(2);
-    let teacher = Decoder::new(&MlpShape::new(7, &[64, 64], 5), ad);
-    let pool_cfg = PoolConfig { size: batch, burn_in_steps: 0, posture_noise: 0.0, steering: None };
-    let transfer = CircleTransfer::new(task, teacher_arm, student_arm, pool_cfg);
-    let pool = transfer.start_pairs(&DenseMlp::from_mlp(teacher.mlp()), 1, rng)?;
-    let tsl_cfg = TransferConfig {
-        steps: WARMUP + steps,
-        batch,
-        horizon: 1,
-        alpha_task: 10.0,
-        hidden: vec![64, 64],
-        optim: optim.clone(),
-        gradient: Default::default(),
-    };
-    let mut clock = StepClock { ends: Vec::new() };
-    train_student(&transfer, &pool, &tsl_cfg, ad, 3, &mut clock)?;
-    Ok(median_step_ms(&clock, WARMUP))
+    Ok(tsl_report::median(&tsl_circle::bench::tsl_step_ms((device, ad), rng, optim, (BATCH, WARMUP, steps))?))
 }
 
 /// (c) Policy inference at batch 64 (us): on the device, and with the plain-Rust forward.
@@ -173,23 +130,7 @@ fn inference(device: &Device, rng: &mut tsl_rng::Rng) -> (f64, f64) {
 /// (d) PPO on Tennis, `steps` updates after the warm-up ones: env steps per second, the rollouts'
 /// share of the time, and the update's mean (ms).
 fn ppo_tennis(ad: &Device, steps: usize, threads: usize) -> Result<(f64, f64, f64)> {
-    let games = 64;
-    let ppo_cfg = PpoConfig {
-        num_steps: 128,
-        update_epochs: 4,
-        num_minibatches: 4,
-        init_log_std: -0.5,
-        total_env_steps: (WARMUP + steps) * 128 * games,
-        threads,
-        ..PpoConfig::default()
-    };
-    let mut env = TennisEnv::new(PlanarChain::new(vec![0.25; 4])?, TennisConfig::default(), games)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut ppo = Ppo::new(ppo_cfg, env.obs_dim(), env.action_dim(), games, ad);
-    let mut clock = StepClock { ends: Vec::new() };
-    let summary = ppo.train(&mut env, None, &mut clock)?;
-    let ppo_tennis_env_steps_per_s = (128 * games) as f64 / (median_step_ms(&clock, WARMUP) / 1e3);
-    let ppo_rollout_share = summary.rollout_seconds / (summary.rollout_seconds + summary.update_seconds);
-    let ppo_update_ms = summary.update_seconds / (WARMUP + steps) as f64 * 1e3;
-    Ok((ppo_tennis_env_steps_per_s, ppo_rollout_share, ppo_update_ms))
+    let t = tsl_tennis::bench::ppo_timing(ad, (WARMUP, steps), threads)?;
+    let env_steps_per_s = t.env_steps_per_update as f64 / (tsl_report::median(&t.update_ms) / 1e3);
+    Ok((env_steps_per_s, t.rollout_share, t.mean_update_only_ms))
 }

@@ -91,6 +91,29 @@ impl Progress for Silent {
     fn end(&mut self) {}
 }
 
+/// A [`Progress`] that records when each step ends (benchmarks: `tsl bench`).
+#[derive(Debug, Default)]
+pub struct StepClock {
+    ends: Vec<std::time::Instant>,
+}
+
+impl StepClock {
+    /// The durations (ms) of the steps after the first `warmup`.
+    pub fn step_ms(&self, warmup: usize) -> Vec<f64> {
+        self.ends.windows(2).skip(warmup).map(|w| (w[1] - w[0]).as_secs_f64() * 1e3).collect()
+    }
+}
+
+impl Progress for StepClock {
+    fn begin(&mut self, _: &str, _: usize) {
+        self.ends.push(std::time::Instant::now());
+    }
+    fn step(&mut self, _: usize, _: f64) {
+        self.ends.push(std::time::Instant::now());
+    }
+    fn end(&mut self) {}
+}
+
 /// Values of one step, read back from the device.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepRecord {

@@ -9,6 +9,7 @@
 //! - [`stages`]: expert, teacher, transfer, direct VAEs and evaluation; [`config`]: the run's
 //!   TOML; [`records`]: the run's context and what each stage records, below the stages and
 //!   what reads them; [`summary`], [`figures`] and [`report`]: what a run writes.
+//! - [`bench`]: the task's loop of `tsl bench`.
 //! - [`live`]: the scene of `tsl play`.
 //! - [`Circle`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
@@ -16,6 +17,7 @@
 //! task-independent crates: `envs`, `kinematics`, `models`, `transfer`,
 //! `report`, `assist`, `pipeline`, `artifacts` and `rng`.
 
+pub mod bench;
 pub mod config;
 pub mod drift;
 pub mod env;

@@ -17,6 +17,7 @@
 //! - [`agent`], [`players`], [`hand_players`], [`games`], [`z_curve`]: decoders as controllers and
 //!   the players that steer them; [`stages::eval`] plays the assistive games (Fig. 12, 13); [`people`] keeps
 //!   the games people played.
+//! - [`bench`]: the task's loop of `tsl bench`.
 //! - [`live`]: the scene of `tsl play`; [`summary`], [`report`] and [`drawing`] write what a run
 //!   shows.
 //! - [`Tennis`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
@@ -25,6 +26,7 @@
 //! `report`, `assist`, `pipeline`, `artifacts` and `rng`.
 
 pub mod agent;
+pub mod bench;
 pub mod boost_summary;
 pub mod coachgan;
 pub mod config;
