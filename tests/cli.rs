@@ -320,3 +320,15 @@ fn one_writer_per_run_folder() {
     assert!(o.status.success(), "the dead holder's lock is taken over: {}", stderr(&o));
     assert!(!lock.exists());
 }
+
+#[test]
+fn help_lists_by_task_the_commands_only_some_tasks_have_and_another_task_refuses_them() {
+    let o = tsl(&["--help"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    for command in ["train-expert", "eval --expert", "coachgan", "boost", "play --player"] {
+        assert!(out.lines().any(|l| l.trim() == format!("tsl {command}: tennis")), "{command}: {out}");
+    }
+    let err = stderr(&tsl(&["boost", "--student", "4r", "--config", "configs/circle-small.toml"]));
+    assert!(err.contains("circle-small.toml: field `task`: the circle task has no `tsl boost`"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+}

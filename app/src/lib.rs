@@ -14,6 +14,17 @@ pub mod bench;
 /// task is adding its crate's [`Task`] here.
 pub const TASKS: &[&dyn Task] = &[&tsl_circle::Circle, &tsl_tennis::Tennis, &tsl_tabletop::Tabletop];
 
+/// The lines `tsl --help` ends with: each command only some tasks have, and which tasks have it.
+pub fn extras_help() -> String {
+    let mut text = String::from("Commands only some tasks have (every task has the others):");
+    for command in tsl_pipeline::EXTRA_COMMANDS {
+        let tasks: Vec<&str> = TASKS.iter().filter(|t| t.extras().contains(&command)).map(|t| t.name()).collect();
+        let tasks = if tasks.is_empty() { "none in this build".to_string() } else { tasks.join(", ") };
+        text.push_str(&format!("\n  tsl {command}: {tasks}"));
+    }
+    text
+}
+
 /// Loads `config` as a run of the task its `task` key names; `overrides` replace the config's
 /// `out`, `seed` and `device` when given.
 pub fn open(config: &Path, overrides: Overrides) -> Result<Box<dyn TaskRun>> {

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context as _, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use tsl_models::DeviceKind;
-use tsl_pipeline::{Overrides, SceneRequest, StudentJobs, TaskRun};
+use tsl_pipeline::{Extra, Overrides, SceneRequest, StudentJobs, TaskRun};
 
 /// Burn's CPU backends allocate a fresh output buffer for every tensor operation; with glibc's
 /// allocator each 1 MB buffer of a 4096 x 64 batch is a new mmap, page-faulted and zeroed, then
@@ -204,7 +204,8 @@ fn play(args: PlayArgs) -> Result<()> {
         let driver = options.driver.name();
         // The session only reads the run folder; saving the games writes into it.
         let _lock = run.lock(&format!("play --player {player}"))?;
-        eprintln!("wrote {}", run.save_played(player, setup.scene.as_ref(), driver)?.display());
+        let scene = setup.scene.as_ref();
+        eprintln!("{}", run.extra(Extra::SavePlayed { player, scene, driver })?.line);
     }
     Ok(())
 }
@@ -230,10 +231,11 @@ fn open_writer(common: &Common) -> Result<(Box<dyn TaskRun>, tsl_artifacts::Fold
 fn main_result() -> Result<()> {
     // A student's transfer that `tsl run` started ends with it.
     tsl_pipeline::exit_with_parent();
-    match Cli::parse().command {
+    let matches = Cli::command().after_help(tsl_cli::extras_help()).get_matches();
+    match Cli::from_arg_matches(&matches)?.command {
         Command::TrainExpert { common, restart } => {
             let (run, _lock) = open_writer(&common)?;
-            eprintln!("{}", run.train_expert(restart)?);
+            eprintln!("{}", run.extra(Extra::TrainExpert { restart })?.line);
         }
         Command::GenExpert(c) => {
             let (run, _lock) = open_writer(&c)?;
@@ -249,18 +251,20 @@ fn main_result() -> Result<()> {
         }
         Command::Coachgan { common, student } => {
             let (run, _lock) = open_writer(&common)?;
-            eprintln!("{}", run.coachgan(&student)?);
+            eprintln!("{}", run.extra(Extra::Coachgan { student: &student })?.line);
         }
         Command::Boost { common, student } => {
             let (run, _lock) = open_writer(&common)?;
-            eprintln!("{}", run.boost(&student)?);
+            eprintln!("{}", run.extra(Extra::Boost { student: &student })?.line);
         }
         Command::Eval { common, student, expert } => {
             let (run, _lock) = open_writer(&common)?;
             if expert {
-                let (report, line) = run.eval_expert()?;
-                print_json(&report)?;
-                eprintln!("{line}");
+                let done = run.extra(Extra::EvalExpert)?;
+                if let Some(report) = &done.report {
+                    print_json(report)?;
+                }
+                eprintln!("{}", done.line);
                 return Ok(());
             }
             print_json(&run.eval(student.as_deref())?)?;

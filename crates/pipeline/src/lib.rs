@@ -18,4 +18,4 @@ pub use figure_writer::{Figure, FigureWriter};
 pub use layout::RunDir;
 pub use settings::{Loaded, RunHeader, RunSettings};
 pub use student_jobs::{StudentJobs, StudentProcess, exit_with_parent, train_students};
-pub use task::{Overrides, PlaySetup, SceneRequest, Task, TaskRun, unknown_agent};
+pub use task::{EXTRA_COMMANDS, Extra, ExtraDone, Overrides, PlaySetup, SceneRequest, Task, TaskRun, unknown_agent};

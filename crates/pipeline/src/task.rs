@@ -28,6 +28,11 @@ pub trait Task: Sync {
     /// Opens a run from the config `text` read from `path`; a broken config is refused in one
     /// line naming the file and the field.
     fn open(&self, text: &str, path: &Path, overrides: Overrides) -> Result<Box<dyn TaskRun>>;
+    /// The commands of [`EXTRA_COMMANDS`] this task has (its run answers them in
+    /// [`TaskRun::extra`]); `tsl --help` lists them by task.
+    fn extras(&self) -> &'static [&'static str] {
+        &[]
+    }
 }
 
 /// A scene ready to play, and the header its recording carries.
@@ -76,6 +81,43 @@ pub struct SceneRequest<'a> {
     pub player: Option<&'a str>,
 }
 
+/// A command only some tasks have (a task lists its own in [`Task::extras`]).
+pub enum Extra<'a> {
+    /// `tsl train-expert`: a learned expert (anew when `restart`).
+    TrainExpert { restart: bool },
+    /// `tsl eval --expert`: the learned expert's evaluation.
+    EvalExpert,
+    /// `tsl coachgan --student NAME`: the CoachGAN baseline.
+    Coachgan { student: &'a str },
+    /// `tsl boost --student NAME`: PPO from the TSL student against PPO from scratch.
+    Boost { student: &'a str },
+    /// `tsl play --player NAME`: keeps the games that ended in `scene` as NAME's.
+    SavePlayed { player: &'a str, scene: &'a dyn LiveScene, driver: &'a str },
+}
+
+/// Every command of [`Extra`], as `tsl` spells it.
+pub const EXTRA_COMMANDS: [&str; 5] = ["train-expert", "eval --expert", "coachgan", "boost", "play --player"];
+
+impl Extra<'_> {
+    /// The command as `tsl` spells it (one of [`EXTRA_COMMANDS`]).
+    pub fn command(&self) -> &'static str {
+        let at = match self {
+            Extra::TrainExpert { .. } => 0,
+            Extra::EvalExpert => 1,
+            Extra::Coachgan { .. } => 2,
+            Extra::Boost { .. } => 3,
+            Extra::SavePlayed { .. } => 4,
+        };
+        EXTRA_COMMANDS[at]
+    }
+}
+
+/// What an extra command did: a line to say, and a report to print, when it makes one.
+pub struct ExtraDone {
+    pub line: String,
+    pub report: Option<Value>,
+}
+
 /// A run of one task with its folder, seed and device settled: the CLI's subcommands. A stage
 /// the task does not have answers with [`TaskRun::unsupported`].
 pub trait TaskRun {
@@ -85,39 +127,22 @@ pub trait TaskRun {
     fn config_path(&self) -> &Path;
     /// The run folder.
     fn root(&self) -> &Path;
-    /// `tsl train-expert`: a learned expert, for tasks whose expert learns.
-    fn train_expert(&self, _restart: bool) -> Result<String> {
-        Err(self.unsupported("train-expert"))
-    }
     /// `tsl gen-expert`: the teacher's expert dataset; returns a line saying what was written.
     fn gen_expert(&self) -> Result<String>;
     /// `tsl train-teacher`: the task's teacher VAEs.
     fn train_teacher(&self) -> Result<String>;
     /// `tsl transfer --student NAME`.
     fn transfer(&self, student: &str) -> Result<String>;
-    /// `tsl coachgan --student NAME`: the CoachGAN baseline, for tasks that have one.
-    fn coachgan(&self, _student: &str) -> Result<String> {
-        Err(self.unsupported("coachgan"))
-    }
-    /// `tsl boost --student NAME`: PPO from the TSL student against PPO from scratch.
-    fn boost(&self, _student: &str) -> Result<String> {
-        Err(self.unsupported("boost"))
-    }
     /// `tsl eval`: summary.json, the figures and report.html (of `student` alone, or all).
     fn eval(&self, student: Option<&str>) -> Result<Value>;
-    /// `tsl eval --expert`: the learned expert's evaluation; returns it and a line saying what
-    /// was written.
-    fn eval_expert(&self) -> Result<(Value, String)> {
-        Err(self.unsupported("eval --expert"))
-    }
     /// `tsl run`: every stage the task has, in order; returns the summary. `students` says where
     /// students that train in processes of their own train.
     fn run(&self, students: &StudentJobs) -> Result<Value>;
     /// `tsl play`: the live scene of the run's models.
     fn live_scene(&self, request: SceneRequest) -> Result<PlaySetup>;
-    /// `tsl play --player NAME`: keeps the games that ended in `scene` as NAME's.
-    fn save_played(&self, _player: &str, _scene: &dyn LiveScene, _driver: &str) -> Result<PathBuf> {
-        Err(self.unsupported("play --player"))
+    /// A command of [`Task::extras`]; any other is refused with [`TaskRun::unsupported`].
+    fn extra(&self, command: Extra<'_>) -> Result<ExtraDone> {
+        Err(self.unsupported(command.command()))
     }
     /// Where the run's report page is.
     fn report_path(&self) -> PathBuf {
@@ -131,7 +156,7 @@ pub trait TaskRun {
     /// The error of a command this task does not have.
     fn unsupported(&self, command: &str) -> anyhow::Error {
         anyhow::anyhow!(
-            "{}: field `task`: the {} task has no `tsl {command}` (`tsl help` says which tasks have it)",
+            "{}: field `task`: the {} task has no `tsl {command}` (`tsl --help` says which tasks have it)",
             self.config_path().display(),
             self.task()
         )

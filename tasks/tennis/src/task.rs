@@ -1,11 +1,10 @@
 //! The Tennis task behind the CLI's one interface: each subcommand of [`TaskRun`] on a Tennis run.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Result, bail};
 use serde_json::Value;
-use tsl_assist::LiveScene;
-use tsl_pipeline::{Loaded, Overrides, PlaySetup, SceneRequest, StudentJobs, Task, TaskRun};
+use tsl_pipeline::{Extra, ExtraDone, Loaded, Overrides, PlaySetup, SceneRequest, StudentJobs, Task, TaskRun};
 
 use crate::config::TennisRun;
 use crate::live::TennisLive;
@@ -24,6 +23,11 @@ impl Task for Tennis {
         let config: Loaded<TennisRun> = Loaded::parse(text, path)?;
         Ok(Box::new(TennisTaskRun(Context::new(config, o.out, o.seed, o.device))))
     }
+
+    /// A learned expert, the CoachGAN baseline, boost and the people's games.
+    fn extras(&self) -> &'static [&'static str] {
+        &tsl_pipeline::EXTRA_COMMANDS
+    }
 }
 
 /// A Tennis run.
@@ -40,17 +44,6 @@ impl TaskRun for TennisTaskRun {
 
     fn root(&self) -> &Path {
         self.0.dir.root()
-    }
-
-    fn train_expert(&self, restart: bool) -> Result<String> {
-        let r = stages::train_expert(&self.0, restart)?;
-        Ok(format!(
-            "expert: {} env steps in {:.1} s ({:.0} env steps/s), training return {:.1}",
-            r.env_steps,
-            r.train_s,
-            r.env_steps_per_s,
-            r.final_training_return.unwrap_or(f64::NAN)
-        ))
     }
 
     fn gen_expert(&self) -> Result<String> {
@@ -76,26 +69,11 @@ impl TaskRun for TennisTaskRun {
         Ok(lines.join("\n"))
     }
 
-    fn coachgan(&self, student: &str) -> Result<String> {
-        Ok(stages::coachgan(&self.0, student)?.describe(student))
-    }
-
-    fn boost(&self, student: &str) -> Result<String> {
-        Ok(crate::boost_summary::describe(&stages::boost(&self.0, student)?, student))
-    }
-
     fn eval(&self, student: Option<&str>) -> Result<Value> {
         if let Some(s) = student {
             bail!("{}: --student {s}: the Tennis run has no students yet", self.0.config.path.display());
         }
         Ok(serde_json::to_value(stages::eval_tennis(&self.0)?)?)
-    }
-
-    fn eval_expert(&self) -> Result<(Value, String)> {
-        let report = stages::eval_expert(&self.0)?;
-        let line =
-            format!("wrote {} and {}", self.0.dir.expert_report().display(), self.0.dir.root().join("plots").display());
-        Ok((serde_json::to_value(report)?, line))
     }
 
     fn run(&self, _students: &StudentJobs) -> Result<Value> {
@@ -106,10 +84,40 @@ impl TaskRun for TennisTaskRun {
         crate::scene::play_setup(&self.0, request)
     }
 
-    fn save_played(&self, player: &str, scene: &dyn LiveScene, driver: &str) -> Result<PathBuf> {
-        match scene.as_any().downcast_ref::<TennisLive>() {
-            Some(t) => crate::people::save_games(&self.0, player, t.finished(), driver),
-            None => bail!("--player: only Tennis games are saved for the study (use a Tennis config)"),
-        }
+    fn extra(&self, command: Extra<'_>) -> Result<ExtraDone> {
+        let line = |line: String| ExtraDone { line, report: None };
+        Ok(match command {
+            Extra::TrainExpert { restart } => line(self.train_expert(restart)?),
+            Extra::EvalExpert => {
+                let report = serde_json::to_value(stages::eval_expert(&self.0)?)?;
+                let (json, plots) = (self.0.dir.expert_report(), self.0.dir.root().join("plots"));
+                ExtraDone { line: format!("wrote {} and {}", json.display(), plots.display()), report: Some(report) }
+            }
+            Extra::Coachgan { student } => line(stages::coachgan(&self.0, student)?.describe(student)),
+            Extra::Boost { student } => {
+                line(crate::boost_summary::describe(&stages::boost(&self.0, student)?, student))
+            }
+            Extra::SavePlayed { player, scene, driver } => match scene.as_any().downcast_ref::<TennisLive>() {
+                Some(t) => {
+                    let path = crate::people::save_games(&self.0, player, t.finished(), driver)?;
+                    line(format!("wrote {}", path.display()))
+                }
+                None => bail!("--player: only Tennis games are saved for the study (use a Tennis config)"),
+            },
+        })
+    }
+}
+
+impl TennisTaskRun {
+    /// `tsl train-expert`, and its line.
+    fn train_expert(&self, restart: bool) -> Result<String> {
+        let r = stages::train_expert(&self.0, restart)?;
+        Ok(format!(
+            "expert: {} env steps in {:.1} s ({:.0} env steps/s), training return {:.1}",
+            r.env_steps,
+            r.train_s,
+            r.env_steps_per_s,
+            r.final_training_return.unwrap_or(f64::NAN)
+        ))
     }
 }
