@@ -4,27 +4,31 @@
 //! a trait here.
 //!
 //! - [`live`]: the live scene's frame ([`ArmLive`]), generic over the task ([`LiveArmTask`]):
-//!   agents, the teacher's ghost, starts, switches and traces, and `tsl play`'s [`LiveScene`]
-//!   (tsl_assist) for every arm task.
-//!
+//!   agents, the teacher's ghost, starts, switches and traces, and `tsl play`'s `LiveScene`
+//!   for every arm task.
+//! - [`settings`]: what the stages read of a task's config and of its arms.
+//! - [`vae`]: the teacher's and the direct VAEs (Eq. 1-4), trained and recorded, and the
+//!   student's checkpoint.
+//! - [`transfer`]: the TSL's phases for any arm ([`ArmTransfer`]) and their record.
 //! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
 //!   both decode.
-//! - [`transfer`]: the TSL's phases for any arm ([`ArmTransfer`]) and their record.
-//! - [`vae`]: the teacher's and the direct VAEs (Eq. 1-4), trained and recorded; [`records`]:
-//!   those records and the frame of `summary.json`; [`report`]: the frame of `report.html`.
+//! - [`records`]: the VAE's record and the frame of `summary.json`; [`report`]: the frame of
+//!   `report.html`.
 //!
 //! Depends on `assist` (the live scene's contract), `models` (the decoders and VAEs), `envs`
-//! (datasets), `transfer` (its errors, the hand), `pipeline` (the run's context), `report` (the page) and `rng`.
+//! (datasets), `transfer` (its errors, the hand), `pipeline` (the run's context), `report` (the
+//! page), `artifacts` and `rng`.
 
 pub mod cases;
 pub mod live;
 pub mod records;
 pub mod report;
+pub mod settings;
 pub mod transfer;
 pub mod vae;
 
 pub use cases::Cases;
 pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
 pub use records::{Summary, Timings, VaeRecord};
+pub use settings::{ArmBody, ArmSettings};
 pub use transfer::{ArmTransfer, SteeringPhase, Trained, TransferRecord};
-pub use vae::{ArmBody, VaeSettings};

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use tsl_models::EpochLosses;
 use tsl_pipeline::Context;
 
-use crate::vae::VaeSettings;
+use crate::settings::ArmSettings;
 
 /// What training a VAE recorded (`records/teacher.json`, `records/direct_NAME.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -50,7 +50,7 @@ pub struct Summary<T, S> {
 
 impl<T: Serialize, S: Serialize> Summary<T, S> {
     /// The summary of a run of `ctx`, written to its `summary.json`.
-    pub fn write<C: VaeSettings>(
+    pub fn write<C: ArmSettings>(
         ctx: &Context<C>,
         timings_s: Timings,
         teacher: T,

@@ -8,34 +8,15 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, PairData, VaeTrainingConfig, save_checkpoint,
-    to_vec, train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, PairData, save_checkpoint, to_vec, train_vae,
 };
-use tsl_pipeline::{Context, RunSettings, seconds};
+use tsl_pipeline::{Context, seconds};
 
 use crate::records::VaeRecord;
-
-/// What the VAE stages read of an arm task's config.
-pub trait VaeSettings: RunSettings {
-    /// The config's `task` value, written into every checkpoint.
-    fn task(&self) -> &str;
-    fn teacher_training(&self) -> &VaeTrainingConfig;
-    /// Whether a VAE's record keeps its encoder means of a random batch (for a figure of them).
-    fn records_latent_means(&self) -> bool {
-        false
-    }
-}
-
-/// What the VAE stages read of an arm: its name, its joints and its body (the numbers a dataset
-/// and a checkpoint are checked against).
-pub trait ArmBody {
-    fn name(&self) -> &str;
-    fn dof(&self) -> usize;
-    fn body(&self) -> Vec<f64>;
-}
+use crate::settings::{ArmBody, ArmSettings};
 
 /// A VAE trained on `data` for `arm` and saved at `path`, and its record.
-pub fn fit_vae<C: VaeSettings>(
+pub fn fit_vae<C: ArmSettings>(
     ctx: &Context<C>,
     arm: &impl ArmBody,
     data: &Dataset,
@@ -99,14 +80,14 @@ fn latent_means(
 }
 
 /// The teacher's expert dataset, as `tsl gen-expert` wrote it.
-pub fn teacher_dataset<C: VaeSettings>(ctx: &Context<C>, arm: &impl ArmBody) -> Result<Dataset> {
+pub fn teacher_dataset<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody) -> Result<Dataset> {
     Dataset::load(&ctx.dir.dataset(arm.name()), arm.name(), &arm.body()).context("run `tsl gen-expert` first")
 }
 
 /// The "no transfer" route for a student `arm`: its own expert data (`make_data`) and its own VAE,
 /// timed together (the expert generation is cheap for IK, but it is part of the route); the
 /// record is saved as `direct_NAME`.
-pub fn direct_vae<C: VaeSettings>(
+pub fn direct_vae<C: ArmSettings>(
     ctx: &Context<C>,
     arm: &impl ArmBody,
     make_data: impl FnOnce() -> Result<Dataset>,
@@ -122,22 +103,9 @@ pub fn direct_vae<C: VaeSettings>(
     Ok(record)
 }
 
-/// The planar arms of Circle: their links are their body.
-impl ArmBody for tsl_envs::Arm {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dof(&self) -> usize {
-        tsl_envs::Arm::dof(self)
-    }
-    fn body(&self) -> Vec<f64> {
-        self.chain.links().to_vec()
-    }
-}
-
 /// Saves a trained `student` decoder for `arm` (trained by the TSL) as the run's
 /// `students/NAME`, with the metadata it is checked against when loaded.
-pub fn save_student<C: VaeSettings>(ctx: &Context<C>, arm: &impl ArmBody, student: &Decoder) -> Result<()> {
+pub fn save_student<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody, student: &Decoder) -> Result<()> {
     let cfg = &ctx.config.config;
     let meta = CheckpointMeta {
         task: cfg.task().to_string(),

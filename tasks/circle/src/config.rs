@@ -122,7 +122,7 @@ impl TeacherRobot {
     }
 }
 
-impl tsl_arm_task::VaeSettings for Config {
+impl tsl_arm_task::ArmSettings for Config {
     fn task(&self) -> &str {
         &self.task
     }

@@ -185,7 +185,7 @@ impl PoolConfig {
 /// A tabletop run's config.
 pub type LoadedConfig = Loaded<Config>;
 
-impl tsl_arm_task::VaeSettings for Config {
+impl tsl_arm_task::ArmSettings for Config {
     fn task(&self) -> &str {
         &self.task
     }
