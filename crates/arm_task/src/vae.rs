@@ -15,14 +15,14 @@ use tsl_pipeline::{Context, seconds};
 use crate::records::VaeRecord;
 use crate::settings::{ArmBody, ArmSettings};
 
-/// A VAE trained on `data` for `arm` and saved at `path`, and its record.
-pub fn fit_vae<C: ArmSettings>(
+/// Trains a VAE on `data` for `arm`, saves it at `path`, and returns its record.
+fn fit_vae<C: ArmSettings>(
     ctx: &Context<C>,
     arm: &impl ArmBody,
     data: &Dataset,
     path: &Path,
     trained_by: &str,
-) -> Result<(ConditionalVae, VaeRecord)> {
+) -> Result<VaeRecord> {
     let cfg = &ctx.config.config;
     let training = cfg.teacher_training().clone();
     let start = Instant::now();
@@ -47,20 +47,19 @@ pub fn fit_vae<C: ArmSettings>(
     };
     let vae = vae.valid();
     save_checkpoint(&vae, path, meta)?;
-    let record = VaeRecord {
+    let latent_means = match cfg.records_latent_means() {
+        true => latent_means(&vae, &pairs, training.batch, seed, &ctx.device()?),
+        false => Vec::new(),
+    };
+    Ok(VaeRecord {
         robot: arm.name().to_string(),
         seconds,
         expert_seconds: 0.0,
         final_reconstruction_loss: *epochs.reconstruction.last().unwrap_or(&f64::NAN),
         final_kl: *epochs.kl.last().unwrap_or(&f64::NAN),
         epochs,
-        latent_means: Vec::new(),
-    };
-    let record = match cfg.records_latent_means() {
-        true => VaeRecord { latent_means: latent_means(&vae, &pairs, training.batch, seed, &ctx.device()?), ..record },
-        false => record,
-    };
-    Ok((vae, record))
+        latent_means,
+    })
 }
 
 /// The encoder's means on a random batch of `data` (its rows drawn from `seed`).
@@ -79,9 +78,14 @@ fn latent_means(
     to_vec(mean).chunks(latent).map(<[f32]>::to_vec).collect()
 }
 
-/// The teacher's expert dataset, as `tsl gen-expert` wrote it.
-pub fn teacher_dataset<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody) -> Result<Dataset> {
-    Dataset::load(&ctx.dir.dataset(arm.name()), arm.name(), &arm.body()).context("run `tsl gen-expert` first")
+/// `tsl train-teacher`: the teacher VAE of `arm` on the expert dataset `tsl gen-expert` wrote;
+/// the record is saved as `teacher`.
+pub fn train_teacher<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody) -> Result<VaeRecord> {
+    let data =
+        Dataset::load(&ctx.dir.dataset(arm.name()), arm.name(), &arm.body()).context("run `tsl gen-expert` first")?;
+    let record = fit_vae(ctx, arm, &data, &ctx.dir.teacher(), "teacher")?;
+    ctx.save_record("teacher", &record)?;
+    Ok(record)
 }
 
 /// The "no transfer" route for a student `arm`: its own expert data (`make_data`) and its own VAE,
@@ -96,7 +100,7 @@ pub fn direct_vae<C: ArmSettings>(
     let start = Instant::now();
     let data = make_data()?;
     let expert_seconds = seconds(start);
-    let (_, mut record) = fit_vae(ctx, arm, &data, &ctx.dir.direct(name), "direct")?;
+    let mut record = fit_vae(ctx, arm, &data, &ctx.dir.direct(name), "direct")?;
     record.expert_seconds = expert_seconds;
     record.seconds += expert_seconds;
     ctx.save_record(&format!("direct_{name}"), &record)?;

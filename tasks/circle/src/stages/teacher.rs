@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use tsl_arm_task::vae::{direct_vae as direct_vae_of, fit_vae, teacher_dataset};
+use tsl_arm_task::vae::{direct_vae as direct_vae_of, train_teacher as train_teacher_of};
 use tsl_envs::{Arm, Dataset};
 
 use super::seconds;
@@ -31,11 +31,7 @@ pub fn gen_expert(ctx: &Context) -> Result<ExpertRecord> {
 
 /// `tsl train-teacher`: the teacher VAE on the expert dataset.
 pub fn train_teacher(ctx: &Context) -> Result<VaeRecord> {
-    let arm = ctx.config.config.teacher_arm()?;
-    let data = teacher_dataset(ctx, &arm)?;
-    let (_, record) = fit_vae(ctx, &arm, &data, &ctx.dir.teacher(), "teacher")?;
-    ctx.save_record("teacher", &record)?;
-    Ok(record)
+    train_teacher_of(ctx, &ctx.config.config.teacher_arm()?)
 }
 
 /// The "no transfer" route for student `name`: its own IK expert data and its own VAE, timed

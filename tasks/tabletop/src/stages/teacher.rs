@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use tsl_arm_task::vae::{direct_vae as direct_vae_of, fit_vae, teacher_dataset};
+use tsl_arm_task::vae::{direct_vae as direct_vae_of, train_teacher as train_teacher_of};
 use tsl_envs::Dataset;
 
 use super::seconds;
@@ -40,11 +40,7 @@ pub fn gen_expert(run: &Run) -> Result<ExpertRecord> {
 
 /// `tsl train-teacher`: the teacher VAE on the expert dataset.
 pub fn train_teacher(run: &Run) -> Result<VaeRecord> {
-    let arm = &run.arms.teacher;
-    let data = teacher_dataset(&run.ctx, arm)?;
-    let (_, record) = fit_vae(&run.ctx, arm, &data, &run.ctx.dir.teacher(), "teacher")?;
-    run.ctx.save_record("teacher", &record)?;
-    Ok(record)
+    train_teacher_of(&run.ctx, &run.arms.teacher)
 }
 
 /// The "no transfer" route for student `name`: its own IK expert data and its own VAE, timed
