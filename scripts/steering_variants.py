@@ -67,7 +67,7 @@ VARIANTS = {
     "phase-h30-1500": ("one-step TSL, then 30 actions, 1500 steps of 1024", lambda t: without_phase(t) + phase(1500, 1024, 30)),
     "phase-h20-3000": ("one-step TSL, then 20 actions, 3000 steps of 1024", lambda t: without_phase(t) + phase(3000, 1024, 20)),
     "phase-h20-4000x1024": ("one-step TSL, then 20 actions, 4000 steps of 1024", lambda t: without_phase(t) + phase(4000, 1024, 20)),
-    "phase-h20-4000x512": ("one-step TSL, then 20 actions, 4000 steps of 512 (the default until 2026-12-15)", lambda t: without_phase(t) + phase(4000, 512, 20)),
+    "phase-h20-4000x512": ("one-step TSL, then 20 actions, 4000 steps of 512 (an earlier default)", lambda t: without_phase(t) + phase(4000, 512, 20)),
     "phase-h20-3000x256": (
         "one-step TSL, then 20 actions, 3000 steps of 256, lr 2e-3, codes up to 3.5",
         lambda t: without_phase(t) + phase(3000, 256, 20, "2e-3", WIDE_HAND),

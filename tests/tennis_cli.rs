@@ -97,9 +97,9 @@ fn the_expert_race_is_deterministic_culls_and_resumes() {
     assert_eq!(updates, expected, "only the finalist trains on");
 }
 
-/// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once from the shipped
-/// config of before 2026-12-21): a cheap 5R transfer from that teacher plays the games far better than a
-/// random decoder of its shape, PPO from it (boost) ends above PPO from scratch, both runs learn
+/// A real expert and aim teacher (`tests/fixtures/tennis-aim`, trained once from an earlier
+/// shipped config: 600 dataset games, 40 epochs): a cheap 5R transfer from that teacher plays the
+/// games far better than a random decoder of its shape, PPO from it (boost) ends above PPO from scratch, both runs learn
 /// (their policies move) and scratch's reward rises. Summed over every player (20 games each)
 /// when written: teacher 24.4 contacts per game, the student 21.5, its random init 1.0; boost
 /// 6.45 -> 2.65 contacts, scratch 0.0 -> 0.8 (paper reward 0.30 -> 0.96 per game). Boost's dip

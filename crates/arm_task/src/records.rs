@@ -57,7 +57,7 @@ impl<T: Serialize, S: Serialize> Summary<T, S> {
         students: BTreeMap<String, S>,
     ) -> Result<Self> {
         let summary = Self {
-            task: ctx.config.config.task().to_string(),
+            task: ctx.settings().task().to_string(),
             device: ctx.device_kind.to_string(),
             seed: ctx.seed,
             timings_s,

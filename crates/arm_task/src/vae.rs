@@ -23,7 +23,7 @@ fn fit_vae<C: ArmSettings>(
     path: &Path,
     trained_by: &str,
 ) -> Result<VaeRecord> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let training = cfg.teacher_training().clone();
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
@@ -110,7 +110,7 @@ pub fn direct_vae<C: ArmSettings>(
 /// Saves a trained `student` decoder for `arm` (trained by the TSL) as the run's
 /// `students/NAME`, with the metadata it is checked against when loaded.
 pub fn save_student<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody, student: &Decoder) -> Result<()> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let meta = CheckpointMeta {
         task: cfg.task().to_string(),
         robot: arm.name().to_string(),

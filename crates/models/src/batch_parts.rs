@@ -14,9 +14,8 @@
 //!   in two terms, the gradients are one graph's bit for bit.
 //!
 //! The parts run on rayon's pool, whose threads outlive a step: with a new thread per part and
-//! step, each thread's allocator heap started empty and faulted fresh zeroed pages in (8.6 % of a
-//! PPO run in the kernel's `clear_page`), and `tsl bench --threads 2` took 7.0 / 3.1 / 38 ms per
-//! cVAE / TSL / PPO-update step against 5.0 / 2.2 / 35 ms on the pool.
+//! step, each thread's allocator heap started empty and faulted fresh zeroed pages in, which cost
+//! a PPO run a tenth of its time (docs/method.md, "Threads that outlive a step").
 
 use std::ops::Range;
 

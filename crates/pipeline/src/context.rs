@@ -31,6 +31,11 @@ impl<C: RunSettings> Context<C> {
         Self { config, dir, device_kind, seed, bars: Bars::new() }
     }
 
+    /// The task's settings, as the config file gave them.
+    pub fn settings(&self) -> &C {
+        &self.config.config
+    }
+
     pub fn device(&self) -> Result<Device> {
         Ok(self.device_kind.device()?)
     }

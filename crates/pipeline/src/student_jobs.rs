@@ -2,7 +2,7 @@
 //!
 //! One transfer's small steps keep about one core busy, so on 2 cores the two students
 //! train at once, about as fast each as alone, while the parent trains the direct VAEs (the
-//! timings: docs/history/2026-12.md, under 2026-12-17). They do so in
+//! timings are in docs/history). They do so in
 //! processes of their own, not on threads, because Burn's random stream (weight inits, a
 //! checkpoint's placeholder weights) is one per process: on two threads of one process each
 //! student's weights depended on when the other drew, and in CI a student trained beside another

@@ -25,7 +25,7 @@ pub fn write_all(
     directs: &BTreeMap<String, VaeRecord>,
     evals: &[StudentEval],
 ) -> Result<Vec<Figure>> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let mut out = FigureWriter::new(&ctx.dir);
     teacher_figures(&mut out, cfg, teacher, directs)?;
     let teacher_arm = cfg.teacher_arm()?;

@@ -19,7 +19,7 @@ fn row(label: &str, p: &Percentiles) -> Vec<String> {
 }
 
 pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let about = format!(
         "A teacher VAE learned the IK expert of the {} arm; each student decoder learned from the frozen teacher decoder alone through the Task-Specific Loss.",
         cfg.teacher.robot

@@ -23,7 +23,7 @@ pub(crate) fn play_setup(ctx: &Context, request: SceneRequest) -> Result<PlaySet
 }
 
 fn circle_scene(ctx: &Context, agent: &str, ghost: bool) -> Result<CircleLive> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let students: Vec<&String> = cfg.students.keys().collect();
     let wanted = agent.strip_prefix("random-").unwrap_or(agent);
     if agent != "teacher" && !cfg.students.contains_key(wanted) {

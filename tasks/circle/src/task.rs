@@ -56,7 +56,7 @@ impl TaskRun for CircleRun {
     fn eval(&self, student: Option<&str>) -> Result<Value> {
         let students = match student {
             Some(s) => vec![s.to_string()],
-            None => self.0.config.config.students.keys().cloned().collect(),
+            None => self.0.settings().students.keys().cloned().collect(),
         };
         Ok(serde_json::to_value(stages::eval(&self.0, &students)?)?)
     }

@@ -36,7 +36,7 @@ pub fn write_all(
 ) -> Result<Vec<Figure>> {
     let mut out = FigureWriter::new(&run.ctx.dir);
     teacher_losses(&mut out, teacher)?;
-    let steps = run.ctx.config.config.eval.steps;
+    let steps = run.ctx.settings().eval.steps;
     for e in evals {
         if let Some(t) = transfers.get(&e.name) {
             tsl_curve(&mut out, t)?;
@@ -213,7 +213,7 @@ fn arm_views(out: &mut FigureWriter, run: &Run, e: &StudentEval) -> Result<()> {
     let steps = examples.first().map_or(0, |x| x.teacher.len().saturating_sub(1));
     let names = [(0, format!("teacher {}", teacher.name)), (1, format!("student {}", e.name))];
     let title = format!("Teacher {} and student {} after the same {steps} actions", teacher.name, e.name);
-    let region = &run.ctx.config.config.region;
+    let region = &run.ctx.settings().region;
     let Some(svg) = views_svg(&title, &rows, region, &names, &format!("after {steps} actions")) else {
         return Ok(());
     };

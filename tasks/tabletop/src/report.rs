@@ -106,6 +106,6 @@ pub fn write(run: &Run, summary: &Summary, figures: &[Figure]) -> Result<()> {
         teacher.final_reconstruction_loss,
         teacher.final_kl
     );
-    let dt = run.ctx.config.config.region.dt;
+    let dt = run.ctx.settings().region.dt;
     write_page(&run.ctx, summary, (&teacher.robot, &about), figures, |page, name, s| student_block(page, name, s, dt))
 }

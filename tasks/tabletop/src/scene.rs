@@ -23,7 +23,7 @@ pub(crate) fn play_setup(run: &Run, request: SceneRequest) -> Result<PlaySetup> 
 }
 
 fn tabletop_scene(run: &Run, agent: &str, ghost: bool) -> Result<TabletopLive> {
-    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let (ctx, cfg) = (&run.ctx, run.ctx.settings());
     let students: Vec<&String> = run.arms.students.keys().collect();
     let wanted = agent.strip_prefix("random-").unwrap_or(agent);
     if agent != "teacher" && !run.arms.students.contains_key(wanted) {

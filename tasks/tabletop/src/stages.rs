@@ -27,7 +27,7 @@ pub fn run(run: &Run, jobs: &StudentJobs) -> Result<Summary> {
     let students: Vec<String> = run.arms.students.keys().cloned().collect();
     let direct = |name: &str| direct_vae(run, name).map(|_| ());
     let side: Option<&dyn Fn(&str) -> Result<()>> =
-        if run.ctx.config.config.direct.enabled { Some(&direct) } else { None };
+        if run.ctx.settings().direct.enabled { Some(&direct) } else { None };
     train_students(&run.ctx, jobs, &students, |name| transfer(run, name).map(|_| ()), side)?;
     eval(run, &students)
 }

@@ -3,14 +3,13 @@
 
 use std::collections::BTreeMap;
 
+use crate::records::Context;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
-use tsl_pipeline::Context;
 use tsl_pipeline::FigureWriter;
 use tsl_report::Report;
 use tsl_report::{Band, curves_with_bands, side_by_side};
 
-use crate::config::TennisRun;
 use crate::records::{BoostRecord, BoostRun, CurvePoint};
 
 /// One student's boost against scratch (`summary.json` `boost.NAME`).
@@ -116,9 +115,9 @@ pub fn describe(r: &BoostRecord, student: &str) -> String {
 }
 
 /// The records of every student that has one, by name.
-pub(crate) fn records(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, BoostRecord>> {
+pub(crate) fn records(ctx: &Context) -> Result<BTreeMap<String, BoostRecord>> {
     let mut out = BTreeMap::new();
-    for name in ctx.config.config.students.keys() {
+    for name in ctx.settings().students.keys() {
         let stage = format!("boost_{name}");
         if ctx.dir.record(&stage).exists() {
             out.insert(name.clone(), ctx.load_record(&stage, "boost")?);
@@ -151,15 +150,12 @@ fn bands(records: &BTreeMap<String, BoostRecord>, value: fn(&CurvePoint) -> f64)
 }
 
 /// `plots/boost_curves.svg` (contacts and reward, side by side), with its caption.
-pub(crate) fn write_figures(
-    ctx: &Context<TennisRun>,
-    records: &BTreeMap<String, BoostRecord>,
-) -> Result<Vec<(String, String)>> {
+pub(crate) fn write_figures(ctx: &Context, records: &BTreeMap<String, BoostRecord>) -> Result<Vec<(String, String)>> {
     if records.is_empty() {
         return Ok(Vec::new());
     }
     let seeds = records.values().map(|r| r.runs.len() / 2).max().unwrap_or(0);
-    let games = ctx.config.config.boost.as_ref().map_or(0, |b| b.eval_games);
+    let games = ctx.settings().boost.as_ref().map_or(0, |b| b.eval_games);
     let mut out = FigureWriter::new(&ctx.dir);
     let panel = |title: &str, y_label: &str, value: fn(&CurvePoint) -> f64| {
         curves_with_bands(title, "env steps (millions)", y_label, &bands(records, value))

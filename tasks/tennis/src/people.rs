@@ -9,9 +9,9 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use crate::records::Context;
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_pipeline::Context;
 use tsl_pipeline::settings::RunSettings;
 
 use crate::config::TennisRun;
@@ -50,7 +50,7 @@ pub fn player_key(name: &str) -> String {
 }
 
 /// Adds `games` to the file of `player` (created if new); returns its path.
-pub fn save_games(ctx: &Context<TennisRun>, player: &str, games: &[LiveGame], driver: &str) -> Result<PathBuf> {
+pub fn save_games(ctx: &Context, player: &str, games: &[LiveGame], driver: &str) -> Result<PathBuf> {
     check_player(player)?;
     let path = ctx.dir.person(player);
     let mut file = if path.exists() {
@@ -71,7 +71,7 @@ pub fn save_games(ctx: &Context<TennisRun>, player: &str, games: &[LiveGame], dr
 }
 
 /// Every person's file of the run, by name.
-pub fn load_all(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, PersonFile>> {
+pub fn load_all(ctx: &Context) -> Result<BTreeMap<String, PersonFile>> {
     let dir = ctx.dir.people();
     let mut out = BTreeMap::new();
     if !dir.exists() {
@@ -103,11 +103,7 @@ pub struct PersonRow {
 }
 
 /// Wall contacts per counted game, by agent, and the person's row.
-pub fn counted(
-    ctx: &Context<TennisRun>,
-    file: &PersonFile,
-    agents: &[String],
-) -> (BTreeMap<String, Vec<usize>>, PersonRow) {
+pub fn counted(ctx: &Context, file: &PersonFile, agents: &[String]) -> (BTreeMap<String, Vec<usize>>, PersonRow) {
     let hash = models_hash(ctx);
     let mut bounces: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     let mut drivers = Vec::new();
@@ -137,7 +133,7 @@ pub fn counted(
 /// The hash a person's games are counted under: the config's, with `[boost]` left out (it uses the
 /// agents people play, it does not make them), so adding or tuning it keeps the games counted. A
 /// config without `[boost]` hashes as it did before the table existed.
-pub(crate) fn models_hash(ctx: &Context<TennisRun>) -> String {
-    let config = TennisRun { boost: None, ..ctx.config.config.clone() };
+pub(crate) fn models_hash(ctx: &Context) -> String {
+    let config = TennisRun { boost: None, ..ctx.settings().clone() };
     tsl_artifacts::content_hash(config.fingerprint().as_bytes())
 }

@@ -1,5 +1,6 @@
 //! What a Tennis run's stages record (`records/NAME.json`) and the names they give its agents:
-//! below both the stages that write them and the summary, figures and report that read them.
+//! below both the stages that write them and the summary, figures and report that read them. The
+//! run's context is here too, for the same reason.
 
 mod played;
 
@@ -8,7 +9,10 @@ use tsl_models::EpochLosses;
 
 pub use played::{AgentGames, TennisEvalRecord, TipDistance};
 
-use crate::config::LatentSource;
+use crate::config::{LatentSource, TennisRun};
+
+/// What every Tennis stage gets: the run's settings, folder, device, seed and progress bars.
+pub type Context = tsl_pipeline::Context<TennisRun>;
 
 /// The name an agent has in the records and figures.
 pub fn agent_name(kind: &str) -> String {

@@ -3,15 +3,14 @@
 
 use std::collections::BTreeMap;
 
+use crate::records::Context;
 use anyhow::Result;
-use tsl_pipeline::Context;
 use tsl_pipeline::{Figure, FigureWriter};
 use tsl_report::{
     Band, BoxGroup, HistogramSeries, Report, Series, curves_with_bands, grouped_box_plot, histogram, line_chart,
     quantile,
 };
 
-use crate::config::TennisRun;
 use crate::records::{RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
 use crate::summary::TennisSummary;
 
@@ -26,7 +25,7 @@ fn as_f64(counts: &[usize]) -> Vec<f64> {
 
 /// Writes every Tennis figure and returns them in report order.
 fn write_figures(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     record: &TennisEvalRecord,
     teachers: &BTreeMap<String, TennisTeacherRecord>,
 ) -> Result<Vec<Figure>> {
@@ -166,7 +165,7 @@ fn noise_figure(
 
 /// Writes the figures and `report.html` of a Tennis run.
 pub fn write(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     summary: &TennisSummary,
     record: &TennisEvalRecord,
     teachers: &BTreeMap<String, TennisTeacherRecord>,
@@ -192,7 +191,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// What ran, and each stage's time.
-fn intro(page: &mut Report, ctx: &Context<TennisRun>, summary: &TennisSummary) {
+fn intro(page: &mut Report, ctx: &Context, summary: &TennisSummary) {
     page.paragraph(&format!(
         "Config {} (hash {}), device {}, seed {}. A PPO expert learned the Tennis task with the 4R arm; each \
          teacher VAE learned its balanced shots; scripted players steer each teacher's decoder with a 1-D z \
@@ -281,7 +280,7 @@ fn z_table(page: &mut Report, summary: &TennisSummary) {
 }
 
 /// Every figure of the run in report order, with CoachGAN's and the expert's where they exist.
-fn figure_list(page: &mut Report, ctx: &Context<TennisRun>, summary: &TennisSummary, figures: &[Figure]) {
+fn figure_list(page: &mut Report, ctx: &Context, summary: &TennisSummary, figures: &[Figure]) {
     page.heading("Figures");
     for f in figures {
         page.figure(&f.path, &f.caption);

@@ -2,19 +2,18 @@
 //! trained students (`student aim/3r`) and `random init NAME`, each in a one-game simulation of
 //! its own arm, under the names the evaluation gives them.
 
+use crate::records::Context;
 use anyhow::{Result, anyhow, bail};
-use tsl_pipeline::Context;
 use tsl_pipeline::{PlaySetup, SceneRequest, unknown_agent};
 
 use crate::agent::DecoderAgent;
-use crate::config::TennisRun;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
 use crate::records::{agent_name, random_student_name, student_name};
 use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 
 /// The scene with `request.agent` in control, and its recording's header.
-pub(crate) fn play_setup(ctx: &Context<TennisRun>, request: SceneRequest) -> Result<PlaySetup> {
+pub(crate) fn play_setup(ctx: &Context, request: SceneRequest) -> Result<PlaySetup> {
     if let Some(player) = request.player {
         crate::people::check_player(player)?;
     }
@@ -25,8 +24,8 @@ pub(crate) fn play_setup(ctx: &Context<TennisRun>, request: SceneRequest) -> Res
     Ok(PlaySetup::new(ctx, scene, false))
 }
 
-fn tennis_scene(ctx: &Context<TennisRun>, agent: &str, teacher_kind: Option<&str>) -> Result<TennisLive> {
-    let cfg = &ctx.config.config;
+fn tennis_scene(ctx: &Context, agent: &str, teacher_kind: Option<&str>) -> Result<TennisLive> {
+    let cfg = ctx.settings();
     let path = &ctx.config.path;
     let kind = match teacher_kind {
         Some(k) if cfg.teachers.contains_key(k) => k.to_string(),

@@ -13,6 +13,7 @@ pub mod expert_training;
 pub mod teacher;
 pub mod transfer;
 
+pub use crate::records::Context;
 pub use crate::records::{AgentGames, TennisEvalRecord};
 pub use crate::records::{AimScale, TennisTeacherRecord};
 pub use crate::records::{BoostRecord, BoostRun, CurvePoint};
@@ -28,18 +29,16 @@ pub use teacher::train_tennis_teachers;
 pub use transfer::{TennisTransferRecord, transfer_tennis};
 
 use anyhow::Result;
-pub use tsl_pipeline::Context;
 pub(crate) use tsl_pipeline::seconds;
 
-use crate::config::TennisRun;
 use crate::summary::TennisSummary;
 
 /// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
 /// teachers, transfer the students, boost them if `[boost]` is enabled, play the assistive games,
 /// run CoachGAN beside each student if `[coachgan]` is set (its comparison with the TSL students
 /// reads the games), then write the summary, figures and report of them all.
-pub fn run(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
-    let cfg = &ctx.config.config;
+pub fn run(ctx: &Context) -> Result<TennisSummary> {
+    let cfg = ctx.settings();
     train_expert(ctx, false)?;
     eval_expert(ctx)?;
     gen_tennis_datasets(ctx)?;

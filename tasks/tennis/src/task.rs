@@ -31,7 +31,7 @@ impl Task for Tennis {
 }
 
 /// A Tennis run.
-struct TennisTaskRun(Context<TennisRun>);
+struct TennisTaskRun(Context);
 
 impl TaskRun for TennisTaskRun {
     fn task(&self) -> &'static str {

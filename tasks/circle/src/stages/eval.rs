@@ -18,7 +18,7 @@ use crate::steering_summary::{SteeringEvals, SteeringSummary};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
 
 fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEval>> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let device = ctx.device()?;
     let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
     let eval_seed = ctx.seed_for("eval");
@@ -98,7 +98,7 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
                 direct_vae_train_s: direct.as_ref().filter(|_| e.direct.is_some()).map(|d| d.seconds),
                 mean_travel_ratio: tsl_report::mean(&e.tsl.travel_ratio),
                 samples: e.tsl.distance_ratio.len(),
-                steps: ctx.config.config.eval.steps,
+                steps: ctx.settings().eval.steps,
                 horizon: record.horizon,
                 steering: e.steering.as_ref().map(SteeringSummary::new).transpose()?,
             },

@@ -29,9 +29,9 @@ pub(crate) use tsl_pipeline::seconds;
 pub fn run(ctx: &Context, jobs: &StudentJobs) -> Result<Summary> {
     gen_expert(ctx)?;
     train_teacher(ctx)?;
-    let students: Vec<String> = ctx.config.config.students.keys().cloned().collect();
+    let students: Vec<String> = ctx.settings().students.keys().cloned().collect();
     let direct = |name: &str| direct_vae(ctx, name).map(|_| ());
-    let side: Option<&dyn Fn(&str) -> Result<()>> = if ctx.config.config.direct.enabled { Some(&direct) } else { None };
+    let side: Option<&dyn Fn(&str) -> Result<()>> = if ctx.settings().direct.enabled { Some(&direct) } else { None };
     train_students(ctx, jobs, &students, |name| transfer(ctx, name).map(|_| ()), side)?;
     eval(ctx, &students)
 }

@@ -11,7 +11,7 @@ use super::seconds;
 use crate::records::{Context, ExpertRecord, VaeRecord};
 
 fn make_dataset(ctx: &Context, arm: &Arm) -> Result<Dataset> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let bar = ctx.bars.task(&format!("expert {}", arm.name), 1);
     let data = cfg.expert.dataset(&cfg.circle, arm, ctx.seed_for(&format!("expert {}", arm.name)), &ctx.config.hash)?;
     bar.finish_and_clear();
@@ -20,7 +20,7 @@ fn make_dataset(ctx: &Context, arm: &Arm) -> Result<Dataset> {
 
 /// `tsl gen-expert`: the teacher's IK expert dataset.
 pub fn gen_expert(ctx: &Context) -> Result<ExpertRecord> {
-    let arm = ctx.config.config.teacher_arm()?;
+    let arm = ctx.settings().teacher_arm()?;
     let start = Instant::now();
     let data = make_dataset(ctx, &arm)?;
     data.save(&ctx.dir.dataset(&arm.name))?;
@@ -31,12 +31,12 @@ pub fn gen_expert(ctx: &Context) -> Result<ExpertRecord> {
 
 /// `tsl train-teacher`: the teacher VAE on the expert dataset.
 pub fn train_teacher(ctx: &Context) -> Result<VaeRecord> {
-    train_teacher_of(ctx, &ctx.config.config.teacher_arm()?)
+    train_teacher_of(ctx, &ctx.settings().teacher_arm()?)
 }
 
 /// The "no transfer" route for student `name`: its own IK expert data and its own VAE, timed
 /// together (the expert generation is cheap for IK, but it is part of the route).
 pub fn direct_vae(ctx: &Context, name: &str) -> Result<VaeRecord> {
-    let arm = ctx.config.config.student_arm(name)?;
+    let arm = ctx.settings().student_arm(name)?;
     direct_vae_of(ctx, &arm, || make_dataset(ctx, &arm))
 }

@@ -16,7 +16,7 @@ use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
 pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let path = ctx.dir.teacher();
     require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
     let expect =
@@ -30,7 +30,7 @@ pub(crate) fn circle_transfer(cfg: &Config, name: &str) -> Result<CircleTransfer
 }
 
 pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let task = circle_transfer(cfg, name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();

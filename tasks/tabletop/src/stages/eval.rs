@@ -23,7 +23,7 @@ fn evaluate(
     student: &DenseMlp,
     keep: usize,
 ) -> Result<DecoderEval> {
-    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let (ctx, cfg) = (&run.ctx, run.ctx.settings());
     let drift = evaluate_drift(task, teacher, student, cfg.eval.samples, cfg.eval.steps, ctx.seed_for("eval"), keep)?;
     let steering = cfg
         .steering
@@ -38,11 +38,11 @@ fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<Student
     let device = ctx.device()?;
     let task = tabletop_transfer(run, name)?;
     let body = task.student.body();
-    let expect = Expectation { task: Some(&ctx.config.config.task), robot: Some(name), links: Some(&body) };
+    let expect = Expectation { task: Some(&ctx.settings().task), robot: Some(name), links: Some(&body) };
     let path = ctx.dir.student(name);
     require(&path, &format!("transfer --student {name}"))?;
     let (decoder, _) = load_decoder(&path, &expect, &device)?;
-    let examples = ctx.config.config.eval.examples;
+    let examples = ctx.settings().eval.examples;
     let tsl = evaluate(run, &task, teacher, &DenseMlp::from_mlp(decoder.mlp()), examples)?;
     let seed = ctx.seed_for(&format!("random init {name}"));
     let random = tsl_models::seeded(&device, seed, |device| Decoder::new(&decoder.shape(), device));
@@ -58,7 +58,7 @@ fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<Student
 }
 
 fn student_summary(run: &Run, e: &StudentEval, record: &TransferRecord, reach: f64) -> Result<StudentSummary> {
-    let cfg = &run.ctx.config.config;
+    let cfg = run.ctx.settings();
     let steering = match (&e.tsl.steering, &e.random_init.steering, &cfg.steering) {
         (Some(tsl), Some(random), Some(s)) => {
             let direct = e.direct.as_ref().and_then(|d| d.steering.as_ref());

@@ -12,7 +12,7 @@ use crate::arm::SpatialArm;
 use crate::records::{ExpertRecord, Run, VaeRecord};
 
 fn make_dataset(run: &Run, arm: &SpatialArm) -> Result<(Dataset, usize)> {
-    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let (ctx, cfg) = (&run.ctx, run.ctx.settings());
     let bar = ctx.bars.task(&format!("expert {}", arm.name), 1);
     let seed = ctx.seed_for(&format!("expert {}", arm.name));
     let (data, (velocity, position)) = cfg.expert.dataset(&cfg.region, arm, seed, &ctx.config.hash)?;

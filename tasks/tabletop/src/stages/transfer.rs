@@ -23,13 +23,13 @@ pub fn load_teacher(run: &Run, device: &burn::tensor::Device) -> Result<Decoder>
     let path = ctx.dir.teacher();
     require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
     let body = arm.body();
-    let expect = Expectation { task: Some(&ctx.config.config.task), robot: Some(&arm.name), links: Some(&body) };
+    let expect = Expectation { task: Some(&ctx.settings().task), robot: Some(&arm.name), links: Some(&body) };
     Ok(load_decoder(&path, &expect, device)?.0)
 }
 
 /// The tabletop transfer from the config's teacher to its student `name`.
 pub fn tabletop_transfer(run: &Run, name: &str) -> Result<TabletopTransfer> {
-    let cfg = &run.ctx.config.config;
+    let cfg = run.ctx.settings();
     Ok(TabletopTransfer {
         region: cfg.region.clone(),
         teacher: run.arms.teacher.clone(),
@@ -43,7 +43,7 @@ pub fn tabletop_transfer(run: &Run, name: &str) -> Result<TabletopTransfer> {
 }
 
 pub fn transfer(run: &Run, name: &str) -> Result<TransferRecord> {
-    let (ctx, cfg) = (&run.ctx, &run.ctx.config.config);
+    let (ctx, cfg) = (&run.ctx, run.ctx.settings());
     let task = tabletop_transfer(run, name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
@@ -83,7 +83,7 @@ fn own_state_rounds(
     (mut student, mut history): (Decoder, Vec<StepRecord>),
     device: &burn::tensor::Device,
 ) -> Result<(Decoder, Vec<StepRecord>, Vec<OwnStateRound>, f64)> {
-    let (ctx, cfg, name) = (&run.ctx, &run.ctx.config.config, task.student.name.as_str());
+    let (ctx, cfg, name) = (&run.ctx, run.ctx.settings(), task.student.name.as_str());
     let (mut rounds, mut pool_seconds) = (Vec::new(), 0.0);
     let Some(own) = cfg.own_states.as_ref().filter(|own| own.applies_to(name)) else {
         return Ok((student, history, rounds, pool_seconds));

@@ -15,11 +15,7 @@ use crate::config::TennisRun;
 use crate::paths::TennisPaths;
 pub use crate::records::{RANDOM_INIT, agent_name, random_student_name, student_name};
 
-pub(crate) fn load_teacher_agent(
-    ctx: &Context<TennisRun>,
-    kind: &str,
-    device: &Device,
-) -> Result<(Decoder, DecoderAgent)> {
+pub(crate) fn load_teacher_agent(ctx: &Context, kind: &str, device: &Device) -> Result<(Decoder, DecoderAgent)> {
     teacher_in(&ctx.config, &ctx.dir, kind, device)
 }
 
@@ -60,8 +56,8 @@ pub(crate) fn load_agent(
 }
 
 /// A randomly initialised decoder of student `name`'s shape: the baseline of its rows.
-pub(crate) fn random_student_agent(ctx: &Context<TennisRun>, name: &str, device: &Device) -> Result<DecoderAgent> {
-    let cfg = &ctx.config.config;
+pub(crate) fn random_student_agent(ctx: &Context, name: &str, device: &Device) -> Result<DecoderAgent> {
+    let cfg = ctx.settings();
     let ns = cfg.student_robot(name)?.arm.dof();
     device.seed(ctx.seed_for(&format!("random init tennis {name}")));
     let random = Decoder::new(&MlpShape::new(1 + DecoderAgent::state_dim(ns), &cfg.transfer.hidden, ns), device);
@@ -69,8 +65,8 @@ pub(crate) fn random_student_agent(ctx: &Context<TennisRun>, name: &str, device:
 }
 
 /// Student `name` of teacher `kind` as a Tennis agent, refusing a checkpoint of another robot.
-pub(crate) fn load_student_agent(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<DecoderAgent> {
-    let robot = ctx.config.config.student_robot(name)?;
+pub(crate) fn load_student_agent(ctx: &Context, kind: &str, name: &str) -> Result<DecoderAgent> {
+    let robot = ctx.settings().student_robot(name)?;
     let command = format!("transfer --config {} --student {name}", ctx.config.path.display());
     let path = ctx.dir.tennis_student(kind, name);
     Ok(load_agent(&path, &command, name, robot.arm.chain.links(), &ctx.device()?)?.1)

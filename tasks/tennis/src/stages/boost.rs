@@ -28,7 +28,7 @@ use tsl_ppo::{Agent, Ppo, RunningNorm};
 
 use super::agents::load_agent;
 use super::{Context, ExpertReport};
-use crate::config::{BoostConfig, TennisRun};
+use crate::config::BoostConfig;
 use crate::env::{TennisEnv, play_games};
 use crate::paths::TennisPaths;
 use crate::records::{BoostRecord, BoostRun, CurvePoint};
@@ -36,8 +36,8 @@ use crate::records::{BoostRecord, BoostRun, CurvePoint};
 const MODES: [&str; 2] = ["boost", "scratch"];
 
 /// Runs every seed of boost and scratch for `student` and writes `records/boost_NAME.json`.
-pub fn boost(ctx: &Context<TennisRun>, student: &str) -> Result<BoostRecord> {
-    let cfg = &ctx.config.config;
+pub fn boost(ctx: &Context, student: &str) -> Result<BoostRecord> {
+    let cfg = ctx.settings();
     let Some(b) = &cfg.boost else { bail!("{}: no [boost] table", ctx.config.path.display()) };
     cfg.student_robot(student)?;
     let expert_path = ctx.dir.expert_report();
@@ -75,8 +75,8 @@ struct Controller {
 }
 
 impl Controller {
-    fn load(ctx: &Context<TennisRun>, b: &BoostConfig, student: &str) -> Result<Self> {
-        let cfg = &ctx.config.config;
+    fn load(ctx: &Context, b: &BoostConfig, student: &str) -> Result<Self> {
+        let cfg = ctx.settings();
         let record = super::teacher::teacher_records(ctx)?
             .remove(&b.teacher)
             .with_context(|| format!("[boost] `teacher`: no teacher `{}` in the run", b.teacher))?;
@@ -135,13 +135,13 @@ impl Controller {
 }
 
 /// The folder of one run.
-fn run_dir(ctx: &Context<TennisRun>, student: &str, mode: &str, index: usize) -> PathBuf {
+fn run_dir(ctx: &Context, student: &str, mode: &str, index: usize) -> PathBuf {
     ctx.dir.root().join("boost").join(student).join(format!("{mode}-{index}"))
 }
 
 /// Trains one run to its budget (or resumes it), with a curve point every `eval_every` updates.
 fn run_one(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     b: &BoostConfig,
     student: &str,
     index: usize,
@@ -149,7 +149,7 @@ fn run_one(
     from: Option<&Controller>,
     expert_bounces: f64,
 ) -> Result<BoostRun> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let mode = if from.is_some() { "boost" } else { "scratch" };
     let dir = run_dir(ctx, student, mode, index);
     let policy_path = dir.join("policy.json");
@@ -208,7 +208,7 @@ fn run_one(
 /// Trains `ppo` to the end of its budget, measuring its contacts every `eval_every` updates into
 /// the run's `curve.json` (kept across a resume); returns the curve.
 fn train_measured(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     b: &BoostConfig,
     student: &str,
     (mode, index): (&str, usize),
@@ -216,7 +216,7 @@ fn train_measured(
     env: &mut TennisEnv,
     resumed: bool,
 ) -> Result<Vec<CurvePoint>> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let dir = run_dir(ctx, student, mode, index);
     let (policy_path, curve_path) = (dir.join("policy.json"), dir.join("curve.json"));
     let n = env.num_envs();
@@ -245,14 +245,14 @@ fn train_measured(
 /// What makes a run: the student and its decoder (boost), the teacher, the PPO settings but
 /// the budget, checkpoint interval and threads, the calibration and the seed.
 fn run_label(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     b: &BoostConfig,
     student: &str,
     mode: &str,
     seed: u64,
     from: Option<&Controller>,
 ) -> Result<String> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let ppo = cfg.expert_training.ppo.policy_shaping();
     let robot = &cfg.students[student];
     let boost = from.map(|c| (&c.identity, &b.teacher, b.calibration_steps, b.critic_warmup_updates, b.init_log_std));

@@ -31,7 +31,6 @@ use crate::coachgan::{
     CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, IsvData, IsvScale, Proposer, generator_shape, train_student_generator,
     train_teacher_pair,
 };
-use crate::config::TennisRun;
 use crate::env::play_games;
 use crate::games::play_assisted;
 use crate::paths::TennisPaths;
@@ -93,8 +92,8 @@ pub struct CoachGanStudentRecord {
     pub expert_first_return: f64,
 }
 
-fn config(ctx: &Context<TennisRun>) -> Result<&CoachGanConfig> {
-    ctx.config.config.coachgan.as_ref().with_context(|| {
+fn config(ctx: &Context) -> Result<&CoachGanConfig> {
+    ctx.settings().coachgan.as_ref().with_context(|| {
         format!(
             "{}: [coachgan]: missing; `tsl coachgan` needs its settings (see configs/tennis.toml)",
             ctx.config.path.display()
@@ -114,7 +113,7 @@ fn made_with(c: &CoachGanConfig) -> String {
 }
 
 /// The expert's contacts, made once per setting.
-fn isv_file(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<IsvFile> {
+fn isv_file(ctx: &Context, c: &CoachGanConfig) -> Result<IsvFile> {
     let path = ctx.dir.coachgan("isv.json");
     if path.exists() {
         let file: IsvFile = tsl_artifacts::read_json(&path)?;
@@ -122,7 +121,7 @@ fn isv_file(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<IsvFile> {
             return Ok(file);
         }
     }
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let start = Instant::now();
     let (expert, _) = load_expert(ctx)?;
     let chain = cfg.teacher_chain()?;
@@ -141,7 +140,7 @@ fn isv_file(ctx: &Context<TennisRun>, c: &CoachGanConfig) -> Result<IsvFile> {
     Ok(file)
 }
 
-fn meta(ctx: &Context<TennisRun>, robot: &str, links: &[f64], model: &Decoder, trained_by: &str) -> CheckpointMeta {
+fn meta(ctx: &Context, robot: &str, links: &[f64], model: &Decoder, trained_by: &str) -> CheckpointMeta {
     CheckpointMeta {
         task: "tennis".into(),
         robot: robot.to_string(),
@@ -161,11 +160,11 @@ fn losses(history: &[StepRecord], part: &str) -> Vec<f64> {
 
 /// The teacher pair, trained on `data`'s training contacts once per setting.
 fn teacher_pair(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     c: &CoachGanConfig,
     data: &IsvFile,
 ) -> Result<(Decoder, Decoder, CoachGanTeacherRecord)> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let device = ctx.device()?;
     let (robot, links) = (&cfg.teacher.robot, &cfg.teacher.links);
     let paths = [ctx.dir.coachgan("teacher_generator.json"), ctx.dir.coachgan("teacher_critic.json")];
@@ -264,8 +263,8 @@ impl CoachGanStudentRecord {
 }
 
 /// `tsl coachgan --student NAME`.
-pub fn coachgan(ctx: &Context<TennisRun>, name: &str) -> Result<CoachGanStudentRecord> {
-    let cfg = &ctx.config.config;
+pub fn coachgan(ctx: &Context, name: &str) -> Result<CoachGanStudentRecord> {
+    let cfg = ctx.settings();
     let c = config(ctx)?;
     let robot = cfg.student_robot(name)?;
     let device = ctx.device()?;
@@ -337,12 +336,12 @@ pub fn coachgan(ctx: &Context<TennisRun>, name: &str) -> Result<CoachGanStudentR
 /// the share of first returns. The player's knowledge of the agent (its z curve) is the one
 /// `tsl eval` measured; without that record there is nothing to compare yet.
 fn tsl_first_return(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     name: &str,
     serves: usize,
     seed: u64,
 ) -> Result<std::collections::BTreeMap<String, f64>> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let mut out = std::collections::BTreeMap::new();
     let Ok(record) = ctx.load_record::<TennisEvalRecord>("eval_tennis", "eval") else {
         return Ok(out);
@@ -364,7 +363,7 @@ fn tsl_first_return(
 
 /// Fig. 2: the critic's score over bat-tip positions for the first held-out ball, the student's
 /// proposals and its best one drawn as an arm.
-fn critic_figure(ctx: &Context<TennisRun>, p: &Proposer, heldout: &[IsvSample], k: usize, name: &str) -> Result<()> {
+fn critic_figure(ctx: &Context, p: &Proposer, heldout: &[IsvSample], k: usize, name: &str) -> Result<()> {
     let sample = heldout[0];
     let reach = p.chain.total_length() * 1.05;
     let (cols, rows) = (60, 60);

@@ -13,7 +13,7 @@ use tsl_rng::Rng;
 
 use super::expert_training::load_expert;
 use super::{Context, seconds};
-use crate::config::{DatasetKind, TennisRun};
+use crate::config::DatasetKind;
 use crate::env::{balance_shots, play_games, split_shots};
 use crate::paths::TennisPaths;
 
@@ -56,10 +56,10 @@ impl TennisDatasetsRecord {
 }
 
 /// `tsl gen-expert` for Tennis: the clean dataset, and the DART one when configured.
-pub fn gen_tennis_datasets(ctx: &Context<TennisRun>) -> Result<TennisDatasetsRecord> {
+pub fn gen_tennis_datasets(ctx: &Context) -> Result<TennisDatasetsRecord> {
     let (expert, _) = load_expert(ctx)?;
     let clean = gen_tennis_dataset(ctx, &expert, DatasetKind::Clean)?;
-    let noise = ctx.config.config.dataset.dart_noise;
+    let noise = ctx.settings().dataset.dart_noise;
     let dart = (noise > 0.0).then(|| gen_tennis_dataset(ctx, &expert, DatasetKind::Dart)).transpose()?;
     let seconds = clean.seconds + dart.as_ref().map_or(0.0, |d| d.seconds);
     let record = TennisDatasetsRecord { clean, dart, seconds };
@@ -69,8 +69,8 @@ pub fn gen_tennis_datasets(ctx: &Context<TennisRun>) -> Result<TennisDatasetsRec
 
 /// The expert plays `dataset.games` games (with the DART noise for that kind); their shots,
 /// balanced over impact heights, make one (state, action) dataset of the teacher VAEs.
-fn gen_tennis_dataset(ctx: &Context<TennisRun>, agent: &Agent, kind: DatasetKind) -> Result<TennisDatasetRecord> {
-    let cfg = &ctx.config.config;
+fn gen_tennis_dataset(ctx: &Context, agent: &Agent, kind: DatasetKind) -> Result<TennisDatasetRecord> {
+    let cfg = ctx.settings();
     let d = &cfg.dataset;
     let start = Instant::now();
     let batches = d.games.div_ceil(d.num_envs);

@@ -24,7 +24,6 @@ use super::teacher::teacher_records;
 use super::transfer::TennisTransferRecord;
 use super::{Context, seconds};
 use crate::agent::DecoderAgent;
-use crate::config::TennisRun;
 use crate::env::TennisEnv;
 use crate::env::play_games;
 use crate::games::{play_assisted, replay_codes, sweep_z};
@@ -39,13 +38,13 @@ use crate::z_curve::{ZCurve, ZPoint};
 
 /// The student replays the codes the `tremor` player gave its teacher, from the same serves.
 fn shadow(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     teacher: &DecoderAgent,
     teacher_games: &AgentGames,
     student: &DecoderAgent,
     name: &str,
 ) -> Result<TipDistance> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let e = &cfg.eval;
     let mut lead_env = cfg.teacher_env(e.games, cfg.tennis.max_steps)?;
     let (mut follow_env, _) = cfg.student_env(name, e.games, cfg.tennis.max_steps)?;
@@ -72,14 +71,8 @@ fn shadow(
 type EnvMaker<'a> = &'a dyn Fn(usize) -> Result<TennisEnv>;
 
 /// Plays every game of one agent: the z sweep, each player, and the noise levels if `noise`.
-fn play_agent(
-    ctx: &Context<TennisRun>,
-    name: &str,
-    agent: &DecoderAgent,
-    envs: EnvMaker,
-    noise: bool,
-) -> Result<AgentGames> {
-    let cfg = &ctx.config.config;
+fn play_agent(ctx: &Context, name: &str, agent: &DecoderAgent, envs: EnvMaker, noise: bool) -> Result<AgentGames> {
+    let cfg = ctx.settings();
     let e = &cfg.eval;
     let mut sweep_env = envs(e.games_per_z)?;
     let curve = sweep_z(&mut sweep_env, agent, &e.z_grid(), ctx.seed_for("assist z sweep"));
@@ -97,13 +90,8 @@ fn play_agent(
 }
 
 /// The `const` player's games under each actuator noise level.
-fn noise_tolerance(
-    ctx: &Context<TennisRun>,
-    name: &str,
-    agent: &DecoderAgent,
-    curve: &ZCurve,
-) -> Result<Vec<NoisePoint>> {
-    let cfg = &ctx.config.config;
+fn noise_tolerance(ctx: &Context, name: &str, agent: &DecoderAgent, curve: &ZCurve) -> Result<Vec<NoisePoint>> {
+    let cfg = ctx.settings();
     let e = &cfg.eval;
     e.noise_std
         .iter()
@@ -144,7 +132,7 @@ fn z_statistics(sweep: &[ZPoint]) -> (Option<f64>, Option<f64>, Vec<ZCurvePoint>
 }
 
 /// `tsl eval` for Tennis: the games, then the summary, figures and report.
-pub fn eval_tennis(ctx: &Context<TennisRun>) -> Result<TennisSummary> {
+pub fn eval_tennis(ctx: &Context) -> Result<TennisSummary> {
     let played = play_all(ctx)?;
     write_summary(ctx, &played)
 }
@@ -159,8 +147,8 @@ pub struct GamesPlayed {
 
 /// Every agent against every player, the expert's games and the people's: the record
 /// `records/eval_tennis.json`.
-pub fn play_all(ctx: &Context<TennisRun>) -> Result<GamesPlayed> {
-    let cfg = &ctx.config.config;
+pub fn play_all(ctx: &Context) -> Result<GamesPlayed> {
+    let cfg = ctx.settings();
     let device = ctx.device()?;
     let start = Instant::now();
     let kinds: Vec<String> = cfg.teachers.keys().cloned().collect();
@@ -219,7 +207,7 @@ pub fn play_all(ctx: &Context<TennisRun>) -> Result<GamesPlayed> {
 }
 
 /// summary.json, the figures and report.html from the games and every stage's records.
-pub fn write_summary(ctx: &Context<TennisRun>, played: &GamesPlayed) -> Result<TennisSummary> {
+pub fn write_summary(ctx: &Context, played: &GamesPlayed) -> Result<TennisSummary> {
     let record = &played.record;
     let teachers = teacher_records(ctx)?;
     let transfers = transfer_records(ctx)?;
@@ -236,12 +224,9 @@ pub fn write_summary(ctx: &Context<TennisRun>, played: &GamesPlayed) -> Result<T
 }
 
 /// The `tsl coachgan` records of the config's students, where they exist.
-fn coachgan_rows(
-    ctx: &Context<TennisRun>,
-    tsl_seconds: &BTreeMap<String, f64>,
-) -> Result<BTreeMap<String, CoachGanRow>> {
+fn coachgan_rows(ctx: &Context, tsl_seconds: &BTreeMap<String, f64>) -> Result<BTreeMap<String, CoachGanRow>> {
     let mut rows = BTreeMap::new();
-    for name in ctx.config.config.students.keys() {
+    for name in ctx.settings().students.keys() {
         if !ctx.dir.record(&format!("coachgan_{name}")).exists() {
             continue;
         }
@@ -276,7 +261,7 @@ fn coachgan_rows(
 
 /// Every person's counted games become a player (`person NAME`) of the agents they played.
 fn add_people(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     agents: &mut BTreeMap<String, AgentGames>,
     players: &mut Vec<String>,
 ) -> Result<BTreeMap<String, PersonRow>> {
@@ -298,14 +283,14 @@ fn add_people(
 
 /// `expert_training` is PPO's training time from the expert's checkpoint.
 fn summarise(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     record: &TennisEvalRecord,
     teachers: &BTreeMap<String, TennisTeacherRecord>,
     transfers: &BTreeMap<String, TennisTransferRecord>,
     expert_training: f64,
     eval_seconds: f64,
 ) -> Result<TennisSummary> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let path = ctx.config.path.display();
     let datasets: TennisDatasetsRecord = ctx.load_record("expert", &format!("gen-expert --config {path}"))?;
     let random = &record.agents[RANDOM_INIT];
@@ -349,8 +334,8 @@ fn summarise(
 }
 
 /// Every transfer's record by `KIND/NAME`.
-fn transfer_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, TennisTransferRecord>> {
-    let cfg = &ctx.config.config;
+fn transfer_records(ctx: &Context) -> Result<BTreeMap<String, TennisTransferRecord>> {
+    let cfg = ctx.settings();
     let mut out = BTreeMap::new();
     for kind in cfg.teachers.keys() {
         for name in cfg.students.keys() {
@@ -367,12 +352,12 @@ fn per_player(games: &AgentGames) -> BTreeMap<String, f64> {
 
 /// The rows of teacher `kind`'s students.
 fn student_rows(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     kind: &str,
     record: &TennisEvalRecord,
     transfers: &BTreeMap<String, TennisTransferRecord>,
 ) -> BTreeMap<String, StudentRow> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let length: f64 = cfg.teacher.links.iter().sum();
     let teacher = &record.agents[&agent_name(kind)];
     let teacher_means = per_player(teacher);

@@ -11,7 +11,6 @@ use tsl_report::{mean, median, quantile};
 
 use super::expert_training::load_expert;
 use super::{Context, seconds};
-use crate::config::TennisRun;
 use crate::env::{RecordedStep, play_games};
 use crate::paths::TennisPaths;
 use figures::write_expert_figures;
@@ -81,8 +80,8 @@ fn evenly_spaced(values: &[f64], limit: usize) -> Vec<f64> {
 
 /// Plays `games_per_target` whole games at each target and writes `expert.json` and the expert's
 /// figures (learning curve, impact distribution, one drawn game).
-pub fn eval_expert(ctx: &Context<TennisRun>) -> Result<ExpertReport> {
-    let cfg = &ctx.config.config;
+pub fn eval_expert(ctx: &Context) -> Result<ExpertReport> {
+    let cfg = ctx.settings();
     let (agent, meta) = load_expert(ctx)?;
     let length: f64 = cfg.teacher.links.iter().sum();
     let e = &cfg.expert_eval;

@@ -16,7 +16,6 @@ use tsl_ppo::{Agent, Ppo, PpoCheckpointMeta, load_policy};
 pub use runs::ExpertRun;
 
 use super::{Context, seconds};
-use crate::config::TennisRun;
 use crate::paths::TennisPaths;
 
 /// What `train-expert` measured (also in `records/expert_training.json`).
@@ -48,8 +47,8 @@ pub struct ExpertTrainingRecord {
 /// settings, the training budget (a larger `total_env_steps` resumes and trains on; the
 /// learning-rate annealing then follows the new total), the checkpoint interval and the threads of
 /// a minibatch step (they change only the order of sums).
-pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
-    let c = &ctx.config.config;
+pub fn training_label(ctx: &Context) -> Result<String> {
+    let c = ctx.settings();
     let mut training = c.expert_training.clone();
     training.ppo = training.ppo.policy_shaping();
     let what = serde_json::to_string(&(&c.tennis, &c.teacher, &training, ctx.seed))?;
@@ -57,10 +56,10 @@ pub fn training_label(ctx: &Context<TennisRun>) -> Result<String> {
 }
 
 /// Trains (or resumes training of) the expert; `restart` ignores an existing checkpoint.
-pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTrainingRecord> {
+pub fn train_expert(ctx: &Context, restart: bool) -> Result<ExpertTrainingRecord> {
     let start = std::time::Instant::now();
     let label = training_label(ctx)?;
-    let (runs, kept_run) = match &ctx.config.config.expert_training.selection {
+    let (runs, kept_run) = match &ctx.settings().expert_training.selection {
         Some(selection) => {
             let (runs, kept) = runs::train_runs(ctx, selection, &label, restart)?;
             (runs, Some(kept))
@@ -73,7 +72,7 @@ pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTra
     let (_, meta) = load_policy(&ctx.dir.expert_policy(), &ctx.device()?)?;
     let last = meta.history.last();
     let record = ExpertTrainingRecord {
-        robot: ctx.config.config.teacher.robot.clone(),
+        robot: ctx.settings().teacher.robot.clone(),
         env_steps: meta.env_steps,
         updates: meta.updates,
         train_s: meta.train_seconds,
@@ -89,8 +88,8 @@ pub fn train_expert(ctx: &Context<TennisRun>, restart: bool) -> Result<ExpertTra
 }
 
 /// One run trained into `expert/policy.json`, its last policy the expert.
-fn train_one(ctx: &Context<TennisRun>, label: &str, restart: bool) -> Result<()> {
-    let cfg = &ctx.config.config;
+fn train_one(ctx: &Context, label: &str, restart: bool) -> Result<()> {
+    let cfg = ctx.settings();
     let training = &cfg.expert_training;
     let mut env = cfg.teacher_env(training.num_envs, training.episode_steps)?;
     let path = ctx.dir.expert_policy();
@@ -102,8 +101,8 @@ fn train_one(ctx: &Context<TennisRun>, label: &str, restart: bool) -> Result<()>
 
 /// The learner of the checkpoint at `path`, resumed (checked against `label`, its budget the
 /// config's), or new with PPO seed `seed` when there is none or `restart`.
-fn open_learner(ctx: &Context<TennisRun>, path: &Path, label: &str, restart: bool, seed: u64) -> Result<Ppo> {
-    let training = &ctx.config.config.expert_training;
+fn open_learner(ctx: &Context, path: &Path, label: &str, restart: bool, seed: u64) -> Result<Ppo> {
+    let training = &ctx.settings().expert_training;
     let device = ctx.device()?.autodiff();
     if !restart && path.exists() {
         let mut ppo = Ppo::resume(path, &device).with_context(|| format!("{}: cannot resume", path.display()))?;
@@ -120,7 +119,7 @@ fn open_learner(ctx: &Context<TennisRun>, path: &Path, label: &str, restart: boo
         ctx.bars.note(&format!("resuming {} at {} env steps", path.display(), ppo.env_steps));
         return Ok(ppo);
     }
-    let env = ctx.config.config.teacher_env(1, training.episode_steps)?;
+    let env = ctx.settings().teacher_env(1, training.episode_steps)?;
     let config = tsl_ppo::PpoConfig { seed, ..training.ppo.clone() };
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), training.num_envs, &device);
     // Burn draws a parameter when it is first read, from the device's one random stream: draw
@@ -131,7 +130,7 @@ fn open_learner(ctx: &Context<TennisRun>, path: &Path, label: &str, restart: boo
 }
 
 /// The trained expert, checked against the run's teacher and training settings.
-pub fn load_expert(ctx: &Context<TennisRun>) -> Result<(Agent, PpoCheckpointMeta)> {
+pub fn load_expert(ctx: &Context) -> Result<(Agent, PpoCheckpointMeta)> {
     let path = ctx.dir.expert_policy();
     if !path.exists() {
         bail!(
@@ -142,7 +141,7 @@ pub fn load_expert(ctx: &Context<TennisRun>) -> Result<(Agent, PpoCheckpointMeta
     }
     let device = ctx.device()?;
     let (policy, meta) = load_policy(&path, &device).with_context(|| format!("{}", path.display()))?;
-    check_expert(&path, &meta, &training_label(ctx)?, ctx.config.config.teacher.links.len())?;
+    check_expert(&path, &meta, &training_label(ctx)?, ctx.settings().teacher.links.len())?;
     let agent = Agent { policy: policy.dense(), obs_norm: meta.obs_norm.clone(), obs_clip: meta.config.obs_clip };
     Ok((agent, meta))
 }

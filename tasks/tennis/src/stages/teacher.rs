@@ -18,7 +18,7 @@ use tsl_rng::Rng;
 
 use super::{Context, seconds};
 use crate::agent::DecoderAgent;
-use crate::config::{LatentSource, TeacherKind, TennisRun};
+use crate::config::{LatentSource, TeacherKind};
 use crate::paths::TennisPaths;
 use crate::records::{AimScale, TennisTeacherRecord};
 
@@ -46,8 +46,8 @@ impl TeacherData {
     }
 }
 
-fn load_data(ctx: &Context<TennisRun>, kind: &TeacherKind) -> Result<TeacherData> {
-    let cfg = &ctx.config.config;
+fn load_data(ctx: &Context, kind: &TeacherKind) -> Result<TeacherData> {
+    let cfg = ctx.settings();
     let dof = cfg.teacher.links.len();
     let state_dim = DecoderAgent::state_dim(dof);
     let mut data = TeacherData { states: vec![], actions: vec![], impacts: vec![], state_dim, action_dim: dof };
@@ -75,14 +75,14 @@ fn load_data(ctx: &Context<TennisRun>, kind: &TeacherKind) -> Result<TeacherData
 }
 
 /// Trains every teacher kind of the config; returns their records in name order.
-pub fn train_tennis_teachers(ctx: &Context<TennisRun>) -> Result<Vec<(String, TennisTeacherRecord)>> {
+pub fn train_tennis_teachers(ctx: &Context) -> Result<Vec<(String, TennisTeacherRecord)>> {
     let kinds: Vec<(String, TeacherKind)> =
-        ctx.config.config.teachers.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        ctx.settings().teachers.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
     kinds.into_iter().map(|(name, kind)| Ok((name.clone(), train_tennis_teacher(ctx, &name, &kind)?))).collect()
 }
 
-fn train_tennis_teacher(ctx: &Context<TennisRun>, name: &str, kind: &TeacherKind) -> Result<TennisTeacherRecord> {
-    let cfg = &ctx.config.config;
+fn train_tennis_teacher(ctx: &Context, name: &str, kind: &TeacherKind) -> Result<TennisTeacherRecord> {
+    let cfg = ctx.settings();
     let data = load_data(ctx, kind)?;
     let start = Instant::now();
     let training = kind.training(&cfg.teacher_training);
@@ -152,7 +152,7 @@ fn standardisation(values: &[f32]) -> AimScale {
 }
 
 /// Every teacher's training record, in name order.
-pub(crate) fn teacher_records(ctx: &Context<TennisRun>) -> Result<BTreeMap<String, TennisTeacherRecord>> {
+pub(crate) fn teacher_records(ctx: &Context) -> Result<BTreeMap<String, TennisTeacherRecord>> {
     let hint = format!("train-teacher --config {}", ctx.config.path.display());
     ctx.config
         .config

@@ -21,7 +21,6 @@ use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, trai
 use super::agents::load_teacher_agent;
 use super::{Context, seconds};
 use crate::agent::DecoderAgent;
-use crate::config::TennisRun;
 use crate::config::students::OwnStateLabelKind;
 use crate::env::play_games;
 use crate::paths::TennisPaths;
@@ -111,8 +110,8 @@ pub struct OwnStateRound {
 /// The teacher's games: `count` whole games, each under a code z ~ N(0, 1), redrawn every
 /// `pool.hold_steps` steps (0: held for the game), plus the AR(1) offset of `pool.walk`; the
 /// last `pool.hand_games(count)` games take their codes from the hand of `pool.hand` instead.
-fn teacher_games(ctx: &Context<TennisRun>, agent: &DecoderAgent, seed: u64, count: usize) -> Result<Vec<TeacherGame>> {
-    let cfg = &ctx.config.config;
+fn teacher_games(ctx: &Context, agent: &DecoderAgent, seed: u64, count: usize) -> Result<Vec<TeacherGame>> {
+    let cfg = ctx.settings();
     let p = &cfg.pool;
     let dof = agent.dof();
     let mut env = cfg.teacher_env(count, cfg.tennis.max_steps)?;
@@ -193,13 +192,13 @@ fn teacher_visits(games: &[TeacherGame], dof: usize, horizon: usize, every: usiz
 }
 
 /// Transfers every teacher kind to student `name`; returns the records in teacher order.
-pub fn transfer_tennis(ctx: &Context<TennisRun>, name: &str) -> Result<Vec<TennisTransferRecord>> {
-    let kinds: Vec<String> = ctx.config.config.teachers.keys().cloned().collect();
+pub fn transfer_tennis(ctx: &Context, name: &str) -> Result<Vec<TennisTransferRecord>> {
+    let kinds: Vec<String> = ctx.settings().teachers.keys().cloned().collect();
     kinds.iter().map(|kind| transfer_one(ctx, kind, name)).collect()
 }
 
-fn transfer_one(ctx: &Context<TennisRun>, kind: &str, name: &str) -> Result<TennisTransferRecord> {
-    let cfg = &ctx.config.config;
+fn transfer_one(ctx: &Context, kind: &str, name: &str) -> Result<TennisTransferRecord> {
+    let cfg = ctx.settings();
     let task = cfg.transfer_task(name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
@@ -259,7 +258,7 @@ struct Trained {
 /// measures the trained student. Returns it, each round's replay and the replays' time.
 #[allow(clippy::too_many_arguments)] // the stage's own pieces, passed through once
 fn own_state_rounds(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     task: &TennisTransfer,
     teacher: &DecoderAgent,
     games: &mut Vec<TeacherGame>,
@@ -268,7 +267,7 @@ fn own_state_rounds(
     device: &burn::tensor::Device,
     [kind, name]: [&str; 2],
 ) -> Result<(Trained, Vec<OwnStateRound>, f64)> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let own = &cfg.own_states;
     let horizon = cfg.transfer.horizon;
     let replayed = games.len();
@@ -311,8 +310,8 @@ fn own_state_rounds(
 }
 
 /// Saves the student's checkpoint, with the metadata that says whose it is.
-fn save_student(ctx: &Context<TennisRun>, kind: &str, name: &str, student: &Decoder) -> Result<()> {
-    let robot = ctx.config.config.student_robot(name)?;
+fn save_student(ctx: &Context, kind: &str, name: &str, student: &Decoder) -> Result<()> {
+    let robot = ctx.settings().student_robot(name)?;
     let meta = CheckpointMeta {
         task: "tennis".into(),
         robot: name.to_string(),

@@ -1,14 +1,13 @@
 //! The Tennis expert's figures (the paper's Fig. 11 and a drawn game), written as SVG under plots/.
 
+use crate::stages::Context;
 use anyhow::Result;
 use tsl_kinematics::PlanarChain;
-use tsl_pipeline::Context;
 use tsl_pipeline::{Figure, FigureWriter};
 use tsl_ppo::UpdateRecord;
 use tsl_report::{Series, line_chart};
 
 use super::{DrawnGame, ExpertReport};
-use crate::config::TennisRun;
 use crate::drawing::{TennisDrawing, tennis_game};
 use crate::impact_figure::{ImpactSet, impact_distribution};
 
@@ -17,12 +16,12 @@ const DRAWN_SECONDS: f64 = 4.0;
 
 /// Writes the learning curve, the impact distribution per target and one drawn game.
 pub fn write_expert_figures(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     report: &ExpertReport,
     game: &DrawnGame,
     history: &[UpdateRecord],
 ) -> Result<Vec<Figure>> {
-    let cfg = &ctx.config.config;
+    let cfg = ctx.settings();
     let mut out = FigureWriter::new(&ctx.dir);
     let mut save = |name: &str, svg: String, caption: String| out.save(name, svg, caption);
 

@@ -14,7 +14,7 @@ use tsl_ppo::{Agent, EvalPoint, Ppo, Selection, best_point};
 use tsl_report::mean;
 
 use super::super::Context;
-use crate::config::{ExpertSelection, TennisRun};
+use crate::config::ExpertSelection;
 use crate::env::{TennisEnv, play_games};
 use crate::paths::TennisPaths;
 
@@ -35,12 +35,12 @@ pub struct ExpertRun {
 }
 
 /// Run `k`'s folder.
-fn run_dir(ctx: &Context<TennisRun>, k: usize) -> PathBuf {
+fn run_dir(ctx: &Context, k: usize) -> PathBuf {
     ctx.dir.root().join("expert").join("runs").join(format!("r{k}"))
 }
 
 /// Run `k`'s PPO seed: run 0 has the seed a single run has.
-fn run_seed(ctx: &Context<TennisRun>, k: usize) -> u64 {
+fn run_seed(ctx: &Context, k: usize) -> u64 {
     if k == 0 { ctx.seed_for("expert ppo") } else { ctx.seed_for(&format!("expert ppo run {k}")) }
 }
 
@@ -48,7 +48,7 @@ fn run_seed(ctx: &Context<TennisRun>, k: usize) -> u64 {
 /// them to the end of their budget, and writes the best run's best policy to
 /// `expert/policy.json`; returns the runs and the index of the kept one.
 pub fn train_runs(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     selection: &ExpertSelection,
     label: &str,
     restart: bool,
@@ -102,7 +102,7 @@ fn best_score(ppo: &Ppo) -> f64 {
 
 /// Trains the runs `which` of `learners` to update `stop`, two at a time on two threads.
 fn train_in_pairs(
-    ctx: &Context<TennisRun>,
+    ctx: &Context,
     selection: &ExpertSelection,
     learners: &mut [Ppo],
     which: &[usize],
@@ -123,23 +123,17 @@ fn train_in_pairs(
 
 /// Run `k`'s learner, from its `last.json` or new; with the selection's runs in parallel, each
 /// minibatch step on one thread (a speed setting: the same numbers).
-fn open_run(ctx: &Context<TennisRun>, k: usize, label: &str, restart: bool, parallel: bool) -> Result<Ppo> {
+fn open_run(ctx: &Context, k: usize, label: &str, restart: bool, parallel: bool) -> Result<Ppo> {
     let last = run_dir(ctx, k).join("last.json");
     let mut ppo = super::open_learner(ctx, &last, label, restart, run_seed(ctx, k))?;
-    ppo.config.threads = if parallel { 1 } else { ctx.config.config.expert_training.ppo.threads };
+    ppo.config.threads = if parallel { 1 } else { ctx.settings().expert_training.ppo.threads };
     Ok(ppo)
 }
 
 /// Trains run `k` to update `stop` (or the end of its budget, or its target), scoring it as the
 /// selection says.
-fn train_run(
-    ctx: &Context<TennisRun>,
-    selection: &ExpertSelection,
-    k: usize,
-    ppo: &mut Ppo,
-    stop: usize,
-) -> Result<()> {
-    let cfg = &ctx.config.config;
+fn train_run(ctx: &Context, selection: &ExpertSelection, k: usize, ppo: &mut Ppo, stop: usize) -> Result<()> {
+    let cfg = ctx.settings();
     let training = &cfg.expert_training;
     let dir = run_dir(ctx, k);
     let mut env = cfg.teacher_env(training.num_envs, training.episode_steps)?;
