@@ -55,7 +55,9 @@ pub use mlp::{LayerWeights, Mlp, MlpShape, compose_affine_input};
 pub use param_ids::{param_ids, with_param_ids};
 pub use step_loss::{StepLoss, StepValues};
 pub use tensors::{gather_rows, matrix, to_rows, to_vec};
-pub use train::{OptimConfig, Parts, Progress, Silent, StepClock, StepRecord, Trainer, fit, fit_with_gradients};
+pub use train::{
+    OptimConfig, Parts, Printed, Progress, Silent, StepClock, StepRecord, Trainer, fit, fit_with_gradients,
+};
 pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]

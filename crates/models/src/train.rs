@@ -91,6 +91,21 @@ impl Progress for Silent {
     fn end(&mut self) {}
 }
 
+/// A [`Progress`] that prints each label and message on stdout (tests whose numbers are read with
+/// `--nocapture`).
+pub struct Printed;
+
+impl Progress for Printed {
+    fn begin(&mut self, label: &str, total: usize) {
+        println!("{label}: {total} updates");
+    }
+    fn step(&mut self, _: usize, _: f64) {}
+    fn message(&mut self, message: &str) {
+        println!("{message}");
+    }
+    fn end(&mut self) {}
+}
+
 /// A [`Progress`] that records when each step ends (benchmarks: `tsl bench`).
 #[derive(Debug, Default)]
 pub struct StepClock {

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use tsl_envs::VecEnv;
 use tsl_envs::pendulum::Pendulum;
-use tsl_models::{DeviceKind, Mlp, MlpShape, Silent};
+use tsl_models::{DeviceKind, Mlp, MlpShape, Printed, Silent};
 use tsl_ppo::{Ppo, PpoCheckpointMeta, PpoConfig, RunningNorm, Selection, best_point, evaluate};
 
 fn device() -> burn::tensor::Device {
@@ -265,7 +265,7 @@ fn ppo_learns_pendulum() {
     let mut env = Pendulum::new(num_envs);
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
     let start = Instant::now();
-    let summary = ppo.train(&mut env, None, &mut Printer).unwrap();
+    let summary = ppo.train(&mut env, None, &mut Printed).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     let returns = evaluate(&ppo.agent(), &mut Pendulum::new(20), 100, 12345);
     let mean = returns.iter().sum::<f64>() / returns.len() as f64;
@@ -278,19 +278,6 @@ fn ppo_learns_pendulum() {
         returns.len()
     );
     assert!(mean >= -400.0, "mean return {mean}");
-}
-
-struct Printer;
-
-impl tsl_models::Progress for Printer {
-    fn begin(&mut self, label: &str, total: usize) {
-        println!("{label}: {total} updates");
-    }
-    fn step(&mut self, _: usize, _: f64) {}
-    fn message(&mut self, message: &str) {
-        println!("{message}");
-    }
-    fn end(&mut self) {}
 }
 
 /// A run trained with a selection keeps the policy of its best score, not its last: scores

@@ -15,9 +15,9 @@ use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::assistive::scripted_players::Player;
+use tsl_tennis::assistive::seeded_games::{play_assisted, sweep_z};
 use tsl_tennis::env::{Played, TennisEnv, TennisState};
-use tsl_tennis::games::{play_assisted, sweep_z};
-use tsl_tennis::players::Player;
 use tsl_tennis::retarget::{RetargetArm, StrikeTarget};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
@@ -91,9 +91,9 @@ fn reattached(
     cfg: &TennisRun,
     student: &str,
     arm: &RetargetArm,
-    teacher: &tsl_tennis::agent::DecoderAgent,
-    config: &tsl_tennis::players::PlayerConfig,
-    curve: &tsl_tennis::z_curve::ZCurve,
+    teacher: &tsl_tennis::assistive::agent::DecoderAgent,
+    config: &tsl_tennis::assistive::scripted_players::PlayerConfig,
+    curve: &tsl_tennis::assistive::z_curve::ZCurve,
     games: usize,
 ) -> Result<(Vec<usize>, Vec<usize>, Tally)> {
     let max_steps = cfg.tennis.max_steps;

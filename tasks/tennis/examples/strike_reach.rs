@@ -20,10 +20,10 @@ use anyhow::Result;
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
-use tsl_tennis::agent::DecoderAgent;
+use tsl_tennis::assistive::agent::DecoderAgent;
+use tsl_tennis::assistive::scripted_players::{Player, PlayerConfig};
+use tsl_tennis::assistive::seeded_games::sweep_z;
 use tsl_tennis::env::{BatStrike, StrikeReach, strike_reach};
-use tsl_tennis::games::sweep_z;
-use tsl_tennis::players::{Player, PlayerConfig};
 use tsl_tennis::stages::agents::run_teacher_agent;
 
 /// An arm as the search needs it: its links and joint-speed limit.

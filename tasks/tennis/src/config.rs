@@ -16,9 +16,9 @@ use tsl_pipeline::settings::{RunHeader, RunSettings};
 use tsl_ppo::PpoConfig;
 use tsl_transfer::TransferConfig;
 
+use crate::assistive::hand_players::{HandKind, HandPlayersConfig};
+use crate::assistive::scripted_players::{LookaheadConfig, PlayerConfig, TremorConfig};
 use crate::env::{TennisConfig, TennisEnv};
-use crate::hand_players::{HandKind, HandPlayersConfig};
-use crate::players::{LookaheadConfig, PlayerConfig, TremorConfig};
 use crate::transfer::loss::TennisWeights;
 use students::{OwnStates, TennisPool, TennisStudent};
 

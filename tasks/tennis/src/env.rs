@@ -14,17 +14,17 @@
 
 mod config;
 mod physics;
-mod play;
 mod shots;
 mod strike_reach;
 #[cfg(test)]
 mod tests;
+mod whole_games;
 
 pub use config::{TennisConfig, TennisReward, default_posture};
 pub use physics::BatStrike;
-pub use play::{GameScore, Played, RecordedStep, play_games};
 pub use shots::{Balanced, Shot, balance_shots, height_bin, split_shots};
 pub use strike_reach::{StrikePosture, StrikeReach, strike_postures, strike_reach};
+pub use whole_games::{GameScore, Played, RecordedStep, play_games};
 
 use physics::Ball;
 use tsl_envs::{StepOutput, VecEnv};

@@ -14,9 +14,9 @@
 //!   retargeter; its bounds: the `retarget_bound` example).
 //! - [`coachgan`]: the CoachGAN baseline of Sect. 3; [`stages::boost`]: PPO from a TSL student
 //!   against PPO from scratch.
-//! - [`agent`], [`players`], [`hand_players`], [`games`], [`z_curve`]: decoders as controllers and
-//!   the players that steer them; [`stages::eval`] plays the assistive games (Fig. 12, 13); [`people`] keeps
-//!   the games people played.
+//! - [`assistive`]: decoders as controllers, the players that steer them and seeded whole games;
+//!   [`stages::eval`] plays the assistive games (Fig. 12, 13); [`people`] keeps the games people
+//!   played.
 //! - [`bench`]: the task's loop of `tsl bench`.
 //! - [`live`]: the scene of `tsl play`; [`summary`], [`report`] and [`drawing`] write what a run
 //!   shows.
@@ -25,22 +25,19 @@
 //! Depends on the task-independent crates: `envs`, `kinematics`, `models`, `ppo`, `transfer`,
 //! `report`, `assist`, `pipeline`, `artifacts` and `rng`.
 
-pub mod agent;
+pub mod assistive;
 pub mod bench;
 pub mod boost_summary;
 pub mod coachgan;
 pub mod config;
 pub mod drawing;
 pub mod env;
-pub mod games;
-pub mod hand_players;
 pub mod impact_figure;
 pub mod live;
 #[cfg(test)]
 mod live_tests;
 pub mod paths;
 pub mod people;
-pub mod players;
 pub mod records;
 mod report;
 pub mod retarget;
@@ -49,7 +46,6 @@ pub mod stages;
 pub mod summary;
 mod task;
 pub mod transfer;
-pub mod z_curve;
 
 pub use config::TennisRun;
 pub use task::Tennis;

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use tsl_assist::{Colour, LiveInput, LiveScene, Picture, Shape, Window, agent_index, start_rng, tagged_state};
 use tsl_envs::{StepOutput, VecEnv};
 
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::env::{TennisConfig, TennisEnv, TennisState};
 
 /// A decoder and the one-game simulation of its arm.

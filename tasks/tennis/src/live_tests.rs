@@ -2,17 +2,10 @@
 
 use tsl_assist::LiveInput;
 use tsl_kinematics::PlanarChain;
-use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::{DecoderAgent, test_decoder as decoder};
 use crate::env::{TennisConfig, TennisEnv};
 use crate::live::{TennisLive, TennisSeat};
-
-pub(crate) fn decoder(seed: u64, input: usize, output: usize) -> DenseMlp {
-    let device = DeviceKind::Ndarray.device().unwrap();
-    device.seed(seed);
-    DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(input, &[16], output), &device))
-}
 
 fn step(z: &[f64]) -> LiveInput {
     LiveInput::Step { z: z.to_vec() }

@@ -2,12 +2,12 @@
 //! below both the stages that write them and the summary, figures and report that read them. The
 //! run's context is here too, for the same reason.
 
-mod played;
+mod assistive_games;
 
 use serde::{Deserialize, Serialize};
 use tsl_models::EpochLosses;
 
-pub use played::{AgentGames, TennisEvalRecord, TipDistance};
+pub use assistive_games::{AgentGames, TennisEvalRecord, TipDistance};
 
 use crate::config::{LatentSource, TennisRun};
 

@@ -6,7 +6,7 @@ use crate::records::Context;
 use anyhow::{Result, anyhow, bail};
 use tsl_pipeline::{PlaySetup, SceneRequest, unknown_agent};
 
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
 use crate::records::{agent_name, random_student_name, student_name};

@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use tsl_envs::VecEnv;
-use tsl_models::DeviceKind;
+use tsl_models::{DeviceKind, Printed};
 use tsl_ppo::{Ppo, PpoConfig};
 use tsl_tennis::env::{TennisConfig, TennisEnv};
 
@@ -33,7 +33,7 @@ fn ppo_tennis_throughput() {
     let mut env = TennisEnv::new(chain, TennisConfig::default(), num_envs).unwrap();
     let mut ppo = Ppo::new(config, env.obs_dim(), env.action_dim(), num_envs, &device());
     let start = Instant::now();
-    let summary = ppo.train(&mut env, None, &mut Printer).unwrap();
+    let summary = ppo.train(&mut env, None, &mut Printed).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     println!(
         "tennis 4R: {} env steps in {seconds:.1} s = {:.0} env steps/s; training return {:.2}, episode length {:.0}",
@@ -43,17 +43,4 @@ fn ppo_tennis_throughput() {
         summary.mean_length
     );
     assert!(summary.mean_return.is_finite());
-}
-
-struct Printer;
-
-impl tsl_models::Progress for Printer {
-    fn begin(&mut self, label: &str, total: usize) {
-        println!("{label}: {total} updates");
-    }
-    fn step(&mut self, _: usize, _: f64) {}
-    fn message(&mut self, message: &str) {
-        println!("{message}");
-    }
-    fn end(&mut self) {}
 }

@@ -7,9 +7,9 @@ use tsl_envs::Arm;
 use tsl_kinematics::PlanarChain;
 use tsl_transfer::{GradientKind, HandConfig};
 
+use crate::assistive::scripted_players::TremorConfig;
 use crate::config::TennisRun;
 use crate::env::{TennisEnv, default_posture};
-use crate::players::TremorConfig;
 use crate::transfer::ball::BallPhysics;
 use crate::transfer::loss::TennisWeights;
 use crate::transfer::{BatPoint, TennisPairConfig, TennisRobot, TennisTransfer};

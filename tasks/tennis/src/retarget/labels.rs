@@ -12,7 +12,7 @@ use tsl_envs::{Arm, StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 
 use super::{Approach, Placement, RetargetArm, StrikeTarget};
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::env::{TennisEnv, TennisState};
 use crate::transfer::BatPoint;
 use crate::transfer::pairs::lead_posture;

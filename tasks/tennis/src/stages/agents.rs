@@ -10,7 +10,7 @@ use tsl_pipeline::require;
 use tsl_pipeline::settings::Loaded;
 
 use super::Context;
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::paths::TennisPaths;
 pub use crate::records::{RANDOM_INIT, agent_name, random_student_name, student_name};

@@ -26,18 +26,18 @@ use tsl_rng::Rng;
 use super::agents::{load_student_agent, student_name};
 use super::expert_training::load_expert;
 use super::{Context, seconds};
+use crate::assistive::scripted_players::{Player, PlayerConfig};
+use crate::assistive::seeded_games::play_assisted;
+use crate::assistive::z_curve::ZCurve;
 use crate::coachgan::isv::{IsvSample, intercept, isv_samples};
 use crate::coachgan::{
     CRITIC_LOSS, CoachGanConfig, GENERATOR_LOSS, IsvData, IsvScale, Proposer, generator_shape, train_student_generator,
     train_teacher_pair,
 };
 use crate::env::play_games;
-use crate::games::play_assisted;
 use crate::paths::TennisPaths;
-use crate::players::{Player, PlayerConfig};
 use crate::records::TennisEvalRecord;
 use crate::report::epochs;
-use crate::z_curve::ZCurve;
 
 /// The expert's contacts: the teacher's data and the held-out ones (`coachgan/isv.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -23,18 +23,18 @@ use super::expert_training::load_expert;
 use super::teacher::teacher_records;
 use super::transfer::TennisTransferRecord;
 use super::{Context, seconds};
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
+use crate::assistive::scripted_players::{Player, PlayerConfig};
+use crate::assistive::seeded_games::{play_assisted, replay_codes, sweep_z};
+use crate::assistive::z_curve::{ZCurve, ZPoint};
 use crate::env::TennisEnv;
 use crate::env::play_games;
-use crate::games::{play_assisted, replay_codes, sweep_z};
 use crate::people::{self, PersonRow};
-use crate::players::{Player, PlayerConfig};
 use crate::records::{AgentGames, TennisEvalRecord, TennisTeacherRecord, TipDistance};
 use crate::summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
     ZCurvePoint,
 };
-use crate::z_curve::{ZCurve, ZPoint};
 
 /// The student replays the codes the `tremor` player gave its teacher, from the same serves.
 fn shadow(

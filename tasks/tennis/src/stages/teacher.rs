@@ -17,7 +17,7 @@ use tsl_models::{
 use tsl_rng::Rng;
 
 use super::{Context, seconds};
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::config::{LatentSource, TeacherKind};
 use crate::paths::TennisPaths;
 use crate::records::{AimScale, TennisTeacherRecord};

@@ -20,7 +20,7 @@ use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, trai
 
 use super::agents::load_teacher_agent;
 use super::{Context, seconds};
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
 use crate::config::students::OwnStateLabelKind;
 use crate::env::play_games;
 use crate::paths::TennisPaths;

@@ -3,10 +3,10 @@
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
+use crate::assistive::scripted_players::Player;
+use crate::assistive::z_curve::{ZCurve, ZPoint};
 use crate::env::{Played, TennisEnv, play_games};
-use crate::players::Player;
-use crate::z_curve::{ZCurve, ZPoint};
 
 /// Whole games in every slot of `env` (reset with `seed`: the same seed gives every agent the same
 /// serves and targets), `agent` steered by `player`; games listed in `record` are kept step by
@@ -103,8 +103,8 @@ mod tests {
     use crate::env::TennisConfig;
 
     use super::*;
-    use crate::live_tests::decoder;
-    use crate::players::PlayerConfig;
+    use crate::assistive::agent::test_decoder as decoder;
+    use crate::assistive::scripted_players::PlayerConfig;
 
     fn point(z: f64, impacts: &[f64]) -> ZPoint {
         ZPoint { z, impacts: impacts.to_vec(), bounces: vec![impacts.len()] }

@@ -1,6 +1,6 @@
 //! Players that move z as people's hands do, whatever the target: a person steering the arm
 //! sweeps the stick, jumps between levels and holds it anywhere, not only near the aim of the
-//! agent's curve (the scripted players of `players.rs` stay near it).
+//! agent's curve (the scripted players of `scripted_players.rs` stay near it).
 //!
 //! - `sweep`: z runs back and forth over `z_range` at one speed per game, drawn from
 //!   `sweep_speed` (z units per second), from a random place and direction.

@@ -63,6 +63,15 @@ impl DecoderAgent {
     }
 }
 
+/// A seeded random decoder of `input` inputs and `output` outputs, for tests.
+#[cfg(test)]
+pub(crate) fn test_decoder(seed: u64, input: usize, output: usize) -> tsl_models::DenseMlp {
+    use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
+    let device = DeviceKind::Ndarray.device().unwrap();
+    device.seed(seed);
+    DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(input, &[16], output), &device))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::NoisePoint;
-use crate::z_curve::ZPoint;
+use crate::assistive::z_curve::ZPoint;
 
 /// Every game of one agent, kept for the figures (`records/eval_tennis.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -19,10 +19,10 @@ use tsl_envs::VecEnv;
 use tsl_kinematics::PlanarChain;
 use tsl_rng::Rng;
 
-use crate::agent::DecoderAgent;
+use crate::assistive::agent::DecoderAgent;
+use crate::assistive::hand_players::{HandKind, HandPlayersConfig, hand_codes};
+use crate::assistive::z_curve::ZCurve;
 use crate::env::{TennisEnv, TennisState};
-use crate::hand_players::{HandKind, HandPlayersConfig, hand_codes};
-use crate::z_curve::ZCurve;
 
 /// The shaky hand of `tremor` (`[eval.tremor]` of a Tennis config).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -234,8 +234,8 @@ impl Planner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::assistive::z_curve::ZPoint;
     use crate::env::TennisConfig;
-    use crate::z_curve::ZPoint;
     use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 
     fn agent() -> DecoderAgent {
