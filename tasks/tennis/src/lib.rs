@@ -18,8 +18,8 @@
 //!   [`stages::eval`] plays the assistive games (Fig. 12, 13); [`people`] keeps the games people
 //!   played.
 //! - [`bench`]: the task's loop of `tsl bench`.
-//! - [`live`]: the scene of `tsl play`; [`summary`], [`report`] and [`drawing`] write what a run
-//!   shows.
+//! - [`live`]: the scene of `tsl play`; [`report`] writes what a run shows (the summary, the
+//!   figures, the page).
 //! - [`Tennis`]: the task's entry in the CLI's registry ([`tsl_pipeline::Task`]).
 //!
 //! Depends on the task-independent crates: `envs`, `kinematics`, `models`, `ppo`, `transfer`,
@@ -27,10 +27,8 @@
 
 pub mod assistive;
 pub mod bench;
-pub mod boost_summary;
 pub mod coachgan;
 pub mod config;
-pub mod drawing;
 pub mod env;
 pub mod impact_figure;
 pub mod live;
@@ -39,11 +37,10 @@ mod live_tests;
 pub mod paths;
 pub mod people;
 pub mod records;
-mod report;
+pub mod report;
 pub mod retarget;
 mod scene;
 pub mod stages;
-pub mod summary;
 mod task;
 pub mod transfer;
 

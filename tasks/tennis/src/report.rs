@@ -1,5 +1,11 @@
-//! The Tennis run's figures (Fig. 12, Fig. 13, impact height against z, noise tolerance) and its
-//! `report.html`, with the expert's figures of Fig. 11 when `eval --expert` wrote them.
+//! What a Tennis run shows, in one place: its figures (Fig. 12, Fig. 13, impact height against z,
+//! noise tolerance) and its `report.html`, with the expert's figures of Fig. 11 when `eval
+//! --expert` wrote them; `summary.json` ([`summary`]), the boost rows and curves ([`boost`]) and a
+//! drawn game ([`drawing`]).
+
+pub mod boost;
+pub mod drawing;
+pub mod summary;
 
 use std::collections::BTreeMap;
 
@@ -12,7 +18,7 @@ use tsl_report::{
 };
 
 use crate::records::{RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
-use crate::summary::TennisSummary;
+use summary::TennisSummary;
 
 /// A curve of `ys` against 1, 2, ... (epochs or steps).
 pub(crate) fn epochs(name: &str, ys: &[f64]) -> Series {
@@ -177,8 +183,8 @@ pub fn write(
     contacts_table(&mut page, summary, &players);
     student_table(&mut page, summary, &players);
     coachgan_table(&mut page, summary);
-    let boost_figures = crate::boost_summary::write_figures(ctx, &crate::boost_summary::records(ctx)?)?;
-    crate::boost_summary::section(&mut page, &summary.boost, &boost_figures);
+    let boost_figures = boost::write_figures(ctx, &boost::records(ctx)?)?;
+    boost::section(&mut page, &summary.boost, &boost_figures);
     z_table(&mut page, summary);
     figure_list(&mut page, ctx, summary, &figures);
     page.json("summary.json", &serde_json::to_value(summary)?);

@@ -31,7 +31,7 @@ pub use transfer::{TennisTransferRecord, transfer_tennis};
 use anyhow::Result;
 pub(crate) use tsl_pipeline::seconds;
 
-use crate::summary::TennisSummary;
+use crate::report::summary::TennisSummary;
 
 /// `tsl run` for Tennis: train (or resume) the expert, evaluate it, make its datasets, train the
 /// teachers, transfer the students, boost them if `[boost]` is enabled, play the assistive games,

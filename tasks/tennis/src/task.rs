@@ -95,7 +95,7 @@ impl TaskRun for TennisTaskRun {
             }
             Extra::Coachgan { student } => line(stages::coachgan(&self.0, student)?.describe(student)),
             Extra::Boost { student } => {
-                line(crate::boost_summary::describe(&stages::boost(&self.0, student)?, student))
+                line(crate::report::boost::describe(&stages::boost(&self.0, student)?, student))
             }
             Extra::SavePlayed { player, scene, driver } => match scene.as_any().downcast_ref::<TennisLive>() {
                 Some(t) => {

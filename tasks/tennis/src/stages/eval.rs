@@ -31,7 +31,7 @@ use crate::env::TennisEnv;
 use crate::env::play_games;
 use crate::people::{self, PersonRow};
 use crate::records::{AgentGames, TennisEvalRecord, TennisTeacherRecord, TipDistance};
-use crate::summary::{
+use crate::report::summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
     ZCurvePoint,
 };
@@ -214,9 +214,9 @@ pub fn write_summary(ctx: &Context, played: &GamesPlayed) -> Result<TennisSummar
     let mut summary = summarise(ctx, record, &teachers, &transfers, played.expert_train_seconds, played.eval_seconds)?;
     summary.people = played.people.clone();
     summary.coachgan = coachgan_rows(ctx, &summary.timings_s.transfer)?;
-    summary.boost = crate::boost_summary::records(ctx)?
+    summary.boost = crate::report::boost::records(ctx)?
         .iter()
-        .map(|(name, r)| (name.clone(), crate::boost_summary::row(r)))
+        .map(|(name, r)| (name.clone(), crate::report::boost::row(r)))
         .collect();
     tsl_artifacts::write_json_atomic(&ctx.dir.summary(), &summary)?;
     crate::report::write(ctx, &summary, record, &teachers)?;

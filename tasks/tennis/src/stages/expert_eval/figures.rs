@@ -8,8 +8,8 @@ use tsl_ppo::UpdateRecord;
 use tsl_report::{Series, line_chart};
 
 use super::{DrawnGame, ExpertReport};
-use crate::drawing::{TennisDrawing, tennis_game};
 use crate::impact_figure::{ImpactSet, impact_distribution};
+use crate::report::drawing::{TennisDrawing, tennis_game};
 
 /// Seconds of play the drawn game shows (a whole 30 s game is a tangle of parabolas).
 const DRAWN_SECONDS: f64 = 4.0;

@@ -27,7 +27,7 @@ pub struct TennisSummary {
     /// `tsl boost --student NAME` results by student: PPO from the TSL student against PPO from
     /// scratch.
     #[serde(default)]
-    pub boost: BTreeMap<String, crate::boost_summary::BoostRow>,
+    pub boost: BTreeMap<String, crate::report::boost::BoostRow>,
 }
 
 /// CoachGAN (the paper's Sect. 3) for one student, and the TSL students on the same serves.
