@@ -47,9 +47,10 @@ fn fit_vae<C: ArmSettings>(
     };
     let vae = vae.valid();
     save_checkpoint(&vae, path, meta)?;
-    let latent_means = match cfg.records_latent_means() {
-        true => latent_means(&vae, &pairs, training.batch, seed, &ctx.device()?),
-        false => Vec::new(),
+    let latent_means = if cfg.records_latent_means() {
+        latent_means(&vae, &pairs, training.batch, seed, &ctx.device()?)
+    } else {
+        Vec::new()
     };
     Ok(VaeRecord {
         robot: arm.name().to_string(),

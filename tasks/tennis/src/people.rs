@@ -9,7 +9,6 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use crate::records::Context;
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_pipeline::settings::RunSettings;
@@ -17,6 +16,7 @@ use tsl_pipeline::settings::RunSettings;
 use crate::config::TennisRun;
 use crate::live::LiveGame;
 use crate::paths::TennisPaths;
+use crate::records::Context;
 
 /// Everything one person played.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -9,7 +9,6 @@ pub mod summary;
 
 use std::collections::BTreeMap;
 
-use crate::records::Context;
 use anyhow::Result;
 use tsl_pipeline::{Figure, FigureWriter};
 use tsl_report::{
@@ -17,7 +16,7 @@ use tsl_report::{
     quantile,
 };
 
-use crate::records::{RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
+use crate::records::{Context, RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
 use summary::TennisSummary;
 
 /// A curve of `ys` against 1, 2, ... (epochs or steps).

@@ -2,14 +2,13 @@
 //! trained students (`student aim/3r`) and `random init NAME`, each in a one-game simulation of
 //! its own arm, under the names the evaluation gives them.
 
-use crate::records::Context;
 use anyhow::{Result, anyhow, bail};
 use tsl_pipeline::{PlaySetup, SceneRequest, unknown_agent};
 
 use crate::assistive::agent::DecoderAgent;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
-use crate::records::{agent_name, random_student_name, student_name};
+use crate::records::{Context, agent_name, random_student_name, student_name};
 use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 
 /// The scene with `request.agent` in control, and its recording's header.

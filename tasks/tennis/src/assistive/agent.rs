@@ -75,12 +75,9 @@ pub(crate) fn test_decoder(seed: u64, input: usize, output: usize) -> tsl_models
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tsl_models::{DeviceKind, Mlp, MlpShape};
 
     fn random_decoder(input: usize, output: usize) -> DenseMlp {
-        let device = DeviceKind::Ndarray.device().unwrap();
-        device.seed(2);
-        DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(input, &[16], output), &device))
+        test_decoder(2, input, output)
     }
 
     #[test]

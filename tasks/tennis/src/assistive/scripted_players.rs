@@ -234,14 +234,12 @@ impl Planner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::assistive::agent::test_decoder;
     use crate::assistive::z_curve::ZPoint;
     use crate::env::TennisConfig;
-    use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 
     fn agent() -> DecoderAgent {
-        let device = DeviceKind::Ndarray.device().unwrap();
-        device.seed(3);
-        DecoderAgent::new(DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(9, &[16], 4), &device)), 4).unwrap()
+        DecoderAgent::new(test_decoder(3, 9, 4), 4).unwrap()
     }
 
     /// z -> impact height 0.8 + 0.2 z, so the aim for a target t is (t - 0.8) / 0.2.

@@ -3,14 +3,13 @@
 
 use std::collections::BTreeMap;
 
-use crate::records::Context;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_pipeline::FigureWriter;
 use tsl_report::Report;
 use tsl_report::{Band, curves_with_bands, side_by_side};
 
-use crate::records::{BoostRecord, BoostRun, CurvePoint};
+use crate::records::{BoostRecord, BoostRun, Context, CurvePoint};
 
 /// One student's boost against scratch (`summary.json` `boost.NAME`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
