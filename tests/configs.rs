@@ -56,6 +56,31 @@ fn broken_steering_tables_are_refused_naming_the_field() {
     );
 }
 
+/// Tabletop's `[steering_training]` is the table Circle's is, checked alike; its pairs start
+/// within the pool's burn-in, so Circle's `max_steps` is refused. The expert's walk is checked
+/// as Circle's.
+#[test]
+fn a_tabletop_steering_phase_and_expert_walk_are_checked_as_circles() {
+    let phase = |keys: &str| {
+        format!("[steering_training]\nsteps = 10\nbatch = 64\n{keys}\noptim = {{ lr = 1e-3 }}\n\n[steering]")
+    };
+    let (no_horizon, wide_share, max_steps) = (
+        phase("horizon = 0\npool_size = 64"),
+        phase("horizon = 5\npool_size = 64\nheld_share = 2.0"),
+        phase("horizon = 5\npool_size = 64\nmax_steps = 3"),
+    );
+    assert_edits_refused(
+        "tabletop-small.toml",
+        &[
+            ("[steering]", &no_horizon, "[steering_training] steps, batch, horizon and pool_size"),
+            ("[steering]", &wide_share, "[steering_training] `held_share`"),
+            ("[steering]", &max_steps, "[steering_training] `max_steps`"),
+            ("pure_fraction = 0.5 ", "pure_fraction = 1.5 ", "[expert]: pure_fraction"),
+            ("speed_margin = 0.5 ", "speed_margin = 0.0 ", "[expert]: speed_margin"),
+        ],
+    );
+}
+
 /// PPO's minibatch threads change only the speed, so the Tennis config's hash (under which its
 /// models and people's games are kept) does not see them; a setting that moves numbers does.
 #[test]

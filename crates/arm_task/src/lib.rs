@@ -6,9 +6,11 @@
 //! - [`live`]: the live scene's frame ([`ArmLive`]), generic over the task ([`LiveArmTask`]):
 //!   agents, the teacher's ghost, starts, switches and traces, and `tsl play`'s `LiveScene`
 //!   for every arm task.
+//! - [`expert_walk`]: the IK experts' walk over an annular sector, and their dataset.
 //! - [`settings`]: what the stages read of a task's config and of its arms.
 //! - [`vae`]: the teacher's and the direct VAEs (Eq. 1-4), trained and recorded, and the
 //!   student's checkpoint.
+//! - [`pairs`]: the teacher's side of the start pairs, held or steered ([`TeacherPairs`]).
 //! - [`transfer`]: the TSL's phases for any arm ([`ArmTransfer`]) and their record.
 //! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
 //!   both decode.
@@ -20,15 +22,18 @@
 //! page), `artifacts` and `rng`.
 
 pub mod cases;
+pub mod expert_walk;
 pub mod live;
+pub mod pairs;
 pub mod records;
 pub mod report;
 pub mod settings;
 pub mod transfer;
 pub mod vae;
 
-pub use cases::Cases;
+pub use cases::{Cases, Trial};
 pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
+pub use pairs::{TeacherPairs, TeacherPart};
 pub use records::{Summary, Timings, VaeRecord};
-pub use settings::{ArmBody, ArmSettings};
-pub use transfer::{ArmTransfer, SteeringPhase, Trained, TransferRecord};
+pub use settings::{ArmBody, ArmEffector, ArmSettings, SteeringTraining};
+pub use transfer::{ArmTransfer, Trained, TransferRecord};

@@ -8,31 +8,30 @@ use tsl_assist::{LiveInput, LiveScene, Picture, Window, agent_index, start_rng, 
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 
+use crate::settings::{ArmBody, ArmEffector};
+
 /// Effector points kept for the drawn trace.
 pub const TRACE_LEN: usize = 400;
 
 /// What an arm task gives the live frame. It is implemented by the task's region, which knows
 /// the control period and the start distribution.
 pub trait LiveArmTask: Clone + std::fmt::Debug + 'static {
-    /// The arm's body (a planar chain, a spatial one with its limits).
-    type Arm: Clone + std::fmt::Debug + 'static;
+    /// The arm's body (a planar chain, a spatial one with its limits); a switch hands its
+    /// effector's target (a point, a gripper pose) to the next arm.
+    type Arm: ArmEffector + Clone + std::fmt::Debug + 'static;
     /// An effector point as the trace draws it.
     type Point: Copy + std::fmt::Debug + PartialEq + 'static;
-    /// What a switch hands from one arm to the next: an effector point, a gripper pose.
-    type Target;
 
     /// The config's `task` value, which also tags the recorded state.
     const NAME: &'static str;
 
-    fn dof(arm: &Self::Arm) -> usize;
     /// The control period (s).
     fn dt(&self) -> f64;
     /// One control step of `arm` from `q` with the decoder's `action`, as in training.
     fn step(&self, arm: &Self::Arm, q: &mut [f64], action: &[f32]);
     fn point(arm: &Self::Arm, q: &[f64]) -> Self::Point;
-    fn target(arm: &Self::Arm, q: &[f64]) -> Self::Target;
     /// `arm`'s joints on `target`, as near as its IK goes.
-    fn place(arm: &Self::Arm, target: &Self::Target) -> Result<Vec<f64>, String>;
+    fn place(arm: &Self::Arm, target: &<Self::Arm as ArmEffector>::Target) -> Result<Vec<f64>, String>;
     /// A start of the teacher in the region: the joints of the arm in control (`None`: the
     /// teacher is) and of the teacher, on one effector.
     fn start(
@@ -62,7 +61,7 @@ pub struct ArmAgent<T: LiveArmTask> {
 impl<T: LiveArmTask> ArmAgent<T> {
     /// Refuses a decoder whose widths do not fit the arm (z first, then the joint angles).
     pub fn new(name: &str, arm: T::Arm, decoder: DenseMlp) -> Result<Self, String> {
-        let n = T::dof(&arm);
+        let n = arm.dof();
         if decoder.output_dim() != n || decoder.input_dim() <= n {
             return Err(format!(
                 "agent `{name}`: the decoder takes {} inputs and gives {}; the {n}-joint arm needs z + {n} and {n}",
@@ -74,7 +73,7 @@ impl<T: LiveArmTask> ArmAgent<T> {
     }
 
     pub fn latent_dim(&self) -> usize {
-        self.decoder.input_dim() - T::dof(&self.arm)
+        self.decoder.input_dim() - self.arm.dof()
     }
 
     /// One control step of `task`: the decoder's action on (z, q), through the task's motion.
@@ -208,7 +207,7 @@ impl<T: LiveArmTask> ArmLive<T> {
             LiveInput::Switch { agent } => {
                 let names: Vec<&str> = self.agents.iter().map(|a| a.name.as_str()).collect();
                 let at = agent_index(&names, agent)?;
-                let target = T::target(&self.active().arm, &self.q);
+                let target = self.active().arm.target(&self.q);
                 self.active = at;
                 // The new arm and the ghost get as near the effector as their IK goes.
                 let q = T::place(&self.active().arm, &target).map_err(|e| self.refused(e))?;

@@ -5,37 +5,56 @@ use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
 use tsl_rng::Rng;
 
 use super::{ArmAgent, ArmLive, LiveArmTask, TRACE_LEN};
+use crate::settings::{ArmBody, ArmEffector};
 
 #[derive(Debug, Clone)]
 struct Line;
 
-impl LiveArmTask for Line {
-    /// The joint's offset: the effector is q + offset, so two arms differ.
-    type Arm = f64;
-    type Point = f64;
-    type Target = f64;
-    const NAME: &'static str = "line";
-    fn dof(_: &f64) -> usize {
+/// A 1-joint arm whose effector is its joint angle plus an offset, so two arms differ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Offset(f64);
+
+impl ArmBody for Offset {
+    fn name(&self) -> &str {
+        "offset"
+    }
+    fn dof(&self) -> usize {
         1
     }
+    fn body(&self) -> Vec<f64> {
+        vec![self.0]
+    }
+}
+
+impl ArmEffector for Offset {
+    type Target = f64;
+    fn target(&self, q: &[f64]) -> f64 {
+        q[0] + self.0
+    }
+    fn path_row(&self, q: &[f64], row: &mut Vec<f32>) {
+        row.push(self.target(q) as f32);
+    }
+}
+
+impl LiveArmTask for Line {
+    type Arm = Offset;
+    type Point = f64;
+    const NAME: &'static str = "line";
     fn dt(&self) -> f64 {
         0.1
     }
-    fn step(&self, _: &f64, q: &mut [f64], action: &[f32]) {
+    fn step(&self, _: &Offset, q: &mut [f64], action: &[f32]) {
         q[0] += 0.1 * f64::from(action[0]);
     }
-    fn point(offset: &f64, q: &[f64]) -> f64 {
-        q[0] + offset
+    fn point(arm: &Offset, q: &[f64]) -> f64 {
+        arm.target(q)
     }
-    fn target(offset: &f64, q: &[f64]) -> f64 {
-        q[0] + offset
+    fn place(arm: &Offset, target: &f64) -> Result<Vec<f64>, String> {
+        Ok(vec![target - arm.0])
     }
-    fn place(offset: &f64, target: &f64) -> Result<Vec<f64>, String> {
-        Ok(vec![target - offset])
-    }
-    fn start(&self, teacher: &f64, active: Option<&f64>, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>), String> {
+    fn start(&self, teacher: &Offset, active: Option<&Offset>, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>), String> {
         let point = rng.uniform(-1.0, 1.0);
-        Ok((vec![point - active.unwrap_or(teacher)], vec![point - teacher]))
+        Ok((vec![point - active.unwrap_or(teacher).0], vec![point - teacher.0]))
     }
     fn window(&self) -> Window {
         Window::Centred { centre: [0.0, 0.0], height: 2.0 }
@@ -51,7 +70,7 @@ impl LiveArmTask for Line {
 fn agent(name: &str, offset: f64, latent: usize) -> ArmAgent<Line> {
     let device = DeviceKind::Ndarray.device().unwrap();
     let decoder = DenseMlp::from_mlp(&Mlp::new(&MlpShape::new(latent + 1, &[4], 1), &device));
-    ArmAgent::new(name, offset, decoder).unwrap()
+    ArmAgent::new(name, Offset(offset), decoder).unwrap()
 }
 
 fn scene() -> ArmLive<Line> {
@@ -80,6 +99,9 @@ fn starts_switches_and_resets_keep_both_effectors_on_one_point() {
 #[test]
 fn the_scene_tags_its_state_counts_its_steps_and_refuses_a_mismatched_z() {
     let mut live: Box<dyn LiveScene> = Box::new(scene());
+    let err = live.apply(&LiveInput::Step { z: vec![0.5, 0.5] }).unwrap_err();
+    assert!(err.contains("z has 2 entries; this scene's decoders take 1"), "{err}");
+    assert_eq!((live.steps(), live.next_agent().as_str()), (0, "teacher"), "a refused input moves nothing");
     live.apply(&LiveInput::Step { z: vec![1.0] }).unwrap();
     assert!(live.state_text().starts_with("{\"line\":{\"agent\":\"student\""), "{}", live.state_text());
     assert_eq!(live.numbers(&[1.0], None), ["step 1  0.1 s", "z +1.00", "line"]);

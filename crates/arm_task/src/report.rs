@@ -37,3 +37,16 @@ pub fn write_page<C: RunSettings, T: Serialize, S: Serialize>(
     tsl_artifacts::write_atomic(&ctx.dir.report(), page.render().as_bytes())?;
     Ok(())
 }
+
+/// The opening of a student's steering paragraph: `steps` actions of a z the hand moved (control
+/// period `dt` s) over `paths` (a count and its noun), and the start of the clause on the
+/// `in_region_share` of them whose teacher stayed in the region.
+pub fn steering_opening(steps: usize, dt: f64, paths: (usize, &str), in_region_share: f64) -> String {
+    format!(
+        "Steering for {steps} actions ({:.1} s) with z moved every step by a simulated hand, over {} {}; {:.0} % of",
+        steps as f64 * dt,
+        paths.0,
+        paths.1,
+        100.0 * in_region_share
+    )
+}

@@ -10,13 +10,16 @@ use tsl_models::{Decoder, DenseMlp, StepRecord};
 use tsl_pipeline::{Context, RunSettings, seconds};
 use tsl_transfer::{StartPool, TransferConfig, TransferError, TransferTask, refine_student, train_student};
 
+use crate::settings::SteeringTraining;
+
 /// The transfer task of an arm task, as its stages and evaluations read it: a teacher-student
 /// pair whose start pairs follow a pool config (so that a second phase can draw its own), and
 /// whose arms can start on one effector.
 pub trait ArmTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
     type Pool;
-    fn pool(&self) -> &Self::Pool;
     fn with_pool(&self, pool: Self::Pool) -> Self;
+    /// The pool of the steering phase `phase`, made from this one.
+    fn steering_pool(&self, phase: &SteeringTraining) -> Self::Pool;
     fn teacher_dof(&self) -> usize;
     /// The control period (s).
     fn dt(&self) -> f64;
@@ -27,12 +30,6 @@ pub trait ArmTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
         samples: usize,
         rng: &mut tsl_rng::Rng,
     ) -> Result<(Vec<f64>, Vec<f64>, usize), TransferError>;
-}
-
-/// The steering phase of a config (`[steering_training]`).
-pub trait SteeringPhase<P> {
-    /// The phase's training settings and its pool, made from the first phase's.
-    fn phase(&self, first: &TransferConfig, first_pool: &P) -> (TransferConfig, P);
 }
 
 /// A student after the TSL's phases.
@@ -55,7 +52,7 @@ pub fn train_phases<C: RunSettings, T: ArmTransfer>(
     task: &T,
     teacher: &DenseMlp,
     transfer: &TransferConfig,
-    steering: Option<&impl SteeringPhase<T::Pool>>,
+    steering: Option<&SteeringTraining>,
     device: &burn::tensor::Device,
 ) -> Result<Trained> {
     let name = task.student_name().to_string();
@@ -67,8 +64,8 @@ pub fn train_phases<C: RunSettings, T: ArmTransfer>(
     let (mut student, mut history) = train_student(task, &pool, transfer, device, seed, &mut ctx.bars.clone())?;
     let mut unreachable_pairs = pool.unreachable;
     if let Some(phase) = steering {
-        let (training, pool_config) = phase.phase(transfer, task.pool());
-        let steered = task.with_pool(pool_config);
+        let training = phase.training(transfer);
+        let steered = task.with_pool(task.steering_pool(phase));
         let pool_start = Instant::now();
         let mut rng = tsl_rng::Rng::seed_from(ctx.seed_for(&format!("steering pool {name}")));
         let pool = steered.start_pairs(teacher, training.horizon, &mut rng)?;

@@ -1,5 +1,6 @@
 //! The conditional VAEs of an arm task (Eq. 1-4): the teacher's on its IK expert's dataset
-//! (Sect. 4.1), and for the comparison of Sect. 6.3 a student arm's own ("direct").
+//! (Sect. 4.1), and for the comparison of Sect. 6.3 a student arm's own ("direct"); the
+//! student's checkpoint, saved and loaded with the decoders its evaluation compares it to.
 
 use std::path::Path;
 use std::time::Instant;
@@ -8,9 +9,10 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, PairData, save_checkpoint, to_vec, train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, DenseMlp, Expectation, PairData, load_decoder,
+    save_checkpoint, to_vec, train_vae,
 };
-use tsl_pipeline::{Context, seconds};
+use tsl_pipeline::{Context, require, seconds};
 
 use crate::records::VaeRecord;
 use crate::settings::{ArmBody, ArmSettings};
@@ -125,4 +127,38 @@ pub fn save_student<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody, studen
     };
     save_checkpoint(student, &ctx.dir.student(arm.name()), meta)?;
     Ok(())
+}
+
+/// The decoders an evaluation measures for a student arm: the TSL student's, the same widths at
+/// their random initialisation, and the direct VAE's decoder where the run trained one.
+pub struct StudentDecoders {
+    pub tsl: DenseMlp,
+    pub random_init: DenseMlp,
+    pub direct: Option<DenseMlp>,
+}
+
+/// Loads the decoders of student `arm`, each checked against the arm and the task.
+pub fn load_student_decoders<C: ArmSettings>(
+    ctx: &Context<C>,
+    arm: &impl ArmBody,
+    device: &burn::tensor::Device,
+) -> Result<StudentDecoders> {
+    let (name, body) = (arm.name(), arm.body());
+    let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(name), links: Some(&body) };
+    let path = ctx.dir.student(name);
+    require(&path, &format!("transfer --student {name}"))?;
+    let (decoder, _) = load_decoder(&path, &expect, device)?;
+    let seed = ctx.seed_for(&format!("random init {name}"));
+    let random = tsl_models::seeded(device, seed, |device| Decoder::new(&decoder.shape(), device));
+    let direct_path = ctx.dir.direct(name);
+    let direct = if direct_path.exists() {
+        Some(DenseMlp::from_mlp(load_decoder(&direct_path, &expect, device)?.0.mlp()))
+    } else {
+        None
+    };
+    Ok(StudentDecoders {
+        tsl: DenseMlp::from_mlp(decoder.mlp()),
+        random_init: DenseMlp::from_mlp(random.mlp()),
+        direct,
+    })
 }

@@ -132,6 +132,11 @@ impl dyn LiveScene {
         }
         self.apply_input(input)
     }
+
+    /// Applies `inputs` in order and gives the state text after each, as a recording holds them.
+    pub fn states_after(&mut self, inputs: &[LiveInput]) -> Result<Vec<String>, String> {
+        inputs.iter().map(|input| self.apply(input).map(|()| self.state_text())).collect()
+    }
 }
 
 impl std::fmt::Debug for dyn LiveScene {

@@ -34,8 +34,11 @@ pub trait TransferTask {
     /// Width of the student's decoder state: its decoder's input besides z.
     fn student_state_dim(&self) -> usize;
 
-    /// Width of the student's action: its decoder's output.
-    fn student_action_dim(&self) -> usize;
+    /// Width of the student's action: its decoder's output. By default the state's (an arm's
+    /// joint speeds for its joint angles).
+    fn student_action_dim(&self) -> usize {
+        self.student_state_dim()
+    }
 
     /// Values the teacher's path stores per step of a pair (see [`StartPool::teacher_path`]).
     fn path_width(&self) -> usize;

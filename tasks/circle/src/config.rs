@@ -6,13 +6,14 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
+use tsl_arm_task::{ArmSettings, SteeringTraining};
 use tsl_envs::Arm;
-use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
+use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
-use tsl_transfer::{DirectConfig, EvalConfig, HandConfig, SteeringEval, TransferConfig};
+use tsl_transfer::{DirectConfig, EvalConfig, SteeringEval, TransferConfig};
 
 use crate::env::{CircleExpert, CircleTask};
-use crate::transfer::{PoolConfig, PoolSteering};
+use crate::transfer::PoolConfig;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -41,49 +42,6 @@ pub struct Config {
     /// A second training phase for steering (beyond the paper); absent: the paper's TSL only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering_training: Option<SteeringTraining>,
-}
-
-/// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a moving z, from pairs
-/// that start together on IK postures as the steering evaluation's do (beyond the paper). The
-/// student goes on from the one-step one with a fresh optimiser.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SteeringTraining {
-    pub steps: usize,
-    pub batch: usize,
-    pub horizon: usize,
-    /// Start pairs (each with its own code sequence).
-    pub pool_size: usize,
-    /// Pairs start after up to this many steered steps of the teacher (0: on the IK starts).
-    #[serde(default)]
-    pub max_steps: usize,
-    /// Share of the pool that holds one z over the horizon, made as the first phase's pairs
-    /// (its `burn_in_steps`, no posture noise); the rest are steered.
-    #[serde(default)]
-    pub held_share: f64,
-    #[serde(default)]
-    pub hand: HandConfig,
-    pub optim: OptimConfig,
-}
-
-impl tsl_arm_task::SteeringPhase<PoolConfig> for SteeringTraining {
-    /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
-    /// student's widths are the first phase's) and its pool.
-    fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
-        let training = TransferConfig {
-            steps: self.steps,
-            batch: self.batch,
-            horizon: self.horizon,
-            optim: self.optim.clone(),
-            ..first.clone()
-        };
-        let steering =
-            PoolSteering { share: 1.0 - self.held_share, max_steps: self.max_steps, hand: self.hand.clone() };
-        // Every pair starts on IK postures, as the evaluations' do.
-        let pool =
-            PoolConfig { size: self.pool_size, posture_noise: 0.0, steering: Some(steering), ..first_pool.clone() };
-        (training, pool)
-    }
 }
 
 /// A Circle run's config.
@@ -122,12 +80,24 @@ impl TeacherRobot {
     }
 }
 
-impl tsl_arm_task::ArmSettings for Config {
+impl ArmSettings for Config {
     fn task(&self) -> &str {
         &self.task
     }
     fn teacher_training(&self) -> &VaeTrainingConfig {
         &self.teacher_training
+    }
+    fn transfer(&self) -> &TransferConfig {
+        &self.transfer
+    }
+    fn eval(&self) -> &EvalConfig {
+        &self.eval
+    }
+    fn steering(&self) -> Option<&SteeringEval> {
+        self.steering.as_ref()
+    }
+    fn steering_training(&self) -> Option<&SteeringTraining> {
+        self.steering_training.as_ref()
     }
     /// For Fig. 9's latent map.
     fn records_latent_means(&self) -> bool {
@@ -142,34 +112,10 @@ impl RunSettings for Config {
         }
         self.circle.validate().map_err(|e| anyhow::anyhow!("[circle]: {e}"))?;
         self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
-        self.transfer.validate().map_err(|e| anyhow::anyhow!("[transfer]: {e}"))?;
-        if self.transfer.gradient == tsl_transfer::GradientKind::Analytic {
-            bail!("[transfer] `gradient`: \"analytic\" is written for the Tennis loss only; Circle takes \"autodiff\"");
-        }
         if self.students.is_empty() {
             bail!("[students]: name at least one student, e.g. [students.4r] links = [0.25, 0.25, 0.25, 0.25]");
         }
-        if self.teacher_training.latent_dim == 0 || self.teacher_training.epochs == 0 {
-            bail!("[teacher_training]: latent_dim and epochs must be at least 1");
-        }
-        if self.eval.samples == 0 || self.eval.steps == 0 {
-            bail!("[eval]: samples and steps must be at least 1");
-        }
-        if let Some(steering) = &self.steering {
-            if steering.samples == 0 || steering.steps == 0 {
-                bail!("[steering]: samples and steps must be at least 1");
-            }
-            steering.hand.validate().map_err(|e| anyhow::anyhow!("[steering.hand]: {e}"))?;
-        }
-        if let Some(t) = &self.steering_training {
-            if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
-                bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");
-            }
-            t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training.hand]: {e}"))?;
-            if !(0.0..=1.0).contains(&t.held_share) {
-                bail!("[steering_training]: held_share must lie in [0, 1]");
-            }
-        }
+        self.validate_arm_tables()?;
         if let Some(s) = &self.pool.steering {
             if !(0.0..=1.0).contains(&s.share) {
                 bail!("[pool] `steering.share` must lie in [0, 1]");

@@ -8,8 +8,8 @@
 //! action = joint speeds.
 
 use serde::{Deserialize, Serialize};
-use tsl_envs::{Arm, ArmError};
-use tsl_envs::{Dataset, DatasetMeta};
+use tsl_arm_task::expert_walk::{ExpertRun, Sector, SegmentWalk, WalkState, expert_dataset, validate_walk};
+use tsl_envs::{Arm, ArmError, Dataset};
 use tsl_rng::Rng;
 
 /// The task region and motion; lengths are fractions of the arm's total length L.
@@ -107,62 +107,31 @@ impl CircleExpert {
         if !(self.speed > 0.0 && self.speed.is_finite()) {
             return Err("speed must be a positive number of L/s".into());
         }
-        if self.trajectories == 0 || self.steps_per_trajectory == 0 {
-            return Err("trajectories and steps_per_trajectory must be at least 1".into());
-        }
-        if self.segment_steps[0] == 0 || self.segment_steps[0] > self.segment_steps[1] {
-            return Err("segment_steps must be [min, max] with 1 <= min <= max".into());
-        }
-        if !(0.0..=1.0).contains(&self.pure_fraction) {
-            return Err("pure_fraction must lie in [0, 1]".into());
-        }
-        Ok(())
+        validate_walk(self.walk(), self.trajectories, self.steps_per_trajectory)
     }
 
-    fn draw_direction(&self, rng: &mut Rng) -> f64 {
-        use std::f64::consts::FRAC_PI_2;
-        if rng.next_f64() < self.pure_fraction {
-            rng.below(4) as f64 * FRAC_PI_2
-        } else {
-            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-        }
+    fn walk(&self) -> SegmentWalk {
+        SegmentWalk { segment_steps: self.segment_steps, pure_fraction: self.pure_fraction }
     }
 
     /// One trajectory: states (joint angles) and actions (joint speeds), row-major.
     pub fn rollout(&self, task: &CircleTask, arm: &Arm, rng: &mut Rng) -> Result<(Vec<f64>, Vec<f64>), ArmError> {
         let l = arm.total_length();
-        let (r_lo, r_hi) = (task.inner_radius * l, task.outer_radius * l);
+        let sector = Sector {
+            inner_radius: task.inner_radius * l,
+            outer_radius: task.outer_radius * l,
+            angle_min: task.angle_min,
+            angle_max: task.angle_max,
+        };
         let mut q = task.sample_start(arm, rng)?;
         let mut states = Vec::with_capacity(self.steps_per_trajectory * arm.dof());
         let mut actions = Vec::with_capacity(states.capacity());
-        // Direction of motion as an angle in the (radial, tangential) frame of the effector.
-        let mut direction = self.draw_direction(rng);
-        let mut left = 0;
+        let walk = self.walk();
+        // A first direction is drawn and replaced by the first segment's: the teacher's datasets
+        // were drawn with it, so it stays.
+        let mut state = WalkState { direction: walk.draw_direction(rng), left: 0 };
         for _ in 0..self.steps_per_trajectory {
-            if left == 0 {
-                direction = self.draw_direction(rng);
-                left = self.segment_steps[0] + rng.below(self.segment_steps[1] - self.segment_steps[0] + 1);
-            }
-            left -= 1;
-            let e = arm.chain.effector(&q);
-            let (r, a) = (e[0].hypot(e[1]), e[1].atan2(e[0]));
-            let step = self.speed * l * task.dt;
-            // Reflect off the border: radial part at the circles, tangential part at the ends.
-            let (mut radial, mut tangential) = (direction.cos(), direction.sin());
-            let next_r = r + step * radial;
-            if (next_r > r_hi && radial > 0.0) || (next_r < r_lo && radial < 0.0) {
-                radial = -radial;
-            }
-            let next_a = a + step * tangential / r;
-            if (next_a > task.angle_max && tangential > 0.0) || (next_a < task.angle_min && tangential < 0.0) {
-                tangential = -tangential;
-            }
-            direction = tangential.atan2(radial);
-            let (ur, ut) = ([e[0] / r, e[1] / r], [-e[1] / r, e[0] / r]);
-            let v = [
-                self.speed * l * (radial * ur[0] + tangential * ut[0]),
-                self.speed * l * (radial * ur[1] + tangential * ut[1]),
-            ];
+            let v = walk.velocity(&mut state, &sector, (arm.chain.effector(&q), self.speed * l, task.dt), rng);
             let qdot = arm.chain.joint_velocity(&q, &v, Some(&arm.posture), self.damping);
             states.extend_from_slice(&q);
             actions.extend_from_slice(&qdot);
@@ -175,29 +144,8 @@ impl CircleExpert {
 
     /// The expert dataset of `arm` on `task`: `trajectories` rollouts from seed `seed`.
     pub fn dataset(&self, task: &CircleTask, arm: &Arm, seed: u64, config_hash: &str) -> Result<Dataset, ArmError> {
-        let root = Rng::seed_from(seed);
-        let mut states = Vec::new();
-        let mut actions = Vec::new();
-        for t in 0..self.trajectories {
-            let (s, a) = self.rollout(task, arm, &mut root.fork(t as u64))?;
-            states.extend(s.into_iter().map(|v| v as f32));
-            actions.extend(a.into_iter().map(|v| v as f32));
-        }
-        let meta = DatasetMeta {
-            task: "circle".into(),
-            robot: arm.name.clone(),
-            links: arm.chain.links().to_vec(),
-            dt: task.dt,
-            seed,
-            trajectories: self.trajectories,
-            steps_per_trajectory: self.steps_per_trajectory,
-            state_dim: arm.dof(),
-            action_dim: arm.dof(),
-            config_hash: config_hash.to_string(),
-            segments: Vec::new(),
-            segment_labels: Vec::new(),
-        };
-        Ok(Dataset { meta, states, actions })
+        let run = ExpertRun { task: "circle", arm, dt: task.dt, seed, config_hash };
+        expert_dataset(run, (self.trajectories, self.steps_per_trajectory), |rng| self.rollout(task, arm, rng))
     }
 }
 

@@ -147,7 +147,8 @@ fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Re
         .tsl
         .examples
         .iter()
-        .map(|x| {
+        .zip(&e.tsl.distance_ratio)
+        .map(|(x, distance_ratio)| {
             let first_last = |arm: &Arm, path: &[Vec<f64>], colour| {
                 [(path.first(), true), (path.last(), false)]
                     .into_iter()
@@ -163,7 +164,7 @@ fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Re
                 title: format!(
                     "z = ({}) d = {:.4} L",
                     x.code.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(", "),
-                    x.distance_ratio
+                    distance_ratio
                 ),
                 arms,
                 paths: vec![(path_of(teacher, &x.teacher), 0), (path_of(student, &x.student), 1)],

@@ -20,13 +20,8 @@ pub type CircleState = tsl_arm_task::ArmState;
 impl LiveArmTask for CircleTask {
     type Arm = Arm;
     type Point = [f64; 2];
-    /// A switch hands over the effector point; the next arm reaches it with its posture term.
-    type Target = [f64; 2];
     const NAME: &'static str = "circle";
 
-    fn dof(arm: &Arm) -> usize {
-        arm.dof()
-    }
     fn dt(&self) -> f64 {
         self.dt
     }
@@ -39,9 +34,7 @@ impl LiveArmTask for CircleTask {
     fn point(arm: &Arm, q: &[f64]) -> [f64; 2] {
         arm.chain.effector(q)
     }
-    fn target(arm: &Arm, q: &[f64]) -> [f64; 2] {
-        arm.chain.effector(q)
-    }
+    /// A switch hands over the effector point; the next arm reaches it with its posture term.
     fn place(arm: &Arm, point: &[f64; 2]) -> Result<Vec<f64>, String> {
         arm.reach(*point).map_err(|e| e.to_string())
     }

@@ -56,24 +56,11 @@ fn the_circle_ghost_starts_on_the_agents_effector_and_follows_the_same_z() {
 }
 
 #[test]
-fn the_same_inputs_give_the_same_states_and_a_wrong_code_is_refused() {
+fn the_same_inputs_give_the_same_states() {
     let inputs =
         [step(&[0.3, 0.1]), LiveInput::Reset, step(&[-1.0, 2.0]), LiveInput::Switch { agent: "teacher".into() }];
     // One set of decoders (the device's seed is shared by the tests running beside this one).
     let base = circle(true);
-    let run = || {
-        let mut scene: Box<dyn LiveScene> = Box::new(base.clone());
-        inputs
-            .iter()
-            .map(|i| {
-                scene.apply(i).unwrap();
-                scene.state_text()
-            })
-            .collect::<Vec<String>>()
-    };
+    let run = || (Box::new(base.clone()) as Box<dyn LiveScene>).states_after(&inputs).unwrap();
     assert_eq!(run(), run());
-    let mut scene: Box<dyn LiveScene> = Box::new(base);
-    assert!(scene.apply(&step(&[0.5])).unwrap_err().contains("z has 1 entries; this scene's decoders take 2"));
-    assert_eq!(scene.steps(), 0);
-    assert_eq!(scene.next_agent(), "teacher");
 }

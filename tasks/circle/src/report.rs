@@ -1,7 +1,7 @@
 //! `report.html`: every figure of the run and its numbers on one page.
 
 use anyhow::Result;
-use tsl_arm_task::report::write_page;
+use tsl_arm_task::report::{steering_opening, write_page};
 use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
@@ -43,11 +43,8 @@ fn student_block(page: &mut Report, name: &str, s: &StudentSummary, summary: &Su
     page.table(&["decoder", "p50", "p90", "p99", "max"], &rows);
     if let Some(st) = &s.steering {
         page.paragraph(&format!(
-            "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} samples; {:.0} % of the paths keep the teacher in the task region. Null-space share of the squared joint speed: teacher {:.3}, student {:.3}.",
-            st.steps,
-            st.steps as f64 * dt,
-            st.samples,
-            100.0 * st.in_region_share,
+            "{} the paths keep the teacher in the task region. Null-space share of the squared joint speed: teacher {:.3}, student {:.3}.",
+            steering_opening(st.steps, dt, (st.samples, "samples"), st.in_region_share),
             st.null_space_share.teacher,
             st.null_space_share.student
         ));

@@ -13,9 +13,8 @@
 //! over all steps and paths. A redundant student that spends its speed there drifts in posture
 //! while its effector follows.
 
-use tsl_arm_task::cases::steered_cases;
+use tsl_arm_task::cases::Trial;
 use tsl_kinematics::PlanarChain;
-use tsl_models::DenseMlp;
 use tsl_transfer::HandConfig;
 use tsl_transfer::JointMotion;
 use tsl_transfer::TransferError;
@@ -56,19 +55,16 @@ impl SteeringReport {
     }
 }
 
-/// Steers `student` (for `task.student`) and `teacher` (for `task.teacher`) with the same
+/// Steers the trial's student (for `task.student`) and teacher (for `task.teacher`) with the same
 /// `samples` code sequences of `steps` steps from `hand`, from coinciding effector starts drawn
-/// in the task region. The same `seed` gives the same starts and codes for every student.
+/// in the task region. The same seed gives the same starts and codes for every student.
 pub fn evaluate_steering(
-    task: &CircleTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
+    trial: &Trial<'_, CircleTransfer>,
     hand: &HandConfig,
-    samples: usize,
-    steps: usize,
-    seed: u64,
+    (samples, steps): (usize, usize),
 ) -> Result<SteeringReport, TransferError> {
-    let (cases, codes) = steered_cases(task, teacher, student, hand, (samples, steps), seed)?;
+    let (task, teacher, student) = (trial.pair, trial.teacher, trial.student);
+    let (cases, codes) = trial.steered_cases(hand, (samples, steps))?;
     let (teacher_arm, student_arm) = (&task.teacher, &task.student);
     let (nt, ns, latent) = (teacher_arm.dof(), student_arm.dof(), cases.latent);
     let motion = task.motion();

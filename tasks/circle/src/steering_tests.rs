@@ -1,5 +1,6 @@
 //! Steered start pairs, the unrolled loss over a moving z, and the steering evaluation.
 
+use tsl_arm_task::Trial;
 use tsl_models::{DenseMlp, Silent};
 use tsl_rng::Rng;
 use tsl_transfer::testing::{device_rng, small_transfer};
@@ -79,7 +80,9 @@ fn a_twin_follows_the_teacher_while_steered_and_a_random_student_does_not() {
     let pool = PoolConfig { size: 1, burn_in_steps: 0, posture_noise: 0.0, steering: None };
     let twin = CircleTransfer::new(region.clone(), teacher_arm.clone(), teacher_arm.clone(), pool.clone());
     let hand = HandConfig::default();
-    let report = evaluate_steering(&twin, &teacher, &teacher, &hand, 40, 30, 27).unwrap();
+    let report =
+        evaluate_steering(&Trial { pair: &twin, teacher: &teacher, student: &teacher, seed: 27 }, &hand, (40, 30))
+            .unwrap();
     assert_eq!((report.distance_ratio.len(), report.in_region.len()), (30, 40));
     assert!(report.distance_ratio.iter().flatten().all(|d| *d < 1e-5));
     assert!((report.null_space_share_teacher - report.null_space_share_student).abs() < 1e-4);
@@ -92,7 +95,12 @@ fn a_twin_follows_the_teacher_while_steered_and_a_random_student_does_not() {
         device.seed(28);
         tsl_models::Decoder::new(&tsl_models::MlpShape::new(6, &[16], 4), &device)
     };
-    let drift = evaluate_steering(&other, &teacher, &DenseMlp::from_mlp(random.mlp()), &hand, 40, 30, 27).unwrap();
+    let drift = evaluate_steering(
+        &Trial { pair: &other, teacher: &teacher, student: &DenseMlp::from_mlp(random.mlp()), seed: 27 },
+        &hand,
+        (40, 30),
+    )
+    .unwrap();
     let median = |v: &[f64]| {
         let mut s = v.to_vec();
         s.sort_by(f64::total_cmp);

@@ -17,6 +17,8 @@
 
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
+use tsl_arm_task::pairs::SteeredPairs;
+use tsl_arm_task::{SteeringTraining, TeacherPairs, TeacherPart};
 use tsl_envs::Arm;
 use tsl_kinematics::TensorChain;
 use tsl_models::{DenseMlp, StepLoss};
@@ -24,9 +26,9 @@ use tsl_rng::Rng;
 use tsl_transfer::HandConfig;
 use tsl_transfer::JointMotion;
 use tsl_transfer::TransferError;
+use tsl_transfer::parallel_map;
 use tsl_transfer::{StartPool, TransferTask};
 use tsl_transfer::{effector_distance, tsl_loss};
-use tsl_transfer::{parallel_map, parallel_rollout, parallel_steered};
 
 use crate::env::CircleTask;
 
@@ -79,38 +81,6 @@ impl CircleTransfer {
     }
 }
 
-/// The teacher's side of a batch of pairs: its states, the codes (`code_steps` per pair), its
-/// effector path over the horizon, and the effector points the students must reach.
-#[derive(Default)]
-struct TeacherPart {
-    states: Vec<f64>,
-    codes: Vec<f32>,
-    path: Vec<f32>,
-    targets: Vec<[f64; 2]>,
-}
-
-impl TeacherPart {
-    fn extend(&mut self, other: TeacherPart) {
-        self.states.extend(other.states);
-        self.codes.extend(other.codes);
-        self.path.extend(other.path);
-        self.targets.extend(other.targets);
-    }
-
-    /// Records pair `b` of `path` (rollout blocks) taken at `step`, with `codes` for its steps.
-    fn push(&mut self, arm: &Arm, path: &[Vec<f64>], b: usize, step: usize, horizon: usize, codes: &[f32]) {
-        let n = arm.dof();
-        let q = &path[step][b * n..(b + 1) * n];
-        self.states.extend_from_slice(q);
-        self.targets.push(arm.chain.effector(q));
-        for later in &path[step..=step + horizon] {
-            let e = arm.chain.effector(&later[b * n..(b + 1) * n]);
-            self.path.extend([e[0] as f32, e[1] as f32]);
-        }
-        self.codes.extend_from_slice(codes);
-    }
-}
-
 impl CircleTransfer {
     /// `size` teacher starts: points drawn in the region, reached by the teacher's IK.
     fn teacher_starts(&self, size: usize, rng: &mut Rng) -> Result<Vec<f64>, TransferError> {
@@ -118,70 +88,18 @@ impl CircleTransfer {
         let points: Vec<[f64; 2]> = (0..size).map(|_| self.region.sample_point(arm.total_length(), rng)).collect();
         Ok(parallel_map(&points, |_, p| arm.reach(*p))?.concat())
     }
-
-    /// Teacher starts in the region, each decoding one code held for 0..=`burn_in_steps` steps
-    /// and the horizon (the paper's pairs).
-    fn held_pairs(
-        &self,
-        teacher: &DenseMlp,
-        size: usize,
-        horizon: usize,
-        code_steps: usize,
-        rng: &mut Rng,
-    ) -> Result<TeacherPart, TransferError> {
-        let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
-        let nt = arm.dof();
-        let latent = teacher.input_dim() - nt;
-        let starts = self.teacher_starts(size, rng)?;
-        let codes = rng.normals_f32(size * latent);
-        let path = parallel_rollout(teacher, &starts, &codes, nt, latent, burn_in + horizon, self.motion());
-        let mut part = TeacherPart::default();
-        for b in 0..size {
-            let step = rng.below(burn_in + 1);
-            let code = &codes[b * latent..(b + 1) * latent];
-            part.push(arm, &path, b, step, horizon, &code.repeat(code_steps));
-        }
-        Ok(part)
-    }
-
-    /// Teacher starts in the region steered by the hand for up to `max_steps` steps and the
-    /// horizon; each pair starts at a step drawn among those with the effector in the region.
-    fn steered_pairs(
-        &self,
-        teacher: &DenseMlp,
-        steering: &PoolSteering,
-        size: usize,
-        horizon: usize,
-        rng: &mut Rng,
-    ) -> Result<TeacherPart, TransferError> {
-        let arm = &self.teacher;
-        let (nt, length) = (arm.dof(), arm.total_length());
-        let latent = teacher.input_dim() - nt;
-        let starts = self.teacher_starts(size, rng)?;
-        let steps = steering.max_steps + horizon;
-        let codes = steering.hand.codes(size, steps, latent, self.region.dt, rng);
-        let path = parallel_steered(teacher, &starts, &codes, nt, latent, self.motion());
-        let mut part = TeacherPart::default();
-        for b in 0..size {
-            let inside: Vec<usize> = (0..=steering.max_steps)
-                .filter(|&t| self.region.contains(arm.chain.effector(&path[t][b * nt..(b + 1) * nt]), length))
-                .collect();
-            let step = if inside.is_empty() { 0 } else { inside[rng.below(inside.len())] };
-            let pair_codes: Vec<f32> =
-                (step..step + horizon).flat_map(|t| codes[t][b * latent..(b + 1) * latent].iter().copied()).collect();
-            part.push(arm, &path, b, step, horizon, &pair_codes);
-        }
-        Ok(part)
-    }
 }
 
 impl tsl_arm_task::ArmTransfer for CircleTransfer {
     type Pool = PoolConfig;
-    fn pool(&self) -> &PoolConfig {
-        &self.pool
-    }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
+    }
+    /// Every pair starts on IK postures, as the evaluations' do.
+    fn steering_pool(&self, phase: &SteeringTraining) -> PoolConfig {
+        let steering =
+            PoolSteering { share: 1.0 - phase.held_share, max_steps: phase.max_steps, hand: phase.hand.clone() };
+        PoolConfig { size: phase.pool_size, posture_noise: 0.0, steering: Some(steering), ..self.pool.clone() }
     }
     fn teacher_dof(&self) -> usize {
         self.teacher.dof()
@@ -218,10 +136,6 @@ impl TransferTask for CircleTransfer {
         self.student.dof()
     }
 
-    fn student_action_dim(&self) -> usize {
-        self.student.dof()
-    }
-
     /// The teacher's effector x, y.
     fn path_width(&self) -> usize {
         2
@@ -235,10 +149,16 @@ impl TransferTask for CircleTransfer {
         let held = config.size - steered;
         // With steered pairs every pair carries a code per step (held pairs repeat theirs).
         let code_steps = if config.steering.is_some() { horizon } else { 1 };
-        let mut part = self.held_pairs(teacher, held, horizon, code_steps, rng)?;
-        if let Some(steering) = &config.steering {
-            part.extend(self.steered_pairs(teacher, steering, steered, horizon, rng)?);
-        }
+        let pairs = TeacherPairs { arm: teacher_arm, teacher, motion: self.motion(), horizon };
+        let steered_pairs = config.steering.as_ref().map(|s| SteeredPairs {
+            size: steered,
+            hand: &s.hand,
+            dt: self.region.dt,
+            max_steps: s.max_steps,
+            inside: |q: &[f64]| self.region.contains(teacher_arm.chain.effector(q), teacher_arm.total_length()),
+        });
+        let starts = |size, rng: &mut Rng| self.teacher_starts(size, rng);
+        let part = pairs.draw(starts, (held, config.burn_in_steps, code_steps), steered_pairs, rng)?;
         let TeacherPart { states: teacher_states, codes, path: teacher_path, targets } = part;
         let noise: Vec<f64> = (0..config.size * ns).map(|_| rng.normal() * config.posture_noise).collect();
         let student_states = parallel_map(&targets, |b, target| -> Result<Vec<f64>, TransferError> {

@@ -1,4 +1,5 @@
 use burn::tensor::Device;
+use tsl_arm_task::Trial;
 use tsl_envs::Arm;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, OptimConfig, Silent};
 use tsl_rng::Rng;
@@ -77,7 +78,8 @@ fn a_student_identical_to_the_teacher_does_not_drift() {
         teacher_arm,
         PoolConfig { size: 1, burn_in_steps: 0, posture_noise: 0.0, steering: None },
     );
-    let report = evaluate_drift(&same, &teacher, &teacher, 50, 10, 5, 2).unwrap();
+    let report =
+        evaluate_drift(&Trial { pair: &same, teacher: &teacher, student: &teacher, seed: 5 }, (50, 10), 2).unwrap();
     assert!(report.distance_ratio.iter().all(|d| *d < 1e-5), "{:?}", &report.distance_ratio[..5]);
     assert!(report.travel_ratio.iter().all(|t| *t > 0.0));
     assert_eq!(report.examples.len(), 2);
@@ -98,13 +100,23 @@ fn tsl_training_reduces_the_drift() {
     let early: f64 = history[..10].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     let late: f64 = history[140..].iter().map(|r| r.part(DISTANCE_RATIO)).sum::<f64>() / 10.0;
     assert!(late < 0.3 * early, "training distance {early} -> {late}");
-    let trained = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(student.mlp()), 100, 5, 9, 0).unwrap();
+    let trained = evaluate_drift(
+        &Trial { pair: &task, teacher: &teacher, student: &DenseMlp::from_mlp(student.mlp()), seed: 9 },
+        (100, 5),
+        0,
+    )
+    .unwrap();
     let untrained = {
         let _rng = device_rng();
         device.seed(10);
         Decoder::new(&student.shape(), &device)
     };
-    let baseline = evaluate_drift(&task, &teacher, &DenseMlp::from_mlp(untrained.mlp()), 100, 5, 9, 0).unwrap();
+    let baseline = evaluate_drift(
+        &Trial { pair: &task, teacher: &teacher, student: &DenseMlp::from_mlp(untrained.mlp()), seed: 9 },
+        (100, 5),
+        0,
+    )
+    .unwrap();
     let median = |v: &[f64]| {
         let mut s = v.to_vec();
         s.sort_by(f64::total_cmp);

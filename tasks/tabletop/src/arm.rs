@@ -200,3 +200,14 @@ impl tsl_arm_task::ArmBody for SpatialArm {
         SpatialArm::body(self)
     }
 }
+
+/// The gripper's pose, and its position and row-major rotation along the path.
+impl tsl_arm_task::ArmEffector for SpatialArm {
+    type Target = Pose;
+    fn target(&self, q: &[f64]) -> Pose {
+        self.pose(q)
+    }
+    fn path_row(&self, q: &[f64], row: &mut Vec<f32>) {
+        row.extend(tsl_kinematics::pose_row(&self.pose(q)).iter().map(|&v| v as f32));
+    }
+}

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_models::{DeviceKind, OptimConfig, VaeTrainingConfig};
+use tsl_arm_task::{ArmSettings, SteeringTraining};
+use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
 use tsl_transfer::{DirectConfig, EvalConfig, HandConfig, SteeringEval, TransferConfig};
 
@@ -47,45 +48,6 @@ pub struct Config {
     /// Rounds of pairs at the student's own steered states; absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub own_states: Option<OwnStates>,
-}
-
-/// After the one-step TSL, Eq. 12 unrolled over `horizon` actions of a z moved every step by the
-/// hand, from pairs that start together; the student goes on with a fresh optimiser.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SteeringTraining {
-    pub steps: usize,
-    pub batch: usize,
-    pub horizon: usize,
-    /// Start pairs of the phase.
-    pub pool_size: usize,
-    /// Share of the pairs that hold one z over the horizon; the rest are steered.
-    #[serde(default)]
-    pub held_share: f64,
-    #[serde(default)]
-    pub hand: HandConfig,
-    pub optim: OptimConfig,
-}
-
-impl tsl_arm_task::SteeringPhase<PoolConfig> for SteeringTraining {
-    /// The phase as the transfer crate takes it: its training settings (the TSL's weight and the
-    /// student's widths are the first phase's) and its pool.
-    fn phase(&self, first: &TransferConfig, first_pool: &PoolConfig) -> (TransferConfig, PoolConfig) {
-        let training = TransferConfig {
-            steps: self.steps,
-            batch: self.batch,
-            horizon: self.horizon,
-            optim: self.optim.clone(),
-            ..first.clone()
-        };
-        let pool = PoolConfig {
-            size: self.pool_size,
-            steered_share: 1.0 - self.held_share,
-            hand: self.hand.clone(),
-            ..first_pool.clone()
-        };
-        (training, pool)
-    }
 }
 
 /// `[own_states]` (`own_states.rs`): after the TSL on the teacher's pairs, `rounds` rounds each
@@ -185,12 +147,24 @@ impl PoolConfig {
 /// A tabletop run's config.
 pub type LoadedConfig = Loaded<Config>;
 
-impl tsl_arm_task::ArmSettings for Config {
+impl ArmSettings for Config {
     fn task(&self) -> &str {
         &self.task
     }
     fn teacher_training(&self) -> &VaeTrainingConfig {
         &self.teacher_training
+    }
+    fn transfer(&self) -> &TransferConfig {
+        &self.transfer
+    }
+    fn eval(&self) -> &EvalConfig {
+        &self.eval
+    }
+    fn steering(&self) -> Option<&SteeringEval> {
+        self.steering.as_ref()
+    }
+    fn steering_training(&self) -> Option<&SteeringTraining> {
+        self.steering_training.as_ref()
     }
 }
 
@@ -202,12 +176,6 @@ impl RunSettings for Config {
         }
         self.region.validate().map_err(|e| anyhow::anyhow!("[region]: {e}"))?;
         self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
-        self.transfer.validate().map_err(|e| anyhow::anyhow!("[transfer]: {e}"))?;
-        if self.transfer.gradient == tsl_transfer::GradientKind::Analytic {
-            bail!(
-                "[transfer] `gradient`: \"analytic\" is written for the Tennis loss only; tabletop takes \"autodiff\""
-            );
-        }
         if !(self.pose_loss.length_scale >= 0.0 && self.pose_loss.length_scale.is_finite()) {
             bail!("[pose_loss] `length_scale`: must be a number of metres per radian, >= 0");
         }
@@ -223,12 +191,7 @@ impl RunSettings for Config {
         if self.students.is_empty() {
             bail!("[students]: name at least one student, e.g. [students.ur5e] urdf = \"../robots/ur5e.urdf\"");
         }
-        if self.teacher_training.latent_dim == 0 || self.teacher_training.epochs == 0 {
-            bail!("[teacher_training]: latent_dim and epochs must be at least 1");
-        }
-        if self.eval.samples == 0 || self.eval.steps == 0 {
-            bail!("[eval]: samples and steps must be at least 1");
-        }
+        self.validate_arm_tables()?;
         if self.pool.size == 0 || !(0.0..=1.0).contains(&self.pool.steered_share) {
             bail!("[pool]: size must be at least 1 and steered_share lie in [0, 1]");
         }
@@ -241,26 +204,14 @@ impl RunSettings for Config {
                 bail!("[pool.students.{name}] `steered_share`: must lie in [0, 1]");
             }
         }
-        if let Some(t) = &self.steering_training {
-            if t.steps == 0 || t.batch == 0 || t.horizon == 0 || t.pool_size == 0 {
-                bail!("[steering_training]: steps, batch, horizon and pool_size must be at least 1");
-            }
-            if !(0.0..=1.0).contains(&t.held_share) {
-                bail!("[steering_training] `held_share`: must lie in [0, 1]");
-            }
-            t.hand.validate().map_err(|e| anyhow::anyhow!("[steering_training] `hand`: {e}"))?;
+        if self.steering_training.as_ref().is_some_and(|t| t.max_steps != 0) {
+            bail!("[steering_training] `max_steps`: Circle's; a tabletop pair starts within [pool] `burn_in_steps`");
         }
         if let Some(own) = &self.own_states {
             own.validate().map_err(|e| anyhow::anyhow!("[own_states]: {e}"))?;
             if let Some(name) = own.students.iter().find(|name| !self.students.contains_key(*name)) {
                 bail!("[own_states] `students`: no student `{name}` in [students]");
             }
-        }
-        if let Some(steering) = &self.steering {
-            if steering.samples == 0 || steering.steps == 0 {
-                bail!("[steering]: samples and steps must be at least 1");
-            }
-            steering.hand.validate().map_err(|e| anyhow::anyhow!("[steering] `hand`: {e}"))?;
         }
         Ok(())
     }

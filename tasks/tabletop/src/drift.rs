@@ -3,22 +3,12 @@
 //! distance (m, and / the teacher's reach) and the orientation error (the geodesic angle) between
 //! them are measured at the end. The student's limit events are counted over every step.
 
-use tsl_arm_task::cases::{case_path, fixed_z_cases};
-use tsl_models::DenseMlp;
+use tsl_arm_task::cases::{CaseExample, Trial};
 use tsl_transfer::{TransferError, parallel_rollout};
 
 use crate::limits::{CountedMotion, LimitCounter};
 use crate::pose_loss::geodesic_angle;
 use crate::transfer::TabletopTransfer;
-
-/// One evaluated pair, kept for drawing: joint angles at every step.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PoseExample {
-    pub teacher: Vec<Vec<f64>>,
-    pub student: Vec<Vec<f64>>,
-    pub code: Vec<f32>,
-    pub position_m: f64,
-}
 
 /// What [`evaluate_drift`] measured, one value per sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,28 +23,27 @@ pub struct DriftReport {
     /// The errors of a student that never moves: its start against the teacher's end, per sample.
     pub still_position_m: Vec<f64>,
     pub still_orientation_rad: Vec<f64>,
-    pub examples: Vec<PoseExample>,
+    /// The first few cases in full (their errors are the first values above).
+    pub examples: Vec<CaseExample>,
 }
 
-/// Evaluates `student` against `teacher` on `samples` coinciding starts, `steps` actions each
-/// with codes z ~ N(0, I). The same `seed` gives the same starts and codes for every student.
+/// Evaluates the trial's student against its teacher on `samples` coinciding starts, `steps`
+/// actions each with codes z ~ N(0, I). The same seed gives the same starts and codes for every
+/// student.
 pub fn evaluate_drift(
-    task: &TabletopTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
-    samples: usize,
-    steps: usize,
-    seed: u64,
+    trial: &Trial<'_, TabletopTransfer>,
+    (samples, steps): (usize, usize),
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {
-    let (cases, codes) = fixed_z_cases(task, teacher, student, samples, seed)?;
+    let task = trial.pair;
+    let (cases, codes) = trial.fixed_z_cases(samples)?;
     let (teacher_starts, student_starts, unreachable_starts) =
         (cases.teacher_starts, cases.student_starts, cases.unreachable);
     let (nt, ns, latent) = (task.teacher.dof(), task.student.dof(), cases.latent);
     let counter = LimitCounter::default();
     let counted = CountedMotion { motion: &task.student.motion, counter: &counter };
-    let tp = parallel_rollout(teacher, &teacher_starts, &codes, nt, latent, steps, &task.teacher.motion);
-    let sp = parallel_rollout(student, &student_starts, &codes, ns, latent, steps, counted);
+    let tp = parallel_rollout(trial.teacher, &teacher_starts, &codes, nt, latent, steps, &task.teacher.motion);
+    let sp = parallel_rollout(trial.student, &student_starts, &codes, ns, latent, steps, counted);
     let (velocity_events, position_events) = counter.counts();
     let mut report = DriftReport {
         position_m: Vec::with_capacity(samples),
@@ -64,26 +53,17 @@ pub fn evaluate_drift(
         unreachable_starts,
         still_position_m: Vec::with_capacity(samples),
         still_orientation_rad: Vec::with_capacity(samples),
-        examples: Vec::new(),
+        examples: trial.examples((&tp, &sp), &codes, keep_examples),
     };
     for b in 0..samples {
         let et = task.teacher.pose(&tp[steps][b * nt..(b + 1) * nt]);
         let es = task.student.pose(&sp[steps][b * ns..(b + 1) * ns]);
         let apart = |p: &[f64; 3]| (0..3).map(|i| (et.position[i] - p[i]).powi(2)).sum::<f64>().sqrt();
-        let distance = apart(&es.position);
-        report.position_m.push(distance);
+        report.position_m.push(apart(&es.position));
         report.orientation_rad.push(geodesic_angle(&et.rotation, &es.rotation));
         let still = task.student.pose(&sp[0][b * ns..(b + 1) * ns]);
         report.still_position_m.push(apart(&still.position));
         report.still_orientation_rad.push(geodesic_angle(&et.rotation, &still.rotation));
-        if b < keep_examples {
-            report.examples.push(PoseExample {
-                teacher: case_path(&tp, b, nt),
-                student: case_path(&sp, b, ns),
-                code: codes[b * latent..(b + 1) * latent].to_vec(),
-                position_m: distance,
-            });
-        }
     }
     Ok(report)
 }

@@ -12,7 +12,8 @@
 
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use tsl_envs::{Dataset, DatasetMeta};
+use tsl_arm_task::expert_walk::{ExpertRun, Sector, SegmentWalk, WalkState, expert_dataset, validate_walk};
+use tsl_envs::Dataset;
 use tsl_rng::Rng;
 use tsl_transfer::JointStep;
 
@@ -48,14 +49,9 @@ impl TableExpert {
         if !(self.speed > 0.0 && self.speed.is_finite()) {
             return Err("speed must be a positive number of m/s".into());
         }
-        if self.trajectories == 0 || self.steps_per_trajectory == 0 {
-            return Err("trajectories and steps_per_trajectory must be at least 1".into());
-        }
-        if self.segment_steps[0] == 0 || self.segment_steps[0] > self.segment_steps[1] {
-            return Err("segment_steps must be [min, max] with 1 <= min <= max".into());
-        }
-        if !(0.0..=1.0).contains(&self.pure_fraction) || !(self.speed_margin > 0.0 && self.speed_margin <= 1.0) {
-            return Err("pure_fraction must lie in [0, 1] and speed_margin in (0, 1]".into());
+        validate_walk(self.walk(), self.trajectories, self.steps_per_trajectory)?;
+        if !(self.speed_margin > 0.0 && self.speed_margin <= 1.0) {
+            return Err("speed_margin must lie in (0, 1]".into());
         }
         let gains = [self.damping, self.posture_gain, self.hold_gain];
         if !gains.iter().all(|g| *g >= 0.0 && g.is_finite()) {
@@ -64,12 +60,8 @@ impl TableExpert {
         Ok(())
     }
 
-    fn draw_direction(&self, rng: &mut Rng) -> f64 {
-        if rng.next_f64() < self.pure_fraction {
-            rng.below(4) as f64 * std::f64::consts::FRAC_PI_2
-        } else {
-            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-        }
+    fn walk(&self) -> SegmentWalk {
+        SegmentWalk { segment_steps: self.segment_steps, pure_fraction: self.pure_fraction }
     }
 
     /// A start in the region: IK from the ready posture onto a drawn point (up to 20 draws).
@@ -83,26 +75,6 @@ impl TableExpert {
         bail!("arm `{}`: IK from its ready posture missed 20 points of the region in a row", arm.name)
     }
 
-    /// The gripper velocity of one step at position `p`: the segment's direction in the plane,
-    /// reflected at the border (the direction is updated).
-    fn plane_velocity(&self, region: &TableRegion, p: [f64; 3], direction: &mut f64) -> [f64; 2] {
-        let (r, a) = (p[0].hypot(p[1]), p[1].atan2(p[0]));
-        let step = self.speed * region.dt;
-        let (mut radial, mut tangential) = (direction.cos(), direction.sin());
-        let next_r = r + step * radial;
-        if (next_r > region.outer_radius && radial > 0.0) || (next_r < region.inner_radius && radial < 0.0) {
-            radial = -radial;
-        }
-        let next_a = a + step * tangential / r;
-        let (a0, a1) = (region.angle_min_deg.to_radians(), region.angle_max_deg.to_radians());
-        if (next_a > a1 && tangential > 0.0) || (next_a < a0 && tangential < 0.0) {
-            tangential = -tangential;
-        }
-        *direction = tangential.atan2(radial);
-        let (ur, ut) = ([p[0] / r, p[1] / r], [-p[1] / r, p[0] / r]);
-        [self.speed * (radial * ur[0] + tangential * ut[0]), self.speed * (radial * ur[1] + tangential * ut[1])]
-    }
-
     /// One trajectory: states (joint angles) and actions, row-major.
     pub fn rollout(
         &self,
@@ -114,16 +86,18 @@ impl TableExpert {
         let mut q = Self::start(region, arm, rng)?;
         let (n, steps) = (arm.dof(), self.steps_per_trajectory);
         let (mut states, mut actions) = (Vec::with_capacity(steps * n), Vec::with_capacity(steps * n));
-        let (mut direction, mut left) = (0.0, 0);
+        let (walk, mut state) = (self.walk(), WalkState::default());
+        let sector = Sector {
+            inner_radius: region.inner_radius,
+            outer_radius: region.outer_radius,
+            angle_min: region.angle_min_deg.to_radians(),
+            angle_max: region.angle_max_deg.to_radians(),
+        };
         let motion = CountedMotion { motion: &arm.motion, counter };
         for _ in 0..steps {
-            if left == 0 {
-                direction = self.draw_direction(rng);
-                left = self.segment_steps[0] + rng.below(self.segment_steps[1] - self.segment_steps[0] + 1);
-            }
-            left -= 1;
             let pose = arm.pose(&q);
-            let v = self.plane_velocity(region, pose.position, &mut direction);
+            let v =
+                walk.velocity(&mut state, &sector, ([pose.position[0], pose.position[1]], self.speed, region.dt), rng);
             let w = pose.rotation_error_to(&region.target(pose.position));
             let g = self.hold_gain;
             let twist = [v[0], v[1], g * (region.z() - pose.position[2]), g * w[0], g * w[1], g * w[2]];
@@ -150,28 +124,10 @@ impl TableExpert {
         seed: u64,
         config_hash: &str,
     ) -> Result<(Dataset, (usize, usize))> {
-        let root = Rng::seed_from(seed);
         let counter = LimitCounter::default();
-        let (mut states, mut actions) = (Vec::new(), Vec::new());
-        for t in 0..self.trajectories {
-            let (s, a) = self.rollout(region, arm, &mut root.fork(t as u64), &counter)?;
-            states.extend(s.into_iter().map(|v| v as f32));
-            actions.extend(a.into_iter().map(|v| v as f32));
-        }
-        let meta = DatasetMeta {
-            task: "tabletop".into(),
-            robot: arm.name.clone(),
-            links: arm.body(),
-            dt: region.dt,
-            seed,
-            trajectories: self.trajectories,
-            steps_per_trajectory: self.steps_per_trajectory,
-            state_dim: arm.dof(),
-            action_dim: arm.dof(),
-            config_hash: config_hash.to_string(),
-            segments: Vec::new(),
-            segment_labels: Vec::new(),
-        };
-        Ok((Dataset { meta, states, actions }, counter.counts()))
+        let run = ExpertRun { task: "tabletop", arm, dt: region.dt, seed, config_hash };
+        let rollout = |rng: &mut Rng| self.rollout(region, arm, rng, &counter);
+        let data = expert_dataset(run, (self.trajectories, self.steps_per_trajectory), rollout)?;
+        Ok((data, counter.counts()))
     }
 }

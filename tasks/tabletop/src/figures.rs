@@ -202,7 +202,7 @@ fn arm_views(out: &mut FigureWriter, run: &Run, e: &StudentEval) -> Result<()> {
                 "example {}: z = ({}), {:.1} mm apart at the end",
                 i + 1,
                 code.join(", "),
-                1000.0 * x.position_m
+                1000.0 * e.tsl.drift.position_m[i]
             ),
             ..ViewRow::default()
         };

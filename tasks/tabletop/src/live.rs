@@ -31,13 +31,8 @@ impl LiveArmTask for TableRegion {
     type Arm = SpatialArm;
     /// The tool point (world, m).
     type Point = [f64; 3];
-    /// A switch hands over the gripper pose.
-    type Target = Pose;
     const NAME: &'static str = "tabletop";
 
-    fn dof(arm: &SpatialArm) -> usize {
-        arm.dof()
-    }
     fn dt(&self) -> f64 {
         self.dt
     }
@@ -49,11 +44,8 @@ impl LiveArmTask for TableRegion {
     fn point(arm: &SpatialArm, q: &[f64]) -> [f64; 3] {
         arm.pose(q).position
     }
-    fn target(arm: &SpatialArm, q: &[f64]) -> Pose {
-        arm.pose(q)
-    }
-    /// As near the pose as the arm's IK goes from its ready posture (a pose one arm holds may
-    /// lie beyond another's reach).
+    /// A switch hands over the gripper pose, placed as near it as the arm's IK goes from its
+    /// ready posture (a pose one arm holds may lie beyond another's reach).
     fn place(arm: &SpatialArm, pose: &Pose) -> Result<Vec<f64>, String> {
         Ok(arm.place_near_ready(pose).q)
     }

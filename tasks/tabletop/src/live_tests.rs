@@ -141,16 +141,7 @@ fn a_recorded_state_reads_back_as_the_scenes_text_and_the_same_inputs_repeat_it(
         step(&[0.5, 0.5]),
     ];
     let base = scene(true, None);
-    let run = || {
-        let mut scene: Box<dyn LiveScene> = Box::new(base.clone());
-        inputs
-            .iter()
-            .map(|i| {
-                scene.apply(i).unwrap();
-                scene.state_text()
-            })
-            .collect::<Vec<String>>()
-    };
+    let run = || (Box::new(base.clone()) as Box<dyn LiveScene>).states_after(&inputs).unwrap();
     let texts = run();
     assert_eq!(texts, run());
     // Written as a recording writes a tick, read back as a replay reads it.
@@ -162,8 +153,4 @@ fn a_recorded_state_reads_back_as_the_scenes_text_and_the_same_inputs_repeat_it(
     let tagged: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&texts[2]).unwrap();
     let state: TabletopState = serde_json::from_value(tagged["tabletop"].clone()).unwrap();
     assert_eq!((state.agent.as_str(), state.q.len(), state.ghost_q.map(|g| g.len())), ("ur5e", 6, Some(7)));
-    let mut scene: Box<dyn LiveScene> = Box::new(base);
-    assert!(scene.apply(&step(&[0.5])).unwrap_err().contains("z has 1 entries; this scene's decoders take 2"));
-    assert_eq!(scene.steps(), 0);
-    assert_eq!(scene.next_agent(), "teacher");
 }

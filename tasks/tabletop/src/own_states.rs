@@ -14,6 +14,7 @@
 //! acts in the task (its rollouts are its own decoder through its own kinematics).
 
 use serde::{Deserialize, Serialize};
+use tsl_arm_task::TeacherPart;
 use tsl_kinematics::Pose;
 use tsl_models::DenseMlp;
 use tsl_report::quantile;
@@ -21,7 +22,7 @@ use tsl_rng::Rng;
 use tsl_transfer::{StartPool, TransferError, parallel_map, parallel_steered};
 
 use crate::config::OwnStates;
-use crate::transfer::{PATH_WIDTH, TabletopTransfer, TeacherPart};
+use crate::transfer::{PATH_WIDTH, TabletopTransfer};
 
 /// What one round's pairs were.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! `report.html`: every figure of the run and its numbers on one page.
 
 use anyhow::Result;
-use tsl_arm_task::report::write_page;
+use tsl_arm_task::report::{steering_opening, write_page};
 use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
@@ -48,11 +48,8 @@ fn ratio_row(label: &str, p: Option<&Percentiles>) -> Vec<String> {
 
 fn steering_block(page: &mut Report, st: &SteeringSummary, dt: f64) {
     page.paragraph(&format!(
-        "Steering for {} actions ({:.1} s) with z moved every step by a simulated hand, over {} paths; {:.0} % of them keep the teacher's gripper over the region throughout (the in-region paths). Limit events of the TSL student on the in-region paths: {} velocity, {} position ({:.3} % of their joint steps); on all paths {} ({:.3} %).",
-        st.steps,
-        st.steps as f64 * dt,
-        st.samples,
-        100.0 * st.in_region_share,
+        "{} them keep the teacher's gripper over the region throughout (the in-region paths). Limit events of the TSL student on the in-region paths: {} velocity, {} position ({:.3} % of their joint steps); on all paths {} ({:.3} %).",
+        steering_opening(st.steps, dt, (st.samples, "paths"), st.in_region_share),
         st.limit_events.velocity,
         st.limit_events.position,
         100.0 * st.limit_event_share,

@@ -5,7 +5,7 @@
 //! A path counts as *in the region* when the teacher's gripper stays over the region for the
 //! whole sequence: outside it the teacher's own behaviour is extrapolation.
 
-use tsl_arm_task::cases::steered_cases;
+use tsl_arm_task::cases::Trial;
 use tsl_models::DenseMlp;
 use tsl_transfer::{HandConfig, TransferError, parallel_steered};
 
@@ -45,19 +45,16 @@ impl SteeringReport {
     }
 }
 
-/// Steers `student` and `teacher` with the same `samples` code sequences of `steps` steps from
-/// `hand`, from coinciding starts drawn in the region; the same `seed` gives the same starts and
-/// codes for every student.
+/// Steers the trial's student and teacher with the same `samples` code sequences of `steps`
+/// steps from `hand`, from coinciding starts drawn in the region; the same seed gives the same
+/// starts and codes for every student.
 pub fn evaluate_steering(
-    task: &TabletopTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
+    trial: &Trial<'_, TabletopTransfer>,
     hand: &HandConfig,
-    samples: usize,
-    steps: usize,
-    seed: u64,
+    (samples, steps): (usize, usize),
 ) -> Result<SteeringReport, TransferError> {
-    let (cases, codes) = steered_cases(task, teacher, student, hand, (samples, steps), seed)?;
+    let (task, teacher, student) = (trial.pair, trial.teacher, trial.student);
+    let (cases, codes) = trial.steered_cases(hand, (samples, steps))?;
     let (nt, ns, latent) = (task.teacher.dof(), task.student.dof(), cases.latent);
     let tp = parallel_steered(teacher, &cases.teacher_starts, &codes, nt, latent, &task.teacher.motion);
     let sp = parallel_steered(student, &cases.student_starts, &codes, ns, latent, &task.student.motion);

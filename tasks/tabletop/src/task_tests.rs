@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use burn::module::Module;
+use tsl_arm_task::Trial;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, Silent};
 use tsl_pipeline::settings::Loaded;
 use tsl_rng::Rng;
@@ -141,7 +142,9 @@ fn a_short_transfer_beats_a_random_student() {
     let trained = DenseMlp::from_mlp(student.valid().mlp());
     let random = random_decoder(2 + ns, ns, 8);
     let p50 = |d: &DenseMlp| {
-        let mut r = evaluate_drift(&task, &teacher, d, 64, 5, 11, 0).unwrap().position_m;
+        let mut r = evaluate_drift(&Trial { pair: &task, teacher: &teacher, student: d, seed: 11 }, (64, 5), 0)
+            .unwrap()
+            .position_m;
         r.sort_by(f64::total_cmp);
         r[32]
     };

@@ -16,11 +16,13 @@
 //! Nothing here uses the expert or its data; the student never acts in the task.
 
 use burn::tensor::{Device, Tensor};
-use tsl_kinematics::{TensorSpatialChain, pose_row};
+use tsl_arm_task::pairs::SteeredPairs;
+use tsl_arm_task::{SteeringTraining, TeacherPairs};
+use tsl_kinematics::{Pose, TensorSpatialChain};
 use tsl_models::{DenseMlp, StepLoss, matrix};
 use tsl_rng::Rng;
 use tsl_transfer::{StartPool, TransferError, TransferTask};
-use tsl_transfer::{parallel_map, parallel_rollout, parallel_steered, tsl_loss};
+use tsl_transfer::{parallel_map, tsl_loss};
 
 use crate::arm::SpatialArm;
 use crate::config::PoolConfig;
@@ -64,44 +66,6 @@ pub struct StudentModel {
     ready: Tensor<2>,
 }
 
-/// The teacher's side of a batch of pairs: codes, pose paths and the poses students must reach.
-#[derive(Default)]
-pub(crate) struct TeacherPart {
-    pub states: Vec<f64>,
-    pub codes: Vec<f32>,
-    pub path: Vec<f32>,
-    pub targets: Vec<tsl_kinematics::Pose>,
-}
-
-impl TeacherPart {
-    fn extend(&mut self, other: TeacherPart) {
-        self.states.extend(other.states);
-        self.codes.extend(other.codes);
-        self.path.extend(other.path);
-        self.targets.extend(other.targets);
-    }
-
-    /// Records pair `b` of `path` (rollout blocks) from `step` on, with `codes` for its steps.
-    pub(crate) fn push(
-        &mut self,
-        arm: &SpatialArm,
-        path: &[Vec<f64>],
-        b: usize,
-        step: usize,
-        horizon: usize,
-        codes: &[f32],
-    ) {
-        let n = arm.dof();
-        let q = &path[step][b * n..(b + 1) * n];
-        self.states.extend_from_slice(q);
-        self.targets.push(arm.pose(q));
-        for later in &path[step..=step + horizon] {
-            self.path.extend(pose_row(&arm.pose(&later[b * n..(b + 1) * n])).iter().map(|&v| v as f32));
-        }
-        self.codes.extend_from_slice(codes);
-    }
-}
-
 impl TabletopTransfer {
     /// `size` teacher starts in the region (IK from the ready posture).
     pub fn teacher_starts(&self, size: usize, rng: &mut Rng) -> Result<Vec<f64>, TransferError> {
@@ -113,56 +77,8 @@ impl TabletopTransfer {
         Ok(starts.concat())
     }
 
-    fn held_pairs(
-        &self,
-        teacher: &DenseMlp,
-        size: usize,
-        horizon: usize,
-        code_steps: usize,
-        rng: &mut Rng,
-    ) -> Result<TeacherPart, TransferError> {
-        let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
-        let latent = teacher.input_dim() - arm.dof();
-        let starts = self.teacher_starts(size, rng)?;
-        let codes = rng.normals_f32(size * latent);
-        let path = parallel_rollout(teacher, &starts, &codes, arm.dof(), latent, burn_in + horizon, &arm.motion);
-        let mut part = TeacherPart::default();
-        for b in 0..size {
-            let step = rng.below(burn_in + 1);
-            part.push(arm, &path, b, step, horizon, &codes[b * latent..(b + 1) * latent].repeat(code_steps));
-        }
-        Ok(part)
-    }
-
-    /// Teacher starts steered by the hand for up to `burn_in_steps` steps and the horizon; a pair
-    /// starts at a step drawn among those with the gripper in the region.
-    fn steered_pairs(
-        &self,
-        teacher: &DenseMlp,
-        size: usize,
-        horizon: usize,
-        rng: &mut Rng,
-    ) -> Result<TeacherPart, TransferError> {
-        let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
-        let (n, latent) = (arm.dof(), teacher.input_dim() - arm.dof());
-        let starts = self.teacher_starts(size, rng)?;
-        let codes = self.pool.hand.codes(size, burn_in + horizon, latent, self.region.dt, rng);
-        let path = parallel_steered(teacher, &starts, &codes, n, latent, &arm.motion);
-        let mut part = TeacherPart::default();
-        for b in 0..size {
-            let inside: Vec<usize> = (0..=burn_in)
-                .filter(|&t| self.region.contains(arm.pose(&path[t][b * n..(b + 1) * n]).position))
-                .collect();
-            let step = if inside.is_empty() { 0 } else { inside[rng.below(inside.len())] };
-            let pair_codes: Vec<f32> =
-                (step..step + horizon).flat_map(|t| codes[t][b * latent..(b + 1) * latent].iter().copied()).collect();
-            part.push(arm, &path, b, step, horizon, &pair_codes);
-        }
-        Ok(part)
-    }
-
     /// The students' starts on the teachers' poses, and how many IK solves missed.
-    pub(crate) fn student_starts(&self, targets: &[tsl_kinematics::Pose], rng: &mut Rng) -> (Vec<f64>, usize) {
+    pub(crate) fn student_starts(&self, targets: &[Pose], rng: &mut Rng) -> (Vec<f64>, usize) {
         let arm = &self.student;
         let near: Vec<Vec<f64>> = targets.iter().map(|_| arm.noisy_ready(rng)).collect();
         let placed = parallel_map(targets, |b, target| -> Result<_, std::convert::Infallible> {
@@ -176,11 +92,12 @@ impl TabletopTransfer {
 
 impl tsl_arm_task::ArmTransfer for TabletopTransfer {
     type Pool = PoolConfig;
-    fn pool(&self) -> &PoolConfig {
-        &self.pool
-    }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
+    }
+    fn steering_pool(&self, phase: &SteeringTraining) -> PoolConfig {
+        let (size, steered_share) = (phase.pool_size, 1.0 - phase.held_share);
+        PoolConfig { size, steered_share, hand: phase.hand.clone(), ..self.pool.clone() }
     }
     fn teacher_dof(&self) -> usize {
         self.teacher.dof()
@@ -214,10 +131,6 @@ impl TransferTask for TabletopTransfer {
         self.student.dof()
     }
 
-    fn student_action_dim(&self) -> usize {
-        self.student.dof()
-    }
-
     fn path_width(&self) -> usize {
         PATH_WIDTH
     }
@@ -227,10 +140,17 @@ impl TransferTask for TabletopTransfer {
         let latent = teacher.input_dim() - nt;
         let steered = (self.pool.steered_share * size as f64).round() as usize;
         let code_steps = if steered > 0 { horizon } else { 1 };
-        let mut part = self.held_pairs(teacher, size - steered, horizon, code_steps, rng)?;
-        if steered > 0 {
-            part.extend(self.steered_pairs(teacher, steered, horizon, rng)?);
-        }
+        let (arm, burn_in) = (&self.teacher, self.pool.burn_in_steps);
+        let pairs = TeacherPairs { arm, teacher, motion: &arm.motion, horizon };
+        let steered_pairs = (steered > 0).then(|| SteeredPairs {
+            size: steered,
+            hand: &self.pool.hand,
+            dt: self.region.dt,
+            max_steps: burn_in,
+            inside: |q: &[f64]| self.region.contains(arm.pose(q).position),
+        });
+        let starts = |size, rng: &mut Rng| self.teacher_starts(size, rng);
+        let part = pairs.draw(starts, (size - steered, burn_in, code_steps), steered_pairs, rng)?;
         let (student, unreachable) = self.student_starts(&part.targets, rng);
         Ok(StartPool {
             teacher: part.states.into_iter().map(|v| v as f32).collect(),

@@ -5,8 +5,9 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
-use tsl_pipeline::require;
+use tsl_arm_task::Trial;
+use tsl_arm_task::vae::load_student_decoders;
+use tsl_models::DenseMlp;
 use tsl_report::percentiles;
 
 use super::seconds;
@@ -26,38 +27,27 @@ fn evaluate_students(ctx: &Context, students: &[String]) -> Result<Vec<StudentEv
     let mut out = Vec::new();
     for name in students {
         let task = circle_transfer(cfg, name)?;
-        let expect = Expectation { task: Some(&cfg.task), robot: Some(name), links: Some(task.student.chain.links()) };
         let drift = |student: &DenseMlp, keep: usize| {
-            evaluate_drift(&task, &teacher, student, cfg.eval.samples, cfg.eval.steps, eval_seed, keep)
+            let trial = Trial { pair: &task, teacher: &teacher, student, seed: eval_seed };
+            evaluate_drift(&trial, (cfg.eval.samples, cfg.eval.steps), keep)
         };
         let steer = |student: &DenseMlp| {
             cfg.steering
                 .as_ref()
                 .map(|st| {
-                    let seed = ctx.seed_for("steering");
-                    evaluate_steering(&task, &teacher, student, &st.hand, st.samples, st.steps, seed)
+                    let trial = Trial { pair: &task, teacher: &teacher, student, seed: ctx.seed_for("steering") };
+                    evaluate_steering(&trial, &st.hand, (st.samples, st.steps))
                 })
                 .transpose()
         };
-        let path = ctx.dir.student(name);
-        require(&path, &format!("transfer --student {name}"))?;
-        let (decoder, _) = load_decoder(&path, &expect, &device)?;
-        let student = DenseMlp::from_mlp(decoder.mlp());
-        let tsl = drift(&student, cfg.eval.examples)?;
-        let steered = steer(&student)?;
-        let seed = ctx.seed_for(&format!("random init {name}"));
-        let random = DenseMlp::from_mlp(
-            tsl_models::seeded(&device, seed, |device| Decoder::new(&decoder.shape(), device)).mlp(),
-        );
-        let random_init = drift(&random, cfg.eval.examples)?;
-        let random_steered = steer(&random)?;
-        let direct_path = ctx.dir.direct(name);
-        let (direct, direct_steered) = if direct_path.exists() {
-            let (direct, _) = load_decoder(&direct_path, &expect, &device)?;
-            let direct = DenseMlp::from_mlp(direct.mlp());
-            (Some(drift(&direct, 0)?), steer(&direct)?)
-        } else {
-            (None, None)
+        let decoders = load_student_decoders(ctx, &task.student, &device)?;
+        let tsl = drift(&decoders.tsl, cfg.eval.examples)?;
+        let steered = steer(&decoders.tsl)?;
+        let random_init = drift(&decoders.random_init, cfg.eval.examples)?;
+        let random_steered = steer(&decoders.random_init)?;
+        let (direct, direct_steered) = match &decoders.direct {
+            Some(direct) => (Some(drift(direct, 0)?), steer(direct)?),
+            None => (None, None),
         };
         let steering = match (steered, random_steered) {
             (Some(tsl), Some(random_init)) => Some(SteeringEvals { tsl, random_init, direct: direct_steered }),

@@ -4,11 +4,12 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use tsl_arm_task::cases::CaseExample;
 use tsl_models::EpochLosses;
 use tsl_pipeline::settings::Loaded;
 
 use crate::config::{Arms, Config};
-use crate::drift::{DriftReport, PoseExample};
+use crate::drift::DriftReport;
 use crate::records::{Context, DecoderEval, Run, StudentEval, TransferExtras, TransferRecord, VaeRecord};
 use crate::summary::{PoseErrors, PoseStats, StudentSummary, Summary, TeacherSummary, Timings};
 
@@ -32,11 +33,10 @@ fn drift(run: &Run, scale: f64, n: usize) -> DriftReport {
         unreachable_starts: 1,
         still_position_m: (0..n).map(|i| 0.05 + scale * i as f64 / n as f64).collect(),
         still_orientation_rad: vec![0.02; n],
-        examples: vec![PoseExample {
+        examples: vec![CaseExample {
             teacher: vec![t.ready.clone(), nudged(&t.ready)],
             student: vec![s.ready.clone(), nudged(&s.ready)],
             code: vec![0.5, -1.0],
-            position_m: 0.012,
         }],
     }
 }

@@ -5,8 +5,9 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::Result;
-use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
-use tsl_pipeline::require;
+use tsl_arm_task::Trial;
+use tsl_arm_task::vae::load_student_decoders;
+use tsl_models::DenseMlp;
 
 use super::seconds;
 use super::transfer::{load_teacher, tabletop_transfer};
@@ -24,36 +25,24 @@ fn evaluate(
     keep: usize,
 ) -> Result<DecoderEval> {
     let (ctx, cfg) = (&run.ctx, run.ctx.settings());
-    let drift = evaluate_drift(task, teacher, student, cfg.eval.samples, cfg.eval.steps, ctx.seed_for("eval"), keep)?;
+    let trial = |seed| Trial { pair: task, teacher, student, seed };
+    let drift = evaluate_drift(&trial(ctx.seed_for("eval")), (cfg.eval.samples, cfg.eval.steps), keep)?;
     let steering = cfg
         .steering
         .as_ref()
-        .map(|s| evaluate_steering(task, teacher, student, &s.hand, s.samples, s.steps, ctx.seed_for("steering")))
+        .map(|s| evaluate_steering(&trial(ctx.seed_for("steering")), &s.hand, (s.samples, s.steps)))
         .transpose()?;
     Ok(DecoderEval { drift, steering })
 }
 
 fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<StudentEval> {
     let ctx = &run.ctx;
-    let device = ctx.device()?;
     let task = tabletop_transfer(run, name)?;
-    let body = task.student.body();
-    let expect = Expectation { task: Some(&ctx.settings().task), robot: Some(name), links: Some(&body) };
-    let path = ctx.dir.student(name);
-    require(&path, &format!("transfer --student {name}"))?;
-    let (decoder, _) = load_decoder(&path, &expect, &device)?;
+    let decoders = load_student_decoders(ctx, &task.student, &ctx.device()?)?;
     let examples = ctx.settings().eval.examples;
-    let tsl = evaluate(run, &task, teacher, &DenseMlp::from_mlp(decoder.mlp()), examples)?;
-    let seed = ctx.seed_for(&format!("random init {name}"));
-    let random = tsl_models::seeded(&device, seed, |device| Decoder::new(&decoder.shape(), device));
-    let random_init = evaluate(run, &task, teacher, &DenseMlp::from_mlp(random.mlp()), examples)?;
-    let direct_path = ctx.dir.direct(name);
-    let direct = if direct_path.exists() {
-        let (direct, _) = load_decoder(&direct_path, &expect, &device)?;
-        Some(evaluate(run, &task, teacher, &DenseMlp::from_mlp(direct.mlp()), 0)?)
-    } else {
-        None
-    };
+    let tsl = evaluate(run, &task, teacher, &decoders.tsl, examples)?;
+    let random_init = evaluate(run, &task, teacher, &decoders.random_init, examples)?;
+    let direct = decoders.direct.map(|direct| evaluate(run, &task, teacher, &direct, 0)).transpose()?;
     Ok(StudentEval { name: name.to_string(), tsl, random_init, direct })
 }
 
