@@ -20,8 +20,8 @@ use anyhow::Result;
 use burn::tensor::Device;
 use serde::Serialize;
 use tsl_models::{
-    CvaeShape, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, StepClock, VaeTrainingConfig, matrix,
-    train_vae,
+    CvaeShape, DenseMlp, DeviceKind, Mlp, MlpShape, OptimConfig, PairData, StepClock, VaeFit, VaeTrainingConfig,
+    matrix, train_vae,
 };
 
 #[derive(Debug, Clone, Serialize)]
@@ -92,7 +92,12 @@ fn cvae_step(ad: &Device, rng: &mut tsl_rng::Rng, optim: &OptimConfig, steps: us
     let vae_cfg =
         VaeTrainingConfig { epochs: WARMUP + steps, batch, kl_weight: 0.1, latent_dim: 2, optim: optim.clone() };
     let mut clock = StepClock::default();
-    train_vae(&data, &CvaeShape::paper(5, 5, 2), &vae_cfg, ad, 1, "bench cvae", &mut clock)?;
+    train_vae(
+        &data,
+        &CvaeShape::paper(5, 5, 2),
+        VaeFit { config: &vae_cfg, device: ad, seed: 1, label: "bench cvae" },
+        &mut clock,
+    )?;
     Ok(median_step_ms(&clock, WARMUP))
 }
 

@@ -9,8 +9,8 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, DenseMlp, Expectation, PairData, load_decoder,
-    save_checkpoint, to_vec, train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, DenseMlp, Expectation, PairData, VaeFit,
+    load_decoder, save_checkpoint, to_vec, train_vae,
 };
 use tsl_pipeline::{Context, require, seconds};
 
@@ -34,7 +34,12 @@ fn fit_vae<C: ArmSettings>(
     let pairs = PairData { states: &data.states, actions: &data.actions, state_dim: n, action_dim: n };
     let label = format!("{trained_by} {}", arm.name());
     let seed = ctx.seed_for(&label);
-    let (vae, epochs) = train_vae(&pairs, &shape, &training, &device, seed, &label, &mut ctx.bars.clone())?;
+    let (vae, epochs) = train_vae(
+        &pairs,
+        &shape,
+        VaeFit { config: &training, device: &device, seed, label: &label },
+        &mut ctx.bars.clone(),
+    )?;
     let seconds = seconds(start);
     let meta = CheckpointMeta {
         task: cfg.task().to_string(),

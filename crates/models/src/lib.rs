@@ -58,7 +58,7 @@ pub use tensors::{gather_rows, matrix, to_rows, to_vec};
 pub use train::{
     OptimConfig, Parts, Printed, Progress, Silent, StepClock, StepRecord, Trainer, fit, fit_with_gradients,
 };
-pub use vae_training::{EpochLosses, PairData, VaeTrainingConfig, train_labelled_decoder, train_vae};
+pub use vae_training::{EpochLosses, PairData, VaeFit, VaeTrainingConfig, train_labelled_decoder, train_vae};
 
 #[cfg(test)]
 mod tests;

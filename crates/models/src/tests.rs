@@ -245,8 +245,14 @@ fn labelled_decoder_learns_to_follow_its_code() {
     };
     let optim = OptimConfig { lr: 1e-2, weight_decay: 0.0, lr_final_ratio: 1.0, grad_clip_norm: None, threads: 1 };
     let config = VaeTrainingConfig { epochs: 60, batch: 256, kl_weight: 0.0, latent_dim: 1, optim };
-    let (decoder, losses) =
-        train_labelled_decoder(&data, &codes, 0.05, &shape, &config, &device, 1, "labelled", &mut Silent).unwrap();
+    let (decoder, losses) = train_labelled_decoder(
+        &data,
+        (&codes, 0.05),
+        &shape,
+        VaeFit { config: &config, device: &device, seed: 1, label: "labelled" },
+        &mut Silent,
+    )
+    .unwrap();
     let (first, last) = (losses.reconstruction[0], *losses.reconstruction.last().unwrap());
     assert!(last < 0.2 * first && last < 0.06, "reconstruction {first} -> {last}");
     // The fixed posterior N(z, 0.05^2) has a KL that depends on the codes only.
@@ -259,7 +265,16 @@ fn labelled_decoder_learns_to_follow_its_code() {
     let out = dense.forward(&[-1.0, 0.2, 1.0, 0.2]);
     assert!((out[1] - out[0] - 1.0).abs() < 0.15, "{out:?}");
     // Codes of the wrong length are refused.
-    assert!(train_labelled_decoder(&data, &codes[1..], 0.05, &shape, &config, &device, 1, "x", &mut Silent).is_err());
+    assert!(
+        train_labelled_decoder(
+            &data,
+            (&codes[1..], 0.05),
+            &shape,
+            VaeFit { config: &config, device: &device, seed: 1, label: "x" },
+            &mut Silent
+        )
+        .is_err()
+    );
 }
 
 /// A step on two threads (two halves of the batch on forked graphs) moves the weights as one

@@ -56,23 +56,30 @@ impl PairData<'_> {
     }
 }
 
-/// Trains a fresh VAE of `shape` on `data`; `device` must have autodiff. The batch is capped at
-/// the dataset size; each epoch visits every full batch of a fresh shuffle once.
+/// How a VAE is fitted: its settings, the device (with autodiff), the seed of its weights and
+/// batches, and the label of its progress bar and errors.
+#[derive(Debug, Clone, Copy)]
+pub struct VaeFit<'a> {
+    pub config: &'a VaeTrainingConfig,
+    pub device: &'a Device,
+    pub seed: u64,
+    pub label: &'a str,
+}
+
+/// Trains a fresh VAE of `shape` on `data`. The batch is capped at the dataset size; each epoch
+/// visits every full batch of a fresh shuffle once.
 pub fn train_vae(
     data: &PairData,
     shape: &CvaeShape,
-    config: &VaeTrainingConfig,
-    device: &Device,
-    seed: u64,
-    label: &str,
+    fit: VaeFit<'_>,
     progress: &mut dyn Progress,
 ) -> Result<(ConditionalVae, EpochLosses), ModelError> {
-    let model = crate::seeded(device, seed, |device| ConditionalVae::new(shape, device));
+    let model = crate::seeded(fit.device, fit.seed, |device| ConditionalVae::new(shape, device));
     let step = |vae: &ConditionalVae, s: Tensor<2>, a: Tensor<2>, _rows: &[usize], noise: Tensor<2>| {
         let out = vae.forward(s, a.clone(), noise);
-        vae_loss(&out, a, config.kl_weight)
+        vae_loss(&out, a, fit.config.kl_weight)
     };
-    fit_pairs(model, data, shape.latent_dim, config, device, seed, label, step, progress)
+    fit_pairs(model, data, shape.latent_dim, fit, step, progress)
 }
 
 /// A decoder whose code is given rather than inferred (a supervised latent): row `i` of `data`
@@ -81,19 +88,14 @@ pub fn train_vae(
 /// (the smoothing noise makes nearby codes mean nearby behaviour). The loss is Eq. 1 with the
 /// fixed posterior N(code, code_std^2): its KL term does not depend on the weights and is kept for
 /// the loss curves only. `shape` gives the decoder's widths (its encoder widths are unused).
-#[allow(clippy::too_many_arguments)]
 pub fn train_labelled_decoder(
     data: &PairData,
-    codes: &[f32],
-    code_std: f64,
+    (codes, code_std): (&[f32], f64),
     shape: &CvaeShape,
-    config: &VaeTrainingConfig,
-    device: &Device,
-    seed: u64,
-    label: &str,
+    fit: VaeFit<'_>,
     progress: &mut dyn Progress,
 ) -> Result<(Decoder, EpochLosses), ModelError> {
-    let latent = shape.latent_dim;
+    let (latent, label, device) = (shape.latent_dim, fit.label, fit.device);
     if codes.len() != data.len() * latent {
         return Err(ModelError::Tensor(format!(
             "{label}: {} codes for {} rows of a {latent}-D code",
@@ -104,31 +106,28 @@ pub fn train_labelled_decoder(
     if !(code_std > 0.0 && code_std.is_finite()) {
         return Err(ModelError::Tensor(format!("{label}: the code noise must be > 0, got {code_std}")));
     }
-    let model = crate::seeded(device, seed, |device| Decoder::new(&shape.decoder_shape(), device));
+    let model = crate::seeded(device, fit.seed, |device| Decoder::new(&shape.decoder_shape(), device));
     let log_std = code_std.ln();
     let step = |decoder: &Decoder, s: Tensor<2>, a: Tensor<2>, rows: &[usize], noise: Tensor<2>| {
         let mean = matrix(gather_rows(codes, latent, rows), rows.len(), latent, device);
         let z = mean.clone() + noise.mul_scalar(code_std);
         let out = CvaeOutput { action: decoder.forward(z, s), log_std: mean.zeros_like().add_scalar(log_std), mean };
-        vae_loss(&out, a, config.kl_weight)
+        vae_loss(&out, a, fit.config.kl_weight)
     };
-    fit_pairs(model, data, latent, config, device, seed, label, step, progress)
+    fit_pairs(model, data, latent, fit, step, progress)
 }
 
 /// The one loop over (state, action) batches both VAE trainings run in [`fit`]: `step` gives the
 /// loss of a batch (its states, actions, row indices and N(0, I) noise for the code).
-#[allow(clippy::too_many_arguments)]
 fn fit_pairs<M: burn::module::Module + Sync>(
     model: M,
     data: &PairData,
     latent: usize,
-    config: &VaeTrainingConfig,
-    device: &Device,
-    seed: u64,
-    label: &str,
+    run: VaeFit<'_>,
     step: impl Fn(&M, Tensor<2>, Tensor<2>, &[usize], Tensor<2>) -> VaeLoss + Sync,
     progress: &mut dyn Progress,
 ) -> Result<(M, EpochLosses), ModelError> {
+    let VaeFit { config, device, seed, label } = run;
     let n = data.len();
     let batch = config.batch.min(n).max(1);
     let per_epoch = (n / batch).max(1);

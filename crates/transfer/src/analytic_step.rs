@@ -34,19 +34,20 @@ pub trait AnalyticLoss: Sync {
     /// loss's parts).
     fn part_names(&self) -> Vec<&'static str>;
 
-    /// For `rows` pairs, with row-major inputs: the student's start states `[rows, state_dim]`,
-    /// the teacher's path at steps 0 and 1 `[rows, 2 * path_width]` and the student's actions
-    /// `[rows, action_dim]`. Returns the sums over the rows of each row's loss and of each part
-    /// (each part is a mean over the batch of a per-row value), and writes the gradient of the
+    /// For the pairs of `step`, returns the sums over them of each pair's loss and of each part
+    /// (each part is a mean over the batch of a per-pair value), and writes the gradient of the
     /// summed loss with respect to each action into `action_grad` (`[rows, action_dim]`).
-    fn sums(
-        &self,
-        start: &[f32],
-        path: &[f32],
-        action: &[f32],
-        alpha_task: f64,
-        action_grad: &mut [f32],
-    ) -> (f64, Vec<f64>);
+    fn sums(&self, step: StepRows<'_>, alpha_task: f64, action_grad: &mut [f32]) -> (f64, Vec<f64>);
+}
+
+/// One step's inputs for `rows` pairs, row-major: the student's start states
+/// `[rows, state_dim]`, the teacher's path at steps 0 and 1 `[rows, 2 * path_width]` and the
+/// student's actions `[rows, action_dim]`.
+#[derive(Debug, Clone, Copy)]
+pub struct StepRows<'a> {
+    pub start: &'a [f32],
+    pub path: &'a [f32],
+    pub action: &'a [f32],
 }
 
 /// The loss values and parameter gradients of one step on the pairs `rows` of `pool`: the mean
@@ -104,7 +105,8 @@ fn part_gradients(
     }
     let trace = dense.forward_trace(input);
     let mut action_grad = vec![0.0f32; trace.output().len()];
-    let (total, sums) = loss.sums(&start, &path, trace.output(), alpha_task, &mut action_grad);
+    let step = StepRows { start: &start, path: &path, action: trace.output() };
+    let (total, sums) = loss.sums(step, alpha_task, &mut action_grad);
     action_grad.iter_mut().for_each(|g| *g *= scale);
     (total, sums, dense.backward(&trace, &action_grad))
 }

@@ -34,7 +34,7 @@ mod task;
 pub mod testing;
 mod tsl_loss;
 
-pub use analytic_step::{AnalyticLoss, GradientKind};
+pub use analytic_step::{AnalyticLoss, GradientKind, StepRows};
 pub use eval_settings::{DirectConfig, EvalConfig, SteeringEval};
 pub use hand::HandConfig;
 pub use motion::{JointMotion, JointStep};

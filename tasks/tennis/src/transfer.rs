@@ -20,7 +20,7 @@ use tsl_models::StepLoss;
 use tsl_rng::Rng;
 use tsl_transfer::{AnalyticLoss, JointMotion, StartPool, TransferError, TransferTask, effector_distance};
 
-use ball::{BallPhysics, BallTerms, STRIKE_WIDTH, ball_loss, strike_terms};
+use ball::{BallPhysics, BallTerms, Bat, STRIKE_WIDTH, ball_loss, strike_terms};
 use loss::{TennisWeights, action_magnitude_gap, tennis_loss, wrapped_angle_distance};
 use pairs::{TeacherVisits, build_pairs};
 
@@ -307,7 +307,7 @@ impl TransferTask for TennisTransfer {
             // The step's joint speed (rad/s): the executed action times the limit.
             let speed = self.student_motion.action_scale() / self.student_motion.dt();
             let qdot = self.weights.clamp_gradient.clamp(a).mul_scalar(speed);
-            strike_terms(fk, self.ball, &self.student, q, qdot, column(columns))
+            strike_terms(Bat { fk, physics: self.ball, arm: &self.student }, q, qdot, column(columns))
         });
         TennisTerms {
             position: effector_distance(point, column(PATH_POINT)),

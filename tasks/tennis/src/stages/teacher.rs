@@ -12,7 +12,8 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, CvaeShape, PairData, save_checkpoint, to_vec, train_labelled_decoder, train_vae,
+    Architecture, CheckpointMeta, CvaeShape, PairData, VaeFit, save_checkpoint, to_vec, train_labelled_decoder,
+    train_vae,
 };
 use tsl_rng::Rng;
 
@@ -106,9 +107,10 @@ fn train_tennis_teacher(ctx: &Context, name: &str, kind: &TeacherKind) -> Result
     };
     let path = ctx.dir.tennis_teacher(name);
     let mut bars = ctx.bars.clone();
+    let fit = VaeFit { config: &training, device: &device, seed, label: &label };
     let (epochs, latent_batch, aim_scale, seconds) = match kind.latent {
         LatentSource::Encoder => {
-            let (vae, epochs) = train_vae(&pairs, &shape, &training, &device, seed, &label, &mut bars)?;
+            let (vae, epochs) = train_vae(&pairs, &shape, fit, &mut bars)?;
             let seconds = seconds(start);
             let vae = vae.valid();
             let (s, a) = pairs.gather(&batch, &ctx.device()?);
@@ -121,8 +123,7 @@ fn train_tennis_teacher(ctx: &Context, name: &str, kind: &TeacherKind) -> Result
             let codes: Vec<f32> =
                 data.impacts.iter().map(|&h| ((f64::from(h) - scale.mean) / scale.std) as f32).collect();
             let code_std = kind.code_std.expect("validated: an aim teacher has code_std");
-            let (decoder, epochs) =
-                train_labelled_decoder(&pairs, &codes, code_std, &shape, &training, &device, seed, &label, &mut bars)?;
+            let (decoder, epochs) = train_labelled_decoder(&pairs, (&codes, code_std), &shape, fit, &mut bars)?;
             let seconds = seconds(start);
             meta.architecture = Architecture::Decoder(decoder.shape());
             save_checkpoint(&decoder.valid(), &path, meta)?;

@@ -86,14 +86,7 @@ impl BallTerms {
 /// zeros when the batch holds none). The terms are 0 on every other row and [`ball_loss`]
 /// averages over the strikes, so the loss is the whole batch's; strikes are a few percent of a
 /// batch, and a Tennis step takes 0.88x its time on all 4096 rows (docs/method.md, "Speed").
-pub(crate) fn strike_terms(
-    fk: &TensorChain,
-    physics: BallPhysics,
-    arm: &Arm,
-    q: Tensor<2>,
-    qdot: Tensor<2>,
-    columns: Tensor<2>,
-) -> BallTerms {
+pub(crate) fn strike_terms(bat: Bat<'_>, q: Tensor<2>, qdot: Tensor<2>, columns: Tensor<2>) -> BallTerms {
     let batch = columns.dims()[0];
     let flags = tsl_models::to_vec(columns.clone().slice([0..batch, 0..1]));
     let rows: Vec<i32> = (0..batch).filter(|&i| flags[i] > 0.5).map(|i| i as i32).collect();
@@ -103,20 +96,21 @@ pub(crate) fn strike_terms(
     let count = rows.len();
     let rows: Tensor<1, Int> = Tensor::from_ints(TensorData::new(rows, [count]), &columns.device());
     let pick = |t: Tensor<2>| t.select(0, rows.clone());
-    ball_terms(fk, physics, arm, pick(q), pick(qdot), pick(columns))
+    ball_terms(bat, pick(q), pick(qdot), pick(columns))
+}
+
+/// The student's bat as the ball terms read it: its arm, the arm's batched FK and the contact law.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Bat<'a> {
+    pub fk: &'a TensorChain,
+    pub physics: BallPhysics,
+    pub arm: &'a Arm,
 }
 
 /// The student's bat against the teacher's strikes `columns` (`[batch, STRIKE_WIDTH]`), from its
-/// joints `q` after the step and its joint speeds `qdot` over it (`[batch, n]`, rad/s); `fk` is
-/// `arm`'s.
-pub(crate) fn ball_terms(
-    fk: &TensorChain,
-    physics: BallPhysics,
-    arm: &Arm,
-    q: Tensor<2>,
-    qdot: Tensor<2>,
-    columns: Tensor<2>,
-) -> BallTerms {
+/// joints `q` after the step and its joint speeds `qdot` over it (`[batch, n]`, rad/s).
+pub(crate) fn ball_terms(bat: Bat<'_>, q: Tensor<2>, qdot: Tensor<2>, columns: Tensor<2>) -> BallTerms {
+    let Bat { fk, physics, arm } = bat;
     let (batch, n) = (q.dims()[0], fk.dof());
     let column = |range: std::ops::Range<usize>| columns.clone().slice([0..batch, range]);
     let strikes = column(0..1);
@@ -225,7 +219,7 @@ mod tests {
         let mut rows: Vec<_> = strikes.iter().map(|(q, qd, s)| (q.clone(), qd.clone(), Some(*s))).collect();
         rows.push((vec![0.3; 4], vec![4.0; 4], None));
         let (q, qdot, columns) = tensors(&rows, &device());
-        let terms = ball_terms(&fk, BallPhysics::default(), &teacher, q, qdot, columns);
+        let terms = ball_terms(Bat { fk: &fk, physics: BallPhysics::default(), arm: &teacher }, q, qdot, columns);
         let (contact, velocity) = (to_vec(terms.contact), to_vec(terms.velocity));
         for (k, (_, _, s)) in strikes.iter().enumerate() {
             let speed = s.ball_out[0].hypot(s.ball_out[1]);
@@ -254,9 +248,19 @@ mod tests {
             let (q, qdot, columns) = tensors(&rows, &autodiff);
             let (q, qdot) = (q.require_grad(), qdot.require_grad());
             let terms = if whole {
-                ball_terms(&fk, BallPhysics::default(), &student, q.clone(), qdot.clone(), columns)
+                ball_terms(
+                    Bat { fk: &fk, physics: BallPhysics::default(), arm: &student },
+                    q.clone(),
+                    qdot.clone(),
+                    columns,
+                )
             } else {
-                strike_terms(&fk, BallPhysics::default(), &student, q.clone(), qdot.clone(), columns)
+                strike_terms(
+                    Bat { fk: &fk, physics: BallPhysics::default(), arm: &student },
+                    q.clone(),
+                    qdot.clone(),
+                    columns,
+                )
             };
             let rows_used = terms.strikes.dims()[0];
             let (contact, velocity) = ball_loss(&[terms]);
@@ -274,7 +278,7 @@ mod tests {
         assert!(whole.3.iter().any(|g| g.abs() > 1e-4), "the speeds get a gradient");
         // A batch without a strike: no rows, a zero loss.
         let (q, qdot, columns) = tensors(&[(vec![0.3; 3], vec![4.0; 3], None)], &autodiff);
-        let none = strike_terms(&fk, BallPhysics::default(), &student, q, qdot, columns);
+        let none = strike_terms(Bat { fk: &fk, physics: BallPhysics::default(), arm: &student }, q, qdot, columns);
         let (contact, velocity) = ball_loss(&[none]);
         assert_eq!((to_vec(contact)[0], to_vec(velocity)[0]), (0.0, 0.0));
     }
@@ -295,7 +299,7 @@ mod tests {
             })
             .collect();
         let loss = |q: Tensor<2>, qdot: Tensor<2>, columns: Tensor<2>| {
-            let terms = ball_terms(&fk, BallPhysics::default(), &student, q, qdot, columns);
+            let terms = ball_terms(Bat { fk: &fk, physics: BallPhysics::default(), arm: &student }, q, qdot, columns);
             terms.contact.mul_scalar(3.0) + terms.velocity
         };
         let (q, qdot, columns) = tensors(&rows, &autodiff);

@@ -15,8 +15,8 @@
 //! The same formulas as the tensor loss of `tennis.rs` and `tsl_loss.rs` (tested against its
 //! autodiff and against finite differences), in f64 per pair.
 
-use tsl_transfer::AnalyticLoss;
 use tsl_transfer::TransferTask;
+use tsl_transfer::{AnalyticLoss, StepRows};
 
 use crate::transfer::loss::{ClampGradient, GapTerm};
 use crate::transfer::{BatPoint, PATH_ACTION, PATH_ORIENTATION, PATH_POINT, PATH_WIDTH, TennisTransfer, parts};
@@ -113,14 +113,8 @@ impl AnalyticLoss for TennisTransfer {
         ]
     }
 
-    fn sums(
-        &self,
-        start: &[f32],
-        path: &[f32],
-        action: &[f32],
-        alpha_task: f64,
-        action_grad: &mut [f32],
-    ) -> (f64, Vec<f64>) {
+    fn sums(&self, step: StepRows<'_>, alpha_task: f64, action_grad: &mut [f32]) -> (f64, Vec<f64>) {
+        let StepRows { start, path, action } = step;
         let (n, ns, width) = (self.student.dof(), self.student_state_dim(), self.path_width());
         let rows = start.len() / ns;
         assert_eq!(action.len(), rows * n, "one action per joint and pair");

@@ -7,7 +7,7 @@ use burn::tensor::Device;
 use tsl_envs::Arm;
 use tsl_models::{Silent, matrix, to_vec};
 use tsl_rng::Rng;
-use tsl_transfer::{GradientKind, train_student};
+use tsl_transfer::{GradientKind, StepRows, train_student};
 
 use super::*;
 use crate::transfer::PATH_WIDTH;
@@ -100,7 +100,8 @@ fn the_analytic_loss_is_the_tensor_loss() {
         let alpha = 2.0;
         let (values, grad) = tensor_loss(&task, &device, &rows, alpha);
         let mut analytic_grad = vec![0.0f32; rows.2.len()];
-        let (total, sums) = task.sums(&rows.0, &rows.1, &rows.2, alpha, &mut analytic_grad);
+        let (total, sums) =
+            task.sums(StepRows { start: &rows.0, path: &rows.1, action: &rows.2 }, alpha, &mut analytic_grad);
         let count = 64.0;
         let ours: Vec<f64> = std::iter::once(total / count).chain(sums.iter().map(|s| s / count)).collect();
         assert_eq!(ours.len(), values.len(), "{name}");
@@ -123,8 +124,9 @@ fn the_analytic_gradient_matches_finite_differences() {
         // Keep the differences off the clamp's corners.
         action.iter_mut().filter(|a| (a.abs() - 1.0).abs() < 2e-3).for_each(|a| *a *= 0.9);
         let mut grad = vec![0.0f32; action.len()];
-        task.sums(&start, &path, &action, 2.0, &mut grad);
-        let eval = |a: &[f32]| task.sums(&start, &path, a, 2.0, &mut vec![0.0; a.len()]).0;
+        task.sums(StepRows { start: &start, path: &path, action: &action }, 2.0, &mut grad);
+        let eval =
+            |a: &[f32]| task.sums(StepRows { start: &start, path: &path, action: a }, 2.0, &mut vec![0.0; a.len()]).0;
         let h = 1e-3f32;
         let straight = task.weights.clamp_gradient == ClampGradient::StraightThrough;
         for j in 0..action.len() {
