@@ -130,3 +130,48 @@ pub fn expert_dataset<A: ArmBody, E>(
     };
     Ok(Dataset { meta, states, actions })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point walked at the walk's velocities stays in the sector (each step reflects before it
+    /// would leave), moves at `speed`, and mixes radial and tangential motion.
+    #[test]
+    fn the_walk_reflects_at_the_sectors_border_and_keeps_its_speed() {
+        let sector = Sector { inner_radius: 0.5, outer_radius: 0.8, angle_min: 0.0, angle_max: 1.5 };
+        let walk = SegmentWalk { segment_steps: [10, 40], pure_fraction: 0.5 };
+        let (speed, dt) = (0.3, 0.05);
+        let mut rng = Rng::seed_from(3);
+        let (mut radial, mut tangential) = (0.0f64, 0.0f64);
+        for start in 0..20 {
+            let angle = 0.07 * start as f64 + 0.05;
+            let mut p = [0.65 * angle.cos(), 0.65 * angle.sin()];
+            let mut state = WalkState::default();
+            for _ in 0..400 {
+                let v = walk.velocity(&mut state, &sector, (p, speed, dt), &mut rng);
+                assert!((v[0].hypot(v[1]) - speed).abs() < 1e-12, "speed {v:?}");
+                let r = p[0].hypot(p[1]);
+                radial += ((v[0] * p[0] + v[1] * p[1]) / r).abs();
+                tangential += ((v[1] * p[0] - v[0] * p[1]) / r).abs();
+                p = [p[0] + dt * v[0], p[1] + dt * v[1]];
+                let (r, a) = (p[0].hypot(p[1]), p[1].atan2(p[0]));
+                // One step may overshoot a border by its curvature only, far below a step.
+                let slack = 1e-3;
+                assert!((sector.inner_radius - slack..=sector.outer_radius + slack).contains(&r), "r {r}");
+                assert!((sector.angle_min - slack..=sector.angle_max + slack).contains(&a), "angle {a}");
+            }
+        }
+        assert!(radial > 0.2 * tangential && tangential > 0.2 * radial, "radial {radial}, tangential {tangential}");
+    }
+
+    #[test]
+    fn a_walk_with_empty_segments_or_a_share_outside_0_1_is_refused() {
+        let walk = |segment_steps, pure_fraction| SegmentWalk { segment_steps, pure_fraction };
+        assert!(validate_walk(walk([10, 40], 0.5), 1, 1).is_ok());
+        assert!(validate_walk(walk([0, 40], 0.5), 1, 1).unwrap_err().contains("segment_steps"));
+        assert!(validate_walk(walk([41, 40], 0.5), 1, 1).unwrap_err().contains("segment_steps"));
+        assert!(validate_walk(walk([10, 40], 1.5), 1, 1).unwrap_err().contains("pure_fraction"));
+        assert!(validate_walk(walk([10, 40], 0.5), 0, 1).unwrap_err().contains("trajectories"));
+    }
+}
