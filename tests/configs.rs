@@ -118,7 +118,8 @@ fn broken_hand_tables_of_a_tennis_config_are_refused_naming_the_field() {
 }
 
 /// The ball terms refuse a negative weight, the analytic gradient (which does not cover them) and
-/// reattached own-state labels (whose teacher paths have no recorded strikes).
+/// reattached own-state labels (whose teacher paths have no recorded strikes); Eq. 13's weights
+/// and the pairs' noise are checked by the config itself.
 #[test]
 fn broken_ball_terms_are_refused_naming_the_field() {
     let weights = "ball_velocity = 0.1\n";
@@ -128,6 +129,8 @@ fn broken_ball_terms_are_refused_naming_the_field() {
             (weights, "ball_velocity = -0.1\n", "[loss] `ball_contact`, `ball_velocity`"),
             ("horizon = 2\n", "horizon = 1\ngradient = \"analytic\"\n", "gradient = \"autodiff\""),
             ("max_gap = 0.1\n", "max_gap = 0.1\nlabel = \"reattached\"\n", "label = \"recorded\""),
+            ("[loss]\nposition = 1.0", "[loss]\nposition = -1.0", "[loss]: the term weights"),
+            ("posture_noise = 0.1", "posture_noise = -0.1", "[pool.pairs]: posture_noise"),
         ],
     );
 }

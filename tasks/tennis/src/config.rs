@@ -3,6 +3,9 @@
 //! assistive games that judge them. The keys a Circle run has too (`[teacher_training]`,
 //! `[eval]`) mean the same here.
 
+pub mod coachgan;
+pub mod loss;
+pub mod players;
 pub mod students;
 
 use std::collections::BTreeMap;
@@ -16,10 +19,9 @@ use tsl_pipeline::settings::{RunHeader, RunSettings};
 use tsl_ppo::PpoConfig;
 use tsl_transfer::TransferConfig;
 
-use crate::assistive::hand_players::{HandKind, HandPlayersConfig};
-use crate::assistive::scripted_players::{LookaheadConfig, PlayerConfig, TremorConfig};
 use crate::env::{TennisConfig, TennisEnv};
-use crate::transfer::loss::TennisWeights;
+use loss::TennisWeights;
+use players::{HandKind, HandPlayersConfig, LookaheadConfig, PlayerConfig, TremorConfig};
 use students::{OwnStates, TennisPool, TennisStudent};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -55,7 +57,7 @@ pub struct TennisRun {
     pub students: BTreeMap<String, TennisStudent>,
     /// `[coachgan]`: the CoachGAN baseline of `tsl coachgan` (the paper's Sect. 3).
     #[serde(default)]
-    pub coachgan: Option<crate::coachgan::CoachGanConfig>,
+    pub coachgan: Option<coachgan::CoachGanConfig>,
     /// `[boost]` (beyond the paper): PPO on the students from their TSL decoders, against PPO
     /// from scratch (`tsl boost`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -12,14 +12,17 @@
 //!   distance, and the gap between the magnitudes of the executed (clamped) actions.
 //! - Start pairs: from states the teacher visited while playing, see [`TeacherVisits`].
 
+use anyhow::{Result, bail};
 use burn::tensor::{Device, Tensor};
-use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
-use tsl_kinematics::TensorChain;
+use tsl_kinematics::{PlanarChain, TensorChain};
 use tsl_models::StepLoss;
 use tsl_rng::Rng;
 use tsl_transfer::{AnalyticLoss, JointMotion, StartPool, TransferError, TransferTask, effector_distance};
 
+use crate::config::TennisRun;
+pub use crate::config::loss::{BatPoint, TennisPairConfig};
+use crate::env::TennisEnv;
 use ball::{BallPhysics, BallTerms, Bat, STRIKE_WIDTH, ball_loss, strike_terms};
 use loss::{TennisWeights, action_magnitude_gap, tennis_loss, wrapped_angle_distance};
 use pairs::{TeacherVisits, build_pairs};
@@ -56,24 +59,6 @@ pub mod parts {
     /// With the ball terms on (`transfer/ball.rs`): their means over the teacher's strikes.
     pub const BALL_CONTACT: &str = "ball_contact";
     pub const BALL_VELOCITY: &str = "ball_velocity";
-}
-
-/// The point of each arm's bat that the position term of Eq. 13 matches; the orientation term
-/// matches the bats' angles, so with the point matched the bats lie on one line from it.
-///
-/// Where the bats differ in length the choice decides which part of the teacher's bat the
-/// student's covers. An expert may strike the ball well back from its bat's tip, beyond the whole
-/// length of a shorter student's bat held tip to tip; then the wrists matched let the student's
-/// bat cover the teacher's strikes. The measurements: docs/method.md, "Tennis: the students, the
-/// transfer of Eq. 13" (design 4, the bats' inner ends matched).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BatPoint {
-    /// The bat's far end, the arm's effector (the paper's).
-    #[default]
-    Tip,
-    /// The bat's inner end, its last joint: the student's bat lies over the teacher's from there.
-    Wrist,
 }
 
 impl BatPoint {
@@ -116,52 +101,49 @@ pub struct TennisRobot {
     pub max_joint_speed: f64,
 }
 
-/// How start pairs are made from the teacher's visits.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TennisPairConfig {
-    /// Gaussian noise (rad) on the student's joints, pulled back onto the teacher's bat pose by IK
-    /// so that it survives only in the null space; used for students with more than 3 joints
-    /// (a 3-joint arm has no null space for a planar pose).
-    pub posture_noise: f64,
-    /// A pair counts as unreachable when the student's IK residual, in units of its length L
-    /// (the orientation error counting as L per radian), stays above this.
-    #[serde(default = "default_reach_tolerance")]
-    pub reach_tolerance: f64,
-    /// Standard deviation (m) of a random offset of the student's start pose from the teacher's
-    /// (0: pairs start together).
-    #[serde(default)]
-    pub pose_offset: f64,
-    /// Along runs of consecutive visits, the student's posture follows on from the previous
-    /// pair's (no posture noise then): the postures it reaches while following the teacher.
-    #[serde(default)]
-    pub track: bool,
-    /// The student's posture lies along the teacher's arm (see `shape_posture`), at the pairs
-    /// and at the ready pose, instead of its own IK posture.
-    #[serde(default)]
-    pub shape: bool,
-    /// The student's posture is the teacher's in one-to-one correspondence (see
-    /// `lead_posture`), at the pairs, at the ready pose and where a replayed student is put back:
-    /// a 5R's own joints then tell the 4R teacher's whole posture.
-    #[serde(default)]
-    pub lead: bool,
-}
+/// The Tennis robots and transfer tasks of a run's config.
+impl TennisRun {
+    /// The teacher as a Tennis robot.
+    pub fn teacher_robot(&self) -> Result<TennisRobot> {
+        let arm = Self::arm(&self.teacher.robot, &self.teacher.links, "teacher")?;
+        Ok(TennisRobot { arm, max_joint_speed: self.tennis.max_joint_speed })
+    }
 
-fn default_reach_tolerance() -> f64 {
-    1e-4
-}
+    /// Student `name` as a Tennis robot.
+    pub fn student_robot(&self, name: &str) -> Result<TennisRobot> {
+        let Some(s) = self.students.get(name) else {
+            let known: Vec<_> = self.students.keys().map(String::as_str).collect();
+            bail!("no student `{name}` in the config (it has: {})", known.join(", "));
+        };
+        let arm = Self::arm(name, &s.links, &format!("students.{name}"))?;
+        Ok(TennisRobot { arm, max_joint_speed: s.max_joint_speed })
+    }
 
-/// Pairs that start together at the student's IK posture, without noise.
-impl Default for TennisPairConfig {
-    fn default() -> Self {
-        Self {
-            posture_noise: 0.0,
-            reach_tolerance: default_reach_tolerance(),
-            pose_offset: 0.0,
-            track: false,
-            shape: false,
-            lead: false,
-        }
+    /// The TSL task (Eq. 13) from the teacher to student `name`.
+    pub fn transfer_task(&self, name: &str) -> Result<TennisTransfer> {
+        Ok(TennisTransfer::new(
+            self.teacher_robot()?,
+            self.student_robot(name)?,
+            self.tennis.dt,
+            self.student_loss(name),
+            self.pool.pairs.clone(),
+        )?
+        .with_ball_physics(BallPhysics { restitution: self.tennis.bat_restitution, radius: self.tennis.ball_radius }))
+    }
+
+    /// `num_envs` games of student `name`, cut at `max_steps`: the same task with the student's
+    /// joint-speed limit, its ready pose holding the bat as the teacher's ready pose does.
+    /// Returns the env and the IK residual of that pose (/ L).
+    pub fn student_env(&self, name: &str, num_envs: usize, max_steps: usize) -> Result<(TennisEnv, f64)> {
+        let robot = self.student_robot(name)?;
+        let (start, residual) = self.transfer_task(name)?.student_posture(&self.teacher_ready())?;
+        let mut task = self.tennis.clone();
+        task.max_steps = max_steps;
+        task.max_joint_speed = robot.max_joint_speed;
+        task.start_posture = start;
+        let chain = PlanarChain::new(robot.arm.chain.links().to_vec())?;
+        let env = TennisEnv::new(chain, task, num_envs).map_err(|e| anyhow::anyhow!("[students.{name}] {e}"))?;
+        Ok((env, residual))
     }
 }
 
@@ -209,13 +191,8 @@ impl TennisTransfer {
                 return bad(&format!("robot `{}`: max_joint_speed must be positive", r.arm.name));
             }
         }
-        let terms =
-            [weights.position, weights.orientation, weights.action, weights.ball_contact, weights.ball_velocity];
-        if !terms.iter().all(|w| *w >= 0.0 && w.is_finite()) {
-            return bad("the term weights must be finite and >= 0");
-        }
-        if !(pairs.posture_noise >= 0.0 && pairs.reach_tolerance > 0.0 && pairs.pose_offset >= 0.0) {
-            return bad("posture_noise and pose_offset must be >= 0 and reach_tolerance > 0");
+        if let Err(e) = weights.validate().and_then(|()| pairs.validate()) {
+            return bad(&e);
         }
         let motion = |r: &TennisRobot| JointMotion::Limited { dt, max_joint_speed: r.max_joint_speed };
         Ok(Self {

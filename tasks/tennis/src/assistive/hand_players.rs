@@ -14,66 +14,9 @@
 //! These hands are written apart from the training pool's hand model (`tsl_transfer::HandConfig`)
 //! so that the evaluation does not share the model the students were trained beside.
 
-use serde::{Deserialize, Serialize};
 use tsl_rng::Rng;
 
-/// `[eval.hands]` of a Tennis config: the range and pace of the hand players.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct HandPlayersConfig {
-    /// The codes a hand reaches, z units.
-    pub z_range: [f64; 2],
-    /// Slowest and fastest sweep, z units per second.
-    pub sweep_speed: [f64; 2],
-    /// Shortest and longest time a level (or a piece of `hands`) is held, s.
-    pub hold_s: [f64; 2],
-}
-
-impl Default for HandPlayersConfig {
-    fn default() -> Self {
-        Self { z_range: [-2.0, 2.0], sweep_speed: [0.25, 2.0], hold_s: [0.5, 4.0] }
-    }
-}
-
-impl HandPlayersConfig {
-    /// A description of the first thing wrong, naming the field.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
-    pub fn validate(&self) -> Result<(), String> {
-        let ordered = |[lo, hi]: [f64; 2]| lo.is_finite() && hi.is_finite() && lo <= hi;
-        if !(ordered(self.z_range) && self.z_range[0] < self.z_range[1]) {
-            return Err("z_range must be [lowest, highest] with lowest < highest".into());
-        }
-        if !(ordered(self.sweep_speed) && self.sweep_speed[0] > 0.0) {
-            return Err("sweep_speed must be [slowest, fastest] z units per second, both > 0".into());
-        }
-        if !(ordered(self.hold_s) && self.hold_s[0] > 0.0) {
-            return Err("hold_s must be [shortest, longest] seconds, both > 0".into());
-        }
-        Ok(())
-    }
-}
-
-/// Which hand.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HandKind {
-    Sweep,
-    Jumps,
-    Hold,
-    Hands,
-}
-
-impl HandKind {
-    pub const ALL: [HandKind; 4] = [Self::Sweep, Self::Jumps, Self::Hold, Self::Hands];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Sweep => "sweep",
-            Self::Jumps => "jumps",
-            Self::Hold => "hold",
-            Self::Hands => "hands",
-        }
-    }
-}
+pub use crate::config::players::{HandKind, HandPlayersConfig};
 
 /// One game's codes, `steps` of them, control period `dt` s.
 pub fn hand_codes(kind: HandKind, c: &HandPlayersConfig, steps: usize, dt: f64, rng: &mut Rng) -> Vec<f64> {

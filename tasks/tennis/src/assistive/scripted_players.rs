@@ -13,84 +13,16 @@
 //! - `sweep`, `jumps`, `hold`, `hands`: hands that move z as people do, whatever the aim
 //!   (`hand_players.rs`).
 
-use serde::{Deserialize, Serialize};
 use tsl_envs::StepOutput;
 use tsl_envs::VecEnv;
 use tsl_kinematics::PlanarChain;
 use tsl_rng::Rng;
 
 use crate::assistive::agent::DecoderAgent;
-use crate::assistive::hand_players::{HandKind, HandPlayersConfig, hand_codes};
+use crate::assistive::hand_players::hand_codes;
 use crate::assistive::z_curve::ZCurve;
+pub use crate::config::players::{HandKind, HandPlayersConfig, LookaheadConfig, PlayerConfig, TremorConfig};
 use crate::env::{TennisEnv, TennisState};
-
-/// The shaky hand of `tremor` (`[eval.tremor]` of a Tennis config).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TremorConfig {
-    /// Stationary standard deviation of the hand's offset from the aim, in z units.
-    pub std: f64,
-    /// Correlation of the offset from one step (20 ms) to the next.
-    pub rho: f64,
-}
-
-impl Default for TremorConfig {
-    fn default() -> Self {
-        Self { std: 0.4, rho: 0.95 }
-    }
-}
-
-/// The planner of `lookahead` (`[eval.lookahead]` of a Tennis config).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LookaheadConfig {
-    /// Candidate codes, evenly spaced over `[lo, hi]`.
-    pub z_range: [f64; 2],
-    pub candidates: usize,
-    /// Steps between two choices (the chosen z is held in between).
-    pub every: usize,
-    /// Steps each candidate is played forward.
-    pub horizon: usize,
-    pub drop_penalty: f64,
-    /// Weight and length scale (m) of the accuracy bonus of an impact.
-    pub accuracy: f64,
-    pub scale: f64,
-}
-
-impl Default for LookaheadConfig {
-    fn default() -> Self {
-        Self {
-            z_range: [-2.5, 2.5],
-            candidates: 11,
-            every: 5,
-            horizon: 30,
-            drop_penalty: -10.0,
-            accuracy: 0.5,
-            scale: 0.2,
-        }
-    }
-}
-
-/// Which player, with its settings.
-#[derive(Debug, Clone, PartialEq)]
-pub enum PlayerConfig {
-    Const,
-    Tremor(TremorConfig),
-    Lookahead(LookaheadConfig),
-    Hand(HandKind, HandPlayersConfig),
-}
-
-impl PlayerConfig {
-    /// The player's name in reports: `const`, `tremor`, `lookahead`, or a hand's name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Const => "const",
-            Self::Tremor(_) => "tremor",
-            Self::Lookahead(_) => "lookahead",
-            Self::Hand(kind, _) => kind.name(),
-        }
-    }
-}
 
 /// A player of `games` games at once: one code per game and step.
 pub struct Player {

@@ -4,15 +4,12 @@
 use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_envs::Arm;
-use tsl_kinematics::PlanarChain;
 use tsl_transfer::{GradientKind, HandConfig};
 
-use crate::assistive::scripted_players::TremorConfig;
-use crate::config::TennisRun;
-use crate::env::{TennisEnv, default_posture};
-use crate::transfer::ball::BallPhysics;
-use crate::transfer::loss::TennisWeights;
-use crate::transfer::{BatPoint, TennisPairConfig, TennisRobot, TennisTransfer};
+use super::TennisRun;
+use super::loss::{BatPoint, TennisPairConfig, TennisWeights};
+use super::players::TremorConfig;
+use crate::env::default_posture;
 
 /// A student robot: `[students.3r] links = [...], max_joint_speed = 5.0`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -175,32 +172,19 @@ impl TennisRun {
             if !(s.max_joint_speed.is_finite() && s.max_joint_speed > 0.0) {
                 bail!("[students.{name}] `max_joint_speed`: expected a speed > 0 (rad/s), got {}", s.max_joint_speed);
             }
-            self.student_robot(name)?;
-            self.transfer_task(name).map_err(|e| anyhow::anyhow!("[pool.pairs]: {e}"))?;
+            Self::arm(name, &s.links, &format!("students.{name}"))?;
         }
+        Self::arm(&self.teacher.robot, &self.teacher.links, "teacher")?;
+        self.loss.validate().map_err(|e| anyhow::anyhow!("[loss]: {e}"))?;
+        self.pool.pairs.validate().map_err(|e| anyhow::anyhow!("[pool.pairs]: {e}"))?;
         Ok(())
     }
 
-    fn arm(name: &str, links: &[f64], table: &str) -> Result<Arm> {
+    /// The arm `name` of links `links`, from table `table` (for errors).
+    pub(crate) fn arm(name: &str, links: &[f64], table: &str) -> Result<Arm> {
         let length: f64 = links.iter().sum();
         Arm::new(name, links.to_vec(), None, REST_REACH * length, 1.0)
             .map_err(|e| anyhow::anyhow!("[{table}] `links`: {e}"))
-    }
-
-    /// The teacher as a Tennis robot.
-    pub fn teacher_robot(&self) -> Result<TennisRobot> {
-        let arm = Self::arm(&self.teacher.robot, &self.teacher.links, "teacher")?;
-        Ok(TennisRobot { arm, max_joint_speed: self.tennis.max_joint_speed })
-    }
-
-    /// Student `name` as a Tennis robot.
-    pub fn student_robot(&self, name: &str) -> Result<TennisRobot> {
-        let Some(s) = self.students.get(name) else {
-            let known: Vec<_> = self.students.keys().map(String::as_str).collect();
-            bail!("no student `{name}` in the config (it has: {})", known.join(", "));
-        };
-        let arm = Self::arm(name, &s.links, &format!("students.{name}"))?;
-        Ok(TennisRobot { arm, max_joint_speed: s.max_joint_speed })
     }
 
     /// The loss weights of student `name`: `[loss]`, with the student's own `bat_point` if it
@@ -210,35 +194,8 @@ impl TennisRun {
         TennisWeights { bat_point: own.unwrap_or(self.loss.bat_point), ..self.loss.clone() }
     }
 
-    /// The TSL task (Eq. 13) from the teacher to student `name`.
-    pub fn transfer_task(&self, name: &str) -> Result<TennisTransfer> {
-        Ok(TennisTransfer::new(
-            self.teacher_robot()?,
-            self.student_robot(name)?,
-            self.tennis.dt,
-            self.student_loss(name),
-            self.pool.pairs.clone(),
-        )?
-        .with_ball_physics(BallPhysics { restitution: self.tennis.bat_restitution, radius: self.tennis.ball_radius }))
-    }
-
     /// The teacher's joints at each serve.
     pub(crate) fn teacher_ready(&self) -> Vec<f64> {
         self.teacher.start_posture.clone().unwrap_or_else(|| default_posture(self.teacher.links.len()))
-    }
-
-    /// `num_envs` games of student `name`, cut at `max_steps`: the same task with the student's
-    /// joint-speed limit, its ready pose holding the bat as the teacher's ready pose does.
-    /// Returns the env and the IK residual of that pose (/ L).
-    pub fn student_env(&self, name: &str, num_envs: usize, max_steps: usize) -> Result<(TennisEnv, f64)> {
-        let robot = self.student_robot(name)?;
-        let (start, residual) = self.transfer_task(name)?.student_posture(&self.teacher_ready())?;
-        let mut task = self.tennis.clone();
-        task.max_steps = max_steps;
-        task.max_joint_speed = robot.max_joint_speed;
-        task.start_posture = start;
-        let chain = PlanarChain::new(robot.arm.chain.links().to_vec())?;
-        let env = TennisEnv::new(chain, task, num_envs).map_err(|e| anyhow::anyhow!("[students.{name}] {e}"))?;
-        Ok((env, residual))
     }
 }

@@ -11,10 +11,9 @@
 //! `tsl_transfer`'s.
 
 use burn::tensor::Tensor;
-use serde::{Deserialize, Serialize};
 use tsl_transfer::tsl_loss;
 
-use crate::transfer::BatPoint;
+pub use crate::config::loss::{ClampGradient, GapTerm, TennisWeights};
 
 /// The gap-closing variant of Eq. 12 (beyond the paper): the mean over steps i and batch of
 /// exp(-alpha_task d_i) d_{i+1}. For pairs that start together (d_0 = 0) and one step it equals
@@ -48,60 +47,6 @@ pub fn action_magnitude_gap(student: Tensor<2>, teacher_magnitude: Tensor<2>) ->
     (student.square().sum_dim(1).add_scalar(1e-12).sqrt() - teacher_magnitude).abs()
 }
 
-/// Weights of the three terms of Eq. 13 (the paper's are 1, 1, 1).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TennisWeights {
-    pub position: f64,
-    pub orientation: f64,
-    pub action: f64,
-    /// The student's middle links against the teacher's in posture correspondence (beyond the
-    /// paper; only with `pool.pairs.lead`, see `TennisPairConfig::lead`): Eq. 12 on the mean
-    /// wrapped angle distance of those links.
-    #[serde(default)]
-    pub posture: f64,
-    /// The gradient the student's step takes through the environment's clamp of its action to
-    /// [-1, 1] (the forward pass clamps exactly either way).
-    #[serde(default)]
-    pub clamp_gradient: ClampGradient,
-    /// What the position and orientation terms ask of a pair that starts apart.
-    #[serde(default)]
-    pub gap: GapTerm,
-    /// The point of the bats the position term matches.
-    #[serde(default)]
-    pub bat_point: BatPoint,
-    /// Beyond the paper: at the teacher's strikes, the student's bat surface against the ball's
-    /// centre (| |c - P| - r | / L, see `transfer/ball.rs`); 0: off.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub ball_contact: f64,
-    /// Beyond the paper: at the teacher's strikes, the ball's velocity after the student's bat
-    /// against after the teacher's (m/s, see `transfer/ball.rs`); 0: off.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub ball_velocity: f64,
-}
-
-impl TennisWeights {
-    /// The loss has the ball terms of `transfer/ball.rs`.
-    pub fn on_ball(&self) -> bool {
-        self.ball_contact > 0.0 || self.ball_velocity > 0.0
-    }
-}
-
-fn is_zero(weight: &f64) -> bool {
-    *weight == 0.0
-}
-
-/// The per-step distance term of the position and orientation parts of Eq. 13.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum GapTerm {
-    /// Eq. 12, |d_{i+1} - d_i| ([`tsl_loss`]): keep the distance the pair started with.
-    #[default]
-    Keep,
-    /// d_{i+1} ([`closing_loss`], beyond the paper): reach the teacher's next point.
-    Close,
-}
-
 impl GapTerm {
     pub fn loss(self, distances: &[Tensor<2>], alpha_task: f64) -> Tensor<1> {
         match self {
@@ -111,41 +56,12 @@ impl GapTerm {
     }
 }
 
-/// How a clamped action passes the gradient back.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ClampGradient {
-    /// The clamp's own: zero for an action beyond the limit. An output that starts saturated
-    /// never learns (measured: the 5R student's one-step bat-tip error stalled at 3.5 cm).
-    #[default]
-    Zero,
-    /// Straight through: the gradient of an unclamped step, so a saturated output is pulled
-    /// back (the same 5R student reached 0.42 cm).
-    StraightThrough,
-}
-
 impl ClampGradient {
     /// `action` clamped to [-1, 1] in the forward pass, with this gradient.
     pub fn clamp(self, action: Tensor<2>) -> Tensor<2> {
         match self {
             Self::Zero => action.clamp(-1.0, 1.0),
             Self::StraightThrough => action.clone() + (action.clone().clamp(-1.0, 1.0) - action).detach(),
-        }
-    }
-}
-
-impl Default for TennisWeights {
-    fn default() -> Self {
-        Self {
-            position: 1.0,
-            orientation: 1.0,
-            action: 1.0,
-            posture: 0.0,
-            clamp_gradient: ClampGradient::Zero,
-            gap: GapTerm::Keep,
-            bat_point: BatPoint::Tip,
-            ball_contact: 0.0,
-            ball_velocity: 0.0,
         }
     }
 }
