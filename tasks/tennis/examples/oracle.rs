@@ -27,10 +27,10 @@ use tsl_envs::{Arm, StepOutput, VecEnv};
 use tsl_kinematics::{IkOptions, IkTarget, PlanarChain};
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::agents::run_teacher_agent;
 use tsl_tennis::assistive::scripted_players::{Player, PlayerConfig};
 use tsl_tennis::assistive::seeded_games::sweep_z;
 use tsl_tennis::env::{TennisEnv, default_posture};
-use tsl_tennis::stages::agents::run_teacher_agent;
 use tsl_tennis::transfer::BatPoint;
 use tsl_tennis::transfer::pairs::{lay_along, lead_posture};
 

@@ -15,11 +15,11 @@ use tsl_envs::{StepOutput, VecEnv};
 use tsl_kinematics::PlanarChain;
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::agents::run_teacher_agent;
 use tsl_tennis::assistive::scripted_players::Player;
 use tsl_tennis::assistive::seeded_games::{play_assisted, sweep_z};
 use tsl_tennis::env::{Played, TennisEnv, TennisState};
 use tsl_tennis::retarget::{RetargetArm, StrikeTarget};
-use tsl_tennis::stages::agents::run_teacher_agent;
 
 const SERVES: u64 = 3;
 

@@ -22,6 +22,7 @@ use tsl_models::{DeviceKind, OptimConfig, Silent};
 use tsl_pipeline::Loaded;
 use tsl_rng::Rng;
 use tsl_tennis::TennisRun;
+use tsl_tennis::agents::run_teacher_agent;
 use tsl_tennis::assistive::agent::DecoderAgent;
 use tsl_tennis::assistive::scripted_players::Player;
 use tsl_tennis::assistive::seeded_games::{play_assisted, sweep_z};
@@ -30,7 +31,6 @@ use tsl_tennis::retarget::ambiguity::{GameRows, neighbour_gap};
 use tsl_tennis::retarget::distill::{InputScale, LabelledRows, fit_labels};
 use tsl_tennis::retarget::labels::{LabelledGame, Reattach, Reattached};
 use tsl_tennis::retarget::{Approach, Placement, RetargetArm};
-use tsl_tennis::stages::agents::run_teacher_agent;
 
 const EVAL_GAMES: usize = 50;
 /// Each game's first rows, the serve's approach, reported (and with `SERVES` drawn) apart.

@@ -20,11 +20,11 @@ use anyhow::Result;
 use tsl_envs::{StepOutput, VecEnv};
 use tsl_pipeline::Loaded;
 use tsl_tennis::TennisRun;
+use tsl_tennis::agents::run_teacher_agent;
 use tsl_tennis::assistive::agent::DecoderAgent;
 use tsl_tennis::assistive::scripted_players::{Player, PlayerConfig};
 use tsl_tennis::assistive::seeded_games::sweep_z;
 use tsl_tennis::env::{BatStrike, StrikeReach, strike_reach};
-use tsl_tennis::stages::agents::run_teacher_agent;
 
 /// An arm as the search needs it: its links and joint-speed limit.
 struct ArmSpec {

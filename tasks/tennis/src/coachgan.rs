@@ -17,6 +17,7 @@
 //! - [`Proposer`]: best of K proposals by the critic, in plain Rust, for evaluation and play.
 
 pub mod isv;
+pub mod stage;
 #[cfg(test)]
 mod tests;
 

@@ -5,11 +5,11 @@
 use anyhow::{Result, anyhow, bail};
 use tsl_pipeline::{PlaySetup, SceneRequest, unknown_agent};
 
+use crate::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 use crate::assistive::agent::DecoderAgent;
 use crate::live::{TennisLive, TennisSeat};
 use crate::paths::TennisPaths;
 use crate::records::{Context, agent_name, random_student_name, student_name};
-use crate::stages::agents::{load_student_agent, load_teacher_agent, random_student_agent};
 
 /// The scene with `request.agent` in control, and its recording's header.
 pub(crate) fn play_setup(ctx: &Context, request: SceneRequest) -> Result<PlaySetup> {

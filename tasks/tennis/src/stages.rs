@@ -3,30 +3,22 @@
 //! with scripted players -> CoachGAN beside the students ([`run`]). Each reads what the stage before it
 //! wrote in the run folder and writes its own files and a record of what it measured.
 
-pub mod agents;
-pub mod boost;
-pub mod coachgan;
-pub mod dataset;
 pub mod eval;
-pub mod expert_eval;
-pub mod expert_training;
-pub mod teacher;
-pub mod transfer;
 
+pub use crate::agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
+pub use crate::boost::boost;
+pub use crate::coachgan::stage::NoContacts;
+pub use crate::coachgan::stage::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
+pub use crate::expert::datasets::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
+pub use crate::expert::evaluation::{DrawnGame, ExpertReport, TargetReport, eval_expert};
+pub use crate::expert::training::{ExpertTrainingRecord, load_expert, train_expert};
 pub use crate::records::Context;
 pub use crate::records::{AgentGames, TennisEvalRecord};
 pub use crate::records::{AimScale, TennisTeacherRecord};
 pub use crate::records::{BoostRecord, BoostRun, CurvePoint};
-pub use agents::{RANDOM_INIT, agent_name, random_student_name, student_name};
-pub use boost::boost;
-pub use coachgan::NoContacts;
-pub use coachgan::{CoachGanStudentRecord, CoachGanTeacherRecord, coachgan};
-pub use dataset::{TennisDatasetRecord, TennisDatasetsRecord, gen_tennis_datasets};
+pub use crate::teachers::train_tennis_teachers;
+pub use crate::transfer::stage::{TennisTransferRecord, transfer_tennis};
 pub use eval::eval_tennis;
-pub use expert_eval::{DrawnGame, ExpertReport, TargetReport, eval_expert};
-pub use expert_training::{ExpertTrainingRecord, load_expert, train_expert};
-pub use teacher::train_tennis_teachers;
-pub use transfer::{TennisTransferRecord, transfer_tennis};
 
 use anyhow::Result;
 pub(crate) use tsl_pipeline::seconds;

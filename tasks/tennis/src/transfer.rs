@@ -34,6 +34,7 @@ mod gradient_tests;
 pub mod loss;
 pub mod own_states;
 pub mod pairs;
+pub mod stage;
 #[cfg(test)]
 mod task_tests;
 

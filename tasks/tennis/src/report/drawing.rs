@@ -3,7 +3,7 @@
 //!
 //! The game is drawn in world coordinates with equal aspect on the common chart frame
 //! (`frame.rs`), with a legend strip and a caption ("N wall impacts") under it. Polylines are
-//! clipped to the world window as in [`crate::arms`].
+//! clipped to the world window as in [`tsl_report::arms`].
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;

@@ -13,28 +13,28 @@ use anyhow::{Context as _, Result};
 use tsl_models::{Decoder, DenseMlp};
 use tsl_report::{mean, median, spearman};
 
-use super::agents::{
+use super::{Context, seconds};
+use crate::agents::{
     RANDOM_INIT, agent_name, load_student_agent, load_teacher_agent, random_student_agent, random_student_name,
     student_name,
 };
-use super::coachgan::CoachGanStudentRecord;
-use super::dataset::TennisDatasetsRecord;
-use super::expert_training::load_expert;
-use super::teacher::teacher_records;
-use super::transfer::TennisTransferRecord;
-use super::{Context, seconds};
 use crate::assistive::agent::DecoderAgent;
 use crate::assistive::scripted_players::{Player, PlayerConfig};
 use crate::assistive::seeded_games::{play_assisted, replay_codes, sweep_z};
 use crate::assistive::z_curve::{ZCurve, ZPoint};
+use crate::coachgan::stage::CoachGanStudentRecord;
 use crate::env::TennisEnv;
 use crate::env::play_games;
+use crate::expert::datasets::TennisDatasetsRecord;
+use crate::expert::training::load_expert;
 use crate::people::{self, PersonRow};
 use crate::records::{AgentGames, TennisEvalRecord, TennisTeacherRecord, TipDistance};
 use crate::report::summary::{
     CoachGanRow, ExpertRow, NoisePoint, StudentRow, TeacherRow, TennisSummary, TennisTimings, TipDistanceRow,
     ZCurvePoint,
 };
+use crate::teachers::teacher_records;
+use crate::transfer::stage::TennisTransferRecord;
 
 /// The student replays the codes the `tremor` player gave its teacher, from the same serves.
 fn shadow(

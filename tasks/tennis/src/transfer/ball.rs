@@ -17,7 +17,7 @@
 //!   moves away from the ball still learns which way to move;
 //! - the contact term | |c - P| - r | / L (the bat's surface must touch the ball there) and the
 //!   velocity term |v'_S - v'_T| (m/s), each averaged over the strikes of the batch and weighted
-//!   by `[loss] ball_contact` and `ball_velocity` ([`TennisWeights`](crate::TennisWeights)).
+//!   by `[loss] ball_contact` and `ball_velocity` ([`TennisWeights`](crate::config::loss::TennisWeights)).
 //!
 //! A student bat that is the teacher's at the contact gives 0 for both; any bat surface touching
 //! c with normal n and the same normal speed also gives 0, so the student may strike its own way.

@@ -1,5 +1,5 @@
 //! Eq. 13, the Tennis loss: L_tennis = L_circle on a point of the bat (the last link: the paper's
-//! bat tip, or its inner end where the bats differ in length, [`BatPoint`]) + the same Eq. 12
+//! bat tip, or its inner end where the bats differ in length, [`BatPoint`](crate::transfer::BatPoint)) + the same Eq. 12
 //! term on the bat orientation (the absolute angle of the last link, differences wrapped to
 //! (-pi, pi], [`wrapped_angle_distance`]) + an action term. The paper writes that term
 //! ||A_t - A_s||, a difference of vectors of different sizes when the robots differ; its text

@@ -8,7 +8,7 @@
 //! follows the teacher's path, as in every Tennis pair), and moves under its own joint-speed
 //! clamp. Every state it reaches becomes a pair with the teacher's state at the same step
 //! ([`own_state_pairs`]), so the pair starts where the student's own errors put it; with the
-//! gap-closing loss ([`GapTerm::Close`](crate::GapTerm)) the student learns to get back onto the
+//! gap-closing loss ([`GapTerm::Close`](crate::config::loss::GapTerm)) the student learns to get back onto the
 //! teacher's path. Repeated in rounds, this is DAgger (Ross, Gordon and Bagnell, 2011) with the
 //! teacher's recorded path as the label: no expert data, no task reward, and the student never
 //! plays the environment (the ball is the teacher's).

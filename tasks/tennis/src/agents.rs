@@ -9,10 +9,10 @@ use tsl_pipeline::layout::RunDir;
 use tsl_pipeline::require;
 use tsl_pipeline::settings::Loaded;
 
-use super::Context;
 use crate::assistive::agent::DecoderAgent;
 use crate::config::TennisRun;
 use crate::paths::TennisPaths;
+use crate::records::Context;
 pub use crate::records::{RANDOM_INIT, agent_name, random_student_name, student_name};
 
 pub(crate) fn load_teacher_agent(ctx: &Context, kind: &str, device: &Device) -> Result<(Decoder, DecoderAgent)> {

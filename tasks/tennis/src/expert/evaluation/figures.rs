@@ -1,6 +1,6 @@
 //! The Tennis expert's figures (the paper's Fig. 11 and a drawn game), written as SVG under plots/.
 
-use crate::stages::Context;
+use crate::records::Context;
 use anyhow::Result;
 use tsl_kinematics::PlanarChain;
 use tsl_pipeline::{Figure, FigureWriter};

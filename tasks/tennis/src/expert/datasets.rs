@@ -11,11 +11,12 @@ use tsl_envs::{Dataset, DatasetMeta};
 use tsl_ppo::Agent;
 use tsl_rng::Rng;
 
-use super::expert_training::load_expert;
-use super::{Context, seconds};
+use super::training::load_expert;
 use crate::config::DatasetKind;
 use crate::env::{balance_shots, play_games, split_shots};
 use crate::paths::TennisPaths;
+use crate::records::Context;
+use tsl_pipeline::seconds;
 
 /// What `gen-expert` wrote for Tennis (also in `records/expert.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -9,11 +9,12 @@ use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
 use tsl_report::{mean, median, quantile};
 
-use super::expert_training::load_expert;
-use super::{Context, seconds};
+use super::training::load_expert;
 use crate::env::{RecordedStep, play_games};
 use crate::paths::TennisPaths;
+use crate::records::Context;
 use figures::write_expert_figures;
+use tsl_pipeline::seconds;
 
 /// `expert.json`: the output contract of the Tennis expert.
 #[derive(Debug, Clone, Serialize, Deserialize)]

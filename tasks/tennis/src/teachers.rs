@@ -17,11 +17,12 @@ use tsl_models::{
 };
 use tsl_rng::Rng;
 
-use super::{Context, seconds};
 use crate::assistive::agent::DecoderAgent;
 use crate::config::{LatentSource, TeacherKind};
 use crate::paths::TennisPaths;
+use crate::records::Context;
 use crate::records::{AimScale, TennisTeacherRecord};
+use tsl_pipeline::seconds;
 
 /// Rows of Fig. 12's code distribution (the paper's batch of 2048).
 const LATENT_BATCH: usize = 2048;

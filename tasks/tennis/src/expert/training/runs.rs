@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 use tsl_ppo::{Agent, EvalPoint, Ppo, Selection, best_point};
 use tsl_report::mean;
 
-use super::super::Context;
 use crate::config::ExpertSelection;
 use crate::env::{TennisEnv, play_games};
 use crate::paths::TennisPaths;
+use crate::records::Context;
 
 /// What one run of the expert did.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -26,11 +26,12 @@ use tsl_envs::VecEnv;
 use tsl_models::{DenseMlp, LayerWeights, Mlp, compose_affine_input};
 use tsl_ppo::{Agent, Ppo, RunningNorm};
 
-use super::agents::load_agent;
-use super::{Context, ExpertReport};
+use crate::agents::load_agent;
 use crate::config::BoostConfig;
 use crate::env::{TennisEnv, play_games};
+use crate::expert::evaluation::ExpertReport;
 use crate::paths::TennisPaths;
+use crate::records::Context;
 use crate::records::{BoostRecord, BoostRun, CurvePoint};
 
 const MODES: [&str; 2] = ["boost", "scratch"];
@@ -77,7 +78,7 @@ struct Controller {
 impl Controller {
     fn load(ctx: &Context, b: &BoostConfig, student: &str) -> Result<Self> {
         let cfg = ctx.settings();
-        let record = super::teacher::teacher_records(ctx)?
+        let record = crate::teachers::teacher_records(ctx)?
             .remove(&b.teacher)
             .with_context(|| format!("[boost] `teacher`: no teacher `{}` in the run", b.teacher))?;
         let Some(aim) = record.aim_scale else {

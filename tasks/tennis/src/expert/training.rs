@@ -15,8 +15,9 @@ use tsl_ppo::{Agent, Ppo, PpoCheckpointMeta, load_policy};
 
 pub use runs::ExpertRun;
 
-use super::{Context, seconds};
 use crate::paths::TennisPaths;
+use crate::records::Context;
+use tsl_pipeline::seconds;
 
 /// What `train-expert` measured (also in `records/expert_training.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]

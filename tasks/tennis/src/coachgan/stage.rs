@@ -20,12 +20,11 @@ use tsl_kinematics::PlanarChain;
 use tsl_models::{
     Architecture, CheckpointMeta, Decoder, DenseMlp, Expectation, StepRecord, load_decoder, save_checkpoint,
 };
+use tsl_pipeline::seconds;
 use tsl_report::{HeatGrid, Overlay, heat_map, line_chart, percentiles};
 use tsl_rng::Rng;
 
-use super::agents::{load_student_agent, student_name};
-use super::expert_training::load_expert;
-use super::{Context, seconds};
+use crate::agents::{load_student_agent, student_name};
 use crate::assistive::scripted_players::{Player, PlayerConfig};
 use crate::assistive::seeded_games::play_assisted;
 use crate::assistive::z_curve::ZCurve;
@@ -35,8 +34,9 @@ use crate::coachgan::{
     train_teacher_pair,
 };
 use crate::env::play_games;
+use crate::expert::training::load_expert;
 use crate::paths::TennisPaths;
-use crate::records::TennisEvalRecord;
+use crate::records::{Context, TennisEvalRecord};
 use crate::report::epochs;
 
 /// The expert's contacts: the teacher's data and the held-out ones (`coachgan/isv.json`).

@@ -15,15 +15,16 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use tsl_models::{Architecture, CheckpointMeta, Decoder, DenseMlp, StepRecord, save_checkpoint};
+use tsl_pipeline::seconds;
 use tsl_rng::Rng;
 use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, train_student};
 
-use super::agents::load_teacher_agent;
-use super::{Context, seconds};
+use crate::agents::load_teacher_agent;
 use crate::assistive::agent::DecoderAgent;
 use crate::config::students::OwnStateLabelKind;
 use crate::env::play_games;
 use crate::paths::TennisPaths;
+use crate::records::Context;
 use crate::transfer::TennisTransfer;
 use crate::transfer::own_states::{OwnStateLabel, ShadowStats, TeacherGame, own_state_pairs, shadow_games};
 use crate::transfer::pairs::TeacherVisits;
