@@ -81,6 +81,23 @@ fn a_tabletop_steering_phase_and_expert_walk_are_checked_as_circles() {
     );
 }
 
+/// The walk keys both IK experts declare once (`ik_expert_settings!`) are checked alike, each
+/// error naming the task's speed unit.
+#[test]
+fn both_experts_walk_keys_are_checked_in_their_units() {
+    assert_edits_refused(
+        "circle-small.toml",
+        &[
+            ("\nspeed = 0.3 ", "\nspeed = 0.0 ", "[expert]: speed must be a positive number of L/s"),
+            ("segment_steps = [10, 40]", "segment_steps = [0, 40]", "[expert]: segment_steps"),
+        ],
+    );
+    assert_edits_refused(
+        "tabletop-small.toml",
+        &[("\nspeed = 0.1 ", "\nspeed = nan ", "[expert]: speed must be a positive number of m/s")],
+    );
+}
+
 /// PPO's minibatch threads change only the speed, so the Tennis config's hash (under which its
 /// models and people's games are kept) does not see them; a setting that moves numbers does.
 #[test]

@@ -39,6 +39,57 @@ pub fn validate_walk(walk: SegmentWalk, trajectories: usize, steps_per_trajector
     Ok(())
 }
 
+/// Declares a sector expert's settings struct: the walk's keys every arm task has (`speed` in
+/// `$unit`, `trajectories`, `steps_per_trajectory`, `segment_steps`, `pure_fraction`,
+/// `damping`, in this order, which is part of the config hash), then the task's own fields. It
+/// also gives the struct `walk()` and `validate_walk_keys()`; the calling crate depends on
+/// `serde`. A macro for the reason
+/// [`impl_arm_settings`](crate::impl_arm_settings) gives.
+#[macro_export]
+macro_rules! ik_expert_settings {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident (speed in $unit:literal) {
+            $($(#[$field_meta:meta])* pub $field:ident: $ty:ty,)*
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            #[doc = concat!("Effector speed in the plane, ", $unit, ".")]
+            pub speed: f64,
+            /// How many trajectories the expert walks.
+            pub trajectories: usize,
+            pub steps_per_trajectory: usize,
+            /// A motion keeps its direction for this many steps (drawn uniformly in the range)
+            /// unless it meets the region's border, where it reflects.
+            pub segment_steps: [usize; 2],
+            /// Share of segments that move purely along or between the arcs; the rest mix the two
+            /// at a uniformly drawn angle.
+            pub pure_fraction: f64,
+            /// Damping of the resolved-rate IK.
+            pub damping: f64,
+            $($(#[$field_meta])* pub $field: $ty,)*
+        }
+
+        impl $name {
+            /// The walk these settings describe.
+            pub fn walk(&self) -> $crate::expert_walk::SegmentWalk {
+                $crate::expert_walk::SegmentWalk { segment_steps: self.segment_steps, pure_fraction: self.pure_fraction }
+            }
+
+            /// The checks of the walk's keys; a task's `validate` adds its own.
+            pub fn validate_walk_keys(&self) -> Result<(), String> {
+                if !(self.speed > 0.0 && self.speed.is_finite()) {
+                    return Err(concat!("speed must be a positive number of ", $unit).into());
+                }
+                $crate::expert_walk::validate_walk(self.walk(), self.trajectories, self.steps_per_trajectory)
+            }
+        }
+    };
+}
+
 /// Where a walk is: its direction, as an angle in the effector's (radial, tangential) frame, and
 /// the steps left in its segment.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -53,6 +53,45 @@ pub trait ArmSettings: RunSettings {
     }
 }
 
+/// Implements [`ArmSettings`] for a task's config struct whose tables every arm task has keep
+/// their usual names (`task`, `teacher_training`, `transfer`, `eval`, `steering`,
+/// `steering_training`). Items after the type (a default method overridden) go into the impl.
+/// A macro, not a shared struct: a config keeps `#[serde(deny_unknown_fields)]`, which serde
+/// cannot combine with `flatten`, and its key order, which is its hash.
+#[macro_export]
+macro_rules! impl_arm_settings {
+    ($config:ty $(, $item:item)* $(,)?) => {
+        impl $crate::settings::ArmSettings for $config {
+            fn task(&self) -> &str {
+                &self.task
+            }
+            fn teacher_training(&self) -> &$crate::settings::macro_support::VaeTrainingConfig {
+                &self.teacher_training
+            }
+            fn transfer(&self) -> &$crate::settings::macro_support::TransferConfig {
+                &self.transfer
+            }
+            fn eval(&self) -> &$crate::settings::macro_support::EvalConfig {
+                &self.eval
+            }
+            fn steering(&self) -> Option<&$crate::settings::macro_support::SteeringEval> {
+                self.steering.as_ref()
+            }
+            fn steering_training(&self) -> Option<&$crate::settings::SteeringTraining> {
+                self.steering_training.as_ref()
+            }
+            $($item)*
+        }
+    };
+}
+
+/// The types [`impl_arm_settings`] names.
+#[doc(hidden)]
+pub mod macro_support {
+    pub use tsl_models::VaeTrainingConfig;
+    pub use tsl_transfer::{EvalConfig, SteeringEval, TransferConfig};
+}
+
 /// `[steering_training]`: after the one-step TSL, Eq. 12 unrolled over `horizon` actions of a
 /// z moved every step by the hand, from pairs of a pool of its own that start together (beyond
 /// the paper). The student goes on from the one-step one with a fresh optimiser.

@@ -80,30 +80,13 @@ impl TeacherRobot {
     }
 }
 
-impl ArmSettings for Config {
-    fn task(&self) -> &str {
-        &self.task
-    }
-    fn teacher_training(&self) -> &VaeTrainingConfig {
-        &self.teacher_training
-    }
-    fn transfer(&self) -> &TransferConfig {
-        &self.transfer
-    }
-    fn eval(&self) -> &EvalConfig {
-        &self.eval
-    }
-    fn steering(&self) -> Option<&SteeringEval> {
-        self.steering.as_ref()
-    }
-    fn steering_training(&self) -> Option<&SteeringTraining> {
-        self.steering_training.as_ref()
-    }
+tsl_arm_task::impl_arm_settings!(
+    Config,
     /// For Fig. 9's latent map.
     fn records_latent_means(&self) -> bool {
         true
     }
-}
+);
 
 impl RunSettings for Config {
     fn validate(&self) -> Result<()> {

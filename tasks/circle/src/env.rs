@@ -8,7 +8,7 @@
 //! action = joint speeds.
 
 use serde::{Deserialize, Serialize};
-use tsl_arm_task::expert_walk::{ExpertRun, Sector, SegmentWalk, WalkState, expert_dataset, validate_walk};
+use tsl_arm_task::expert_walk::{ExpertRun, Sector, WalkState, expert_dataset};
 use tsl_envs::{Arm, ArmError, Dataset};
 use tsl_rng::Rng;
 
@@ -71,22 +71,9 @@ impl CircleTask {
     }
 }
 
-/// The IK expert's settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CircleExpert {
-    /// Effector speed in L/s (0.3 L/s at dt 0.05 s moves 0.15 L in 10 actions).
-    pub speed: f64,
-    pub trajectories: usize,
-    pub steps_per_trajectory: usize,
-    /// A motion keeps its direction for this many steps (drawn uniformly in the range) unless it
-    /// meets the region's border, where it reflects.
-    pub segment_steps: [usize; 2],
-    /// Fraction of segments that move purely along or between the circles; the rest mix the two
-    /// at a uniformly drawn angle.
-    pub pure_fraction: f64,
-    /// Damping of the resolved-rate IK.
-    pub damping: f64,
+tsl_arm_task::ik_expert_settings! {
+    /// The IK expert's settings (0.3 L/s at dt 0.05 s moves 0.15 L in 10 actions).
+    pub struct CircleExpert (speed in "L/s") {}
 }
 
 impl Default for CircleExpert {
@@ -104,14 +91,7 @@ impl Default for CircleExpert {
 
 impl CircleExpert {
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.speed > 0.0 && self.speed.is_finite()) {
-            return Err("speed must be a positive number of L/s".into());
-        }
-        validate_walk(self.walk(), self.trajectories, self.steps_per_trajectory)
-    }
-
-    fn walk(&self) -> SegmentWalk {
-        SegmentWalk { segment_steps: self.segment_steps, pure_fraction: self.pure_fraction }
+        self.validate_walk_keys()
     }
 
     /// One trajectory: states (joint angles) and actions (joint speeds), row-major.

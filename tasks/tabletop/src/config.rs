@@ -147,26 +147,7 @@ impl PoolConfig {
 /// A tabletop run's config.
 pub type LoadedConfig = Loaded<Config>;
 
-impl ArmSettings for Config {
-    fn task(&self) -> &str {
-        &self.task
-    }
-    fn teacher_training(&self) -> &VaeTrainingConfig {
-        &self.teacher_training
-    }
-    fn transfer(&self) -> &TransferConfig {
-        &self.transfer
-    }
-    fn eval(&self) -> &EvalConfig {
-        &self.eval
-    }
-    fn steering(&self) -> Option<&SteeringEval> {
-        self.steering.as_ref()
-    }
-    fn steering_training(&self) -> Option<&SteeringTraining> {
-        self.steering_training.as_ref()
-    }
-}
+tsl_arm_task::impl_arm_settings!(Config);
 
 impl RunSettings for Config {
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too

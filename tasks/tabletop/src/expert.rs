@@ -11,8 +11,7 @@
 //! angles, action = joint speeds over their velocity limits.
 
 use anyhow::{Result, bail};
-use serde::{Deserialize, Serialize};
-use tsl_arm_task::expert_walk::{ExpertRun, Sector, SegmentWalk, WalkState, expert_dataset, validate_walk};
+use tsl_arm_task::expert_walk::{ExpertRun, Sector, WalkState, expert_dataset};
 use tsl_envs::Dataset;
 use tsl_rng::Rng;
 use tsl_transfer::JointStep;
@@ -21,35 +20,22 @@ use crate::arm::SpatialArm;
 use crate::limits::{CountedMotion, LimitCounter};
 use crate::region::TableRegion;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TableExpert {
-    /// Gripper speed in the plane, m/s.
-    pub speed: f64,
-    pub trajectories: usize,
-    pub steps_per_trajectory: usize,
-    /// A motion keeps its direction for this many steps (drawn in the range) unless it meets the
-    /// border, where it reflects.
-    pub segment_steps: [usize; 2],
-    /// Share of segments that move purely along or between the arcs.
-    pub pure_fraction: f64,
-    /// Damping of the resolved-rate IK.
-    pub damping: f64,
-    /// Null-space pull towards the ready posture, 1/s.
-    pub posture_gain: f64,
-    /// Proportional correction of the height and the orientation, 1/s.
-    pub hold_gain: f64,
-    /// The largest share of a joint's velocity limit the expert commands.
-    pub speed_margin: f64,
+tsl_arm_task::ik_expert_settings! {
+    /// The resolved-rate IK expert's settings.
+    pub struct TableExpert (speed in "m/s") {
+        /// Null-space pull towards the ready posture, 1/s.
+        pub posture_gain: f64,
+        /// Proportional correction of the height and the orientation, 1/s.
+        pub hold_gain: f64,
+        /// The largest share of a joint's velocity limit the expert commands.
+        pub speed_margin: f64,
+    }
 }
 
 impl TableExpert {
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.speed > 0.0 && self.speed.is_finite()) {
-            return Err("speed must be a positive number of m/s".into());
-        }
-        validate_walk(self.walk(), self.trajectories, self.steps_per_trajectory)?;
+        self.validate_walk_keys()?;
         if !(self.speed_margin > 0.0 && self.speed_margin <= 1.0) {
             return Err("speed_margin must lie in (0, 1]".into());
         }
@@ -58,10 +44,6 @@ impl TableExpert {
             return Err("damping, posture_gain and hold_gain must be numbers >= 0".into());
         }
         Ok(())
-    }
-
-    fn walk(&self) -> SegmentWalk {
-        SegmentWalk { segment_steps: self.segment_steps, pure_fraction: self.pure_fraction }
     }
 
     /// A start in the region: IK from the ready posture onto a drawn point (up to 20 draws).
