@@ -152,8 +152,15 @@ struct PlayArgs {
     script: Option<PathBuf>,
     /// No terminal: a script or a replay runs at full speed (the default when standard output
     /// is not a terminal).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "web")]
     headless: bool,
+    /// Steer in a browser instead of the terminal: a page on 127.0.0.1, with a gamepad, the
+    /// mouse or the keys.
+    #[arg(long, conflicts_with_all = ["script", "replay"])]
+    web: bool,
+    /// The page's port on 127.0.0.1 (0: any free one, printed at the start).
+    #[arg(long, requires = "web", default_value_t = 8765)]
+    port: u16,
     /// Quit after this many seconds.
     #[arg(long)]
     seconds: Option<f64>,
@@ -179,9 +186,11 @@ fn play(args: PlayArgs) -> Result<()> {
     let driver = match (&args.script, &args.replay) {
         (Some(path), _) => Driver::Script(path.clone()),
         (_, Some(path)) => Driver::Replay(path.clone()),
+        _ if args.web => Driver::Web(args.port),
         _ => Driver::Keyboard,
     };
-    let headless = args.headless || (driver != Driver::Keyboard && !std::io::stdout().is_terminal());
+    let live = matches!(driver, Driver::Keyboard | Driver::Web(_));
+    let headless = args.headless || (!live && !std::io::stdout().is_terminal());
     let options = PlayOptions { driver, record: args.record, headless, seconds: args.seconds, games: args.games };
     let outcome = tsl_play::play(setup.scene.as_mut(), &setup.header, &options)?;
     eprintln!(

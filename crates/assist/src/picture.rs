@@ -1,9 +1,12 @@
 //! What a live scene looks like, in world coordinates: lines, points, discs and labels in layers,
 //! and the window they are seen through. The terminal of `tsl play` draws it; the scene never
-//! meets a terminal.
+//! meets a terminal. The web page of `tsl play --web` draws the same picture from its JSON.
+
+use serde::Serialize;
 
 /// The colours a picture uses (the terminal's named ones).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Colour {
     Yellow,
     Red,
@@ -19,7 +22,8 @@ pub enum Colour {
 }
 
 /// One thing drawn.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Shape {
     /// A polyline through the points.
     Line { points: Vec<[f64; 2]>, colour: Colour },
@@ -42,7 +46,7 @@ pub enum Window {
 }
 
 /// A scene's frame: title, shapes, and the keys that move z (for the help line).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Picture {
     pub title: String,
     pub shapes: Vec<Shape>,

@@ -1,5 +1,6 @@
-//! `tsl play`: a person steers an arm with z, live in the terminal (ratatui + crossterm), or a
-//! script or a recording does, with no terminal at all.
+//! `tsl play`: a person steers an arm with z, live in the terminal (ratatui + crossterm) or in a
+//! browser ([`web`], with a gamepad, the mouse or the keys), or a script or a recording does,
+//! with no terminal at all.
 //!
 //! - [`play`] runs a session on a [`LiveScene`]: the keyboard, a script ([`session_file::read_script`])
 //!   or a replay of a recording drives it; a recording of every input and the state it led to
@@ -7,12 +8,14 @@
 //! - A replay checks each recorded state exactly and stops at the first that differs.
 //! - The terminal is restored on every way out: quit, Ctrl-C, an error, a panic.
 //!
-//! Depends on `tsl-assist` (the live scenes, which know nothing of terminals) and
-//! `tsl-artifacts`; the pipeline builds the scene from a run's models, the CLI calls in here.
+//! Depends on `tsl-assist` (the live scenes, which know nothing of terminals or pages),
+//! `tsl-artifacts`, ratatui, and axum with tokio for the page; the pipeline builds the scene from
+//! a run's models, the CLI calls in here.
 
 mod draw;
 pub mod session_file;
 mod terminal;
+pub mod web;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -21,6 +24,9 @@ use anyhow::{Result, anyhow, bail};
 use tsl_assist::{LiveInput, LiveScene, RecordedTick, SessionHeader, Tick};
 
 pub use draw::MIN_SIZE;
+
+/// How far z may go, from the keys, the page or a stick.
+pub const Z_LIMIT: f64 = 3.0;
 use session_file::{Recorder, Recording, read_script};
 
 /// What drives z.
@@ -32,6 +38,8 @@ pub enum Driver {
     Script(PathBuf),
     /// A recording, every state checked.
     Replay(PathBuf),
+    /// A page on 127.0.0.1 at this port (0: any free one), steered by a gamepad, the mouse or the keys.
+    Web(u16),
 }
 
 impl Driver {
@@ -41,6 +49,7 @@ impl Driver {
             Self::Keyboard => "keyboard",
             Self::Script(_) => "script",
             Self::Replay(_) => "replay",
+            Self::Web(_) => "web",
         }
     }
 }
@@ -146,7 +155,7 @@ pub(crate) enum Queue {
 impl Queue {
     fn open(driver: &Driver, scene: &dyn LiveScene, header: &SessionHeader) -> Result<Option<Self>> {
         Ok(match driver {
-            Driver::Keyboard => None,
+            Driver::Keyboard | Driver::Web(_) => None,
             Driver::Script(path) => Some(Self::Script(read_script(path, scene.latent_dim())?.into_iter())),
             Driver::Replay(path) => {
                 let recording = Recording::read(path)?;
@@ -179,9 +188,14 @@ impl Queue {
 pub fn play(scene: &mut dyn LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<PlayOutcome> {
     let mut queue = Queue::open(&options.driver, scene, header)?;
     if options.headless && queue.is_none() {
-        bail!("--headless needs --script FILE or --replay FILE: the keyboard needs a terminal");
+        bail!("--headless needs --script FILE or --replay FILE: the keyboard needs a terminal or a page");
     }
     let start = Instant::now();
+    if let Driver::Web(port) = options.driver {
+        let mut session = Session::new(scene, header, options)?;
+        let frames = web::run(&mut session, options, port)?;
+        return session.finish(frames, start, false);
+    }
     let replay = matches!(options.driver, Driver::Replay(_));
     if options.headless {
         let mut session = Session::new(scene, header, options)?;

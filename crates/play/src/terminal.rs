@@ -9,13 +9,12 @@ use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, Ke
 use tsl_assist::{LiveInput, LiveScene};
 
 use crate::draw::{self, MIN_SIZE, View};
-use crate::{PlayOptions, Queue, Session};
+use crate::{PlayOptions, Queue, Session, Z_LIMIT};
 
 /// A frame every 20 ms: 50 frames per second when drawing keeps up.
 const FRAME: Duration = Duration::from_millis(20);
-/// How far one key press moves z, and how far z may go.
+/// How far one key press moves z.
 const Z_STEP: f64 = 0.1;
-const Z_LIMIT: f64 = 3.0;
 
 /// Refuses to start without a terminal of at least [`MIN_SIZE`].
 pub fn check_size() -> Result<()> {
