@@ -10,6 +10,7 @@
 
 pub mod messages;
 
+use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -100,7 +101,7 @@ fn steer(
     let dt = Duration::from_secs_f64(session.scene.dt());
     let latent_dim = session.scene.latent_dim();
     let mut z = vec![0.0; latent_dim];
-    let (mut paused, mut aspect, mut pending) = (false, 1.6, Vec::new());
+    let (mut paused, mut aspect, mut pending) = (false, 1.6, VecDeque::new());
     let (mut error, mut errors, mut frames) = (None::<String>, 0usize, 0usize);
     let start = Instant::now();
     let mut next_step = start;
@@ -112,8 +113,8 @@ fn steer(
         while let Ok(text) = inbound.try_recv() {
             match parse(&text, latent_dim) {
                 Ok(Message::Z { z: code }) => z = code,
-                Ok(Message::Reset) => pending.push(LiveInput::Reset),
-                Ok(Message::Switch) => pending.push(LiveInput::Switch { agent: session.scene.next_agent() }),
+                Ok(Message::Reset) => pending.push_back(LiveInput::Reset),
+                Ok(Message::Switch) => pending.push_back(LiveInput::Switch { agent: session.scene.next_agent() }),
                 Ok(Message::Pause) => paused = !paused,
                 Ok(Message::Aspect { ratio }) => aspect = ratio,
                 Ok(Message::Quit) => quit = true,
@@ -138,11 +139,8 @@ fn steer(
             next_step = now;
         }
         while steering && now >= next_step {
-            match pending.first().cloned() {
-                Some(input) => {
-                    pending.remove(0);
-                    session.apply(&input)?
-                }
+            match pending.pop_front() {
+                Some(input) => session.apply(&input)?,
                 None => session.apply(&LiveInput::Step { z: z.clone() })?,
             }
             next_step += dt;
