@@ -4,7 +4,7 @@
 //! picture ([`LiveArmTask`]); the frame holds the agents, the switches, the resets and the traces.
 
 use serde::{Deserialize, Serialize};
-use tsl_assist::{LiveInput, LiveScene, Picture, Window, agent_index, start_rng, tagged_state};
+use tsl_assist::{LiveInput, LiveScene, Picture, Solid, Window, agent_index, start_rng, tagged_state};
 use tsl_models::DenseMlp;
 use tsl_rng::Rng;
 
@@ -45,6 +45,10 @@ pub trait LiveArmTask: Clone + std::fmt::Debug + 'static {
     fn window(&self) -> Window;
     /// The scene now.
     fn picture(live: &ArmLive<Self>) -> Picture;
+    /// The scene in 3-D, for a task whose arms are spatial.
+    fn solid(_live: &ArmLive<Self>) -> Option<Solid> {
+        None
+    }
     /// The panel's numbers below the step and z.
     fn numbers(live: &ArmLive<Self>) -> Vec<String>;
 }
@@ -286,6 +290,9 @@ impl<T: LiveArmTask> LiveScene for ArmLive<T> {
     }
     fn picture(&self, _x: [f64; 2], _y: [f64; 2]) -> Picture {
         T::picture(self)
+    }
+    fn solid(&self) -> Option<Solid> {
+        T::solid(self)
     }
 
     /// The step and its time, z, then the task's own numbers.

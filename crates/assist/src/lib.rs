@@ -9,4 +9,4 @@ pub mod picture;
 pub use live::{
     LiveInput, LiveScene, RecordedTick, SESSION_FORMAT, SessionHeader, Tick, agent_index, start_rng, tagged_state,
 };
-pub use picture::{Colour, Picture, Shape, Window};
+pub use picture::{Colour, Picture, Shape, Solid, SolidShape, Window};

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::picture::{Picture, Window};
+use crate::picture::{Picture, Solid, Window};
 
 /// What a person (or a script, or a replay) can do to a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,6 +101,11 @@ pub trait LiveScene: std::any::Any {
     /// What the scene looks like now, in the world window `x` by `y` (the terminal's [`Window`]
     /// once fitted to its cells).
     fn picture(&self, x: [f64; 2], y: [f64; 2]) -> Picture;
+    /// The scene in 3-D, for scenes that are 3-D (the web page draws it with a camera one can
+    /// turn; the terminal draws [`picture`](Self::picture)).
+    fn solid(&self) -> Option<Solid> {
+        None
+    }
     /// The panel's numbers; `games_goal` is the games asked for (`--games`).
     fn numbers(&self, z: &[f64], games_goal: Option<usize>) -> Vec<String>;
     /// The games that ended, for scenes that play games (a session stops at `--games`).

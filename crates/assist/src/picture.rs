@@ -60,3 +60,31 @@ impl Picture {
         shapes.push(Shape::Points { points: joints.to_vec(), colour: joint });
     }
 }
+
+/// One thing drawn in 3-D (world, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SolidShape {
+    /// A polyline through the points.
+    Line { points: Vec<[f64; 3]>, colour: Colour },
+    /// Single points.
+    Points { points: Vec<[f64; 3]>, colour: Colour },
+}
+
+/// A scene in 3-D for a viewer whose camera turns about `centre` and sees a ball of `radius`
+/// (m) around it, z up. The web page of `tsl play --web` draws it; the terminal, which cannot,
+/// draws the scene's [`Picture`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Solid {
+    pub shapes: Vec<SolidShape>,
+    pub centre: [f64; 3],
+    pub radius: f64,
+}
+
+impl Solid {
+    /// An arm: its links as a polyline through `joints`, the joints as points.
+    pub fn arm(&mut self, joints: &[[f64; 3]], link: Colour, joint: Colour) {
+        self.shapes.push(SolidShape::Line { points: joints.to_vec(), colour: link });
+        self.shapes.push(SolidShape::Points { points: joints.to_vec(), colour: joint });
+    }
+}

@@ -22,7 +22,7 @@ use axum::response::{Html, IntoResponse};
 use axum::routing::get;
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
-use tsl_assist::{LiveInput, LiveScene, Shape, Window};
+use tsl_assist::{LiveInput, LiveScene, Shape, Solid, Window};
 
 use crate::{PlayOptions, Session};
 use messages::{MAX_MESSAGE_BYTES, Message, parse};
@@ -41,7 +41,8 @@ struct Shared {
     quit: AtomicBool,
     /// Messages dropped because the queue was full.
     dropped: AtomicUsize,
-    inbox: mpsc::Sender<String>,
+    /// The page's text messages; a message that is not text arrives as the error said.
+    inbox: mpsc::Sender<Result<String, String>>,
     frames: watch::Receiver<String>,
 }
 
@@ -55,6 +56,8 @@ struct Frame<'a> {
     x: [f64; 2],
     y: [f64; 2],
     shapes: &'a [Shape],
+    /// The scene in 3-D, for scenes that are (the page draws this instead of `shapes`).
+    solid: Option<Solid>,
     numbers: Vec<String>,
     agent: &'a str,
     steps: usize,
@@ -95,7 +98,7 @@ fn steer(
     session: &mut Session,
     options: &PlayOptions,
     shared: &Shared,
-    inbound: &mut mpsc::Receiver<String>,
+    inbound: &mut mpsc::Receiver<Result<String, String>>,
     frames_out: &watch::Sender<String>,
 ) -> Result<usize> {
     let dt = Duration::from_secs_f64(session.scene.dt());
@@ -110,8 +113,8 @@ fn steer(
             break;
         }
         let mut quit = false;
-        while let Ok(text) = inbound.try_recv() {
-            match parse(&text, latent_dim) {
+        while let Ok(received) = inbound.try_recv() {
+            match received.and_then(|text| parse(&text, latent_dim)) {
                 Ok(Message::Z { z: code }) => z = code,
                 Ok(Message::Reset) => pending.push_back(LiveInput::Reset),
                 Ok(Message::Switch) => pending.push_back(LiveInput::Switch { agent: session.scene.next_agent() }),
@@ -148,9 +151,12 @@ fn steer(
                 next_step = now;
             }
         }
-        let frame = frame_json(session, options, (&z, paused, aspect), (error.as_deref(), errors))?;
-        frames_out.send_replace(frame);
-        frames += 1;
+        // Frames are built only for an open page.
+        if shared.connected.load(Ordering::SeqCst) {
+            let frame = frame_json(session, options, (&z, paused, aspect), (error.as_deref(), errors))?;
+            frames_out.send_replace(frame);
+            frames += 1;
+        }
         // Sleep to the next step or frame, whichever comes first (a frame every 20 ms at most).
         let now = Instant::now();
         let wake = if steering { next_step.min(now + FRAME) } else { now + FRAME };
@@ -176,6 +182,7 @@ fn frame_json(
         x,
         y,
         shapes: &picture.shapes,
+        solid: scene.solid(),
         numbers: scene.numbers(z, options.games),
         agent: scene.agent(),
         steps: scene.steps(),
@@ -257,12 +264,15 @@ async fn page(mut ws: WebSocket, shared: Arc<Shared>) {
         tokio::select! {
             incoming = ws.recv() => match incoming {
                 Some(Ok(WsMessage::Text(text))) => {
-                    if shared.inbox.try_send(text.to_string()).is_err() {
+                    if shared.inbox.try_send(Ok(text.to_string())).is_err() {
                         shared.dropped.fetch_add(1, Ordering::SeqCst);
                     }
                 }
                 Some(Ok(WsMessage::Binary(_))) => {
-                    let _ = shared.inbox.try_send("binary message".to_string());
+                    let refusal = "a binary message: the page sends its messages as JSON text".to_string();
+                    if shared.inbox.try_send(Err(refusal)).is_err() {
+                        shared.dropped.fetch_add(1, Ordering::SeqCst);
+                    }
                 }
                 Some(Ok(_)) => {}
                 Some(Err(_)) | None => break,

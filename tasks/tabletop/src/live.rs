@@ -4,10 +4,10 @@
 //! with the same z. The frame (agents, ghost, switches, traces) is the arm tasks' [`ArmLive`];
 //! this file gives what is the tabletop's: the arm's step, its starts, and the picture, which
 //! shows the scene from above (x-y, with the region's arcs) and from the front (x-z, with the
-//! table), side by side in one plane.
+//! table), side by side in one plane, and in 3-D for the web page.
 
 use tsl_arm_task::{ArmAgent, ArmLive, LiveArmTask};
-use tsl_assist::{Colour, Picture, Shape, Window};
+use tsl_assist::{Colour, Picture, Shape, Solid, SolidShape, Window};
 use tsl_kinematics::Pose;
 use tsl_rng::Rng;
 use tsl_transfer::JointStep;
@@ -79,6 +79,10 @@ impl LiveArmTask for TableRegion {
             None => format!(" Tabletop: {} ", live.agent()),
         };
         Picture { title, shapes: shapes(live), keys: "arrows/WASD z" }
+    }
+
+    fn solid(live: &TabletopLive) -> Option<Solid> {
+        Some(solid(live))
     }
 
     fn numbers(live: &TabletopLive) -> Vec<String> {
@@ -192,4 +196,34 @@ pub fn shapes(live: &TabletopLive) -> Vec<Shape> {
     let colours = [Colour::Magenta, Colour::Cyan, Colour::White];
     arm_shapes(&v, &mut shapes, &points(&live.active().arm, live.q()), trace, colours);
     shapes
+}
+
+/// The scene in 3-D: the table (a grid of side 2.4 R about the arms' base), the region's
+/// outline at the gripper's height, the teacher ghost (grey) and the agent with their traces.
+pub fn solid(live: &TabletopLive) -> Solid {
+    let r = live.region();
+    let side = 1.2 * r.outer_radius;
+    let mut shapes = Vec::new();
+    // The table as a grid of 7 lines each way, so that depth reads as the camera turns.
+    for k in 0..7 {
+        let t = -side + side * k as f64 / 3.0;
+        for line in [[[t, -side], [t, side]], [[-side, t], [side, t]]] {
+            let points = line.iter().map(|c| [c[0], c[1], r.table_z]).collect();
+            shapes.push(SolidShape::Line { points, colour: Colour::DarkGray });
+        }
+    }
+    shapes.push(SolidShape::Line { points: crate::figures::region_outline(r), colour: Colour::Yellow });
+    let mut solid = Solid {
+        shapes,
+        centre: [0.5 * r.outer_radius, 0.0, r.table_z + 0.35 * r.outer_radius],
+        radius: 1.2 * r.outer_radius,
+    };
+    let (trace, ghost_trace) = live.traces();
+    if let Some((teacher, q)) = live.ghost() {
+        solid.shapes.push(SolidShape::Line { points: ghost_trace.to_vec(), colour: Colour::DarkGray });
+        solid.arm(&points(&teacher.arm, q), Colour::DarkGray, Colour::Gray);
+    }
+    solid.shapes.push(SolidShape::Line { points: trace.to_vec(), colour: Colour::Magenta });
+    solid.arm(&points(&live.active().arm, live.q()), Colour::Cyan, Colour::White);
+    solid
 }

@@ -160,6 +160,8 @@ fn a_web_session_steers_refuses_bad_messages_and_replays_exactly() {
         let frame = wait_for(&mut socket, |m| m["error"].as_str().is_some_and(|e| e.contains(expected)));
         assert_eq!(frame["z"], serde_json::json!([1.0, -0.5]), "a refused z changes nothing");
     }
+    socket.send(WsMessage::Binary(vec![1, 2, 3].into())).unwrap();
+    wait_for(&mut socket, |m| m["error"].as_str().is_some_and(|e| e.contains("a binary message")));
     let mut second = connect(port);
     let refused = wait_for(&mut second, |m| m["type"] == "refused");
     assert!(refused["message"].as_str().unwrap().contains("another page"));
