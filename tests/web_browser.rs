@@ -5,6 +5,8 @@
 //! reaches the states a script of the same z reaches, and a second page is refused. On Tabletop
 //! the scene is drawn in 3-D, a mouse drag turns the camera, and Ctrl-C ends the session with a
 //! record that replays exactly. On Tennis a player's web games count in `tsl eval` and Fig. 13.
+//! Each session's film then plays in the task's report.html, which opens with it, and no
+//! report table runs off a 1280-pixel window.
 //! CI installs `chromium` and `chromium-driver` (`.ci/run`); `CHROMIUM` and `CHROMEDRIVER` name
 //! other binaries.
 
@@ -147,6 +149,35 @@ impl Drop for Browser {
     }
 }
 
+/// `tsl eval` on the run, then its report.html in the browser: the page opens with the recorded
+/// session's replay, which plays; every table fits the 1280-pixel window. A screenshot is kept
+/// as `NAME-report.png`.
+fn report_replays(browser: &Browser, config: &str, out: &str, name: &str) {
+    let o = tsl(&["eval", "--config", config, "--out", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = std::fs::canonicalize(PathBuf::from(out).join("report.html")).unwrap();
+    browser.runtime.block_on(browser.client().goto(&format!("file://{}", report.display()))).unwrap();
+    browser.wait_until("document.querySelector('figure.replay') !== null && document.querySelector('figure.replay').replay !== undefined");
+    assert_eq!(
+        browser.eval("document.querySelector('h1').nextElementSibling.className"),
+        json!("replay"),
+        "{name}: the report opens with the replay"
+    );
+    let frames = browser.eval("document.querySelector('figure.replay').replay.frames").as_u64().unwrap();
+    assert!(frames > 10, "{name}: {frames} frames");
+    browser.eval("document.querySelector('figure.replay button').click()");
+    browser.wait_until("document.querySelector('figure.replay').replay.index() > 5");
+    let lit = "(() => { const c = document.querySelector('figure.replay canvas'); \
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0; \
+        for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] > 0) n++; return n; })()";
+    let pixels = browser.eval(lit).as_u64().unwrap();
+    assert!(pixels > 2000, "{name}: the replay is nearly blank ({pixels} lit pixels)");
+    let overflowing = "[...document.querySelectorAll('table')].filter((t) => t.scrollWidth > t.clientWidth + 1 || \
+        t.getBoundingClientRect().right > window.innerWidth).length";
+    assert_eq!(browser.eval(overflowing), json!(0), "{name}: a table runs off the page");
+    browser.screenshot(&format!("{name}-report"));
+}
+
 fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
 }
@@ -248,6 +279,7 @@ fn circle_page_is_steered_by_a_gamepad_as_a_script_steers_and_refuses_a_second_p
     let o = tsl(&[&base[..], &["--script", &script_text, "--headless", "--record", &scripted_text]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(states(&record), states(&scripted));
+    report_replays(&browser, &config, &out, "circle");
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -297,7 +329,13 @@ fn tabletop_page_draws_the_arms_in_3d_a_drag_turns_the_camera_and_ctrl_c_keeps_t
     assert!(log.contains("Ctrl-C: ending the session"), "{log}");
     browser.wait_until("document.getElementById('state').textContent.includes('ended')");
     assert!(states(&record).len() > 20, "the session was recorded");
+    // The replay wrote the film the session wrote, byte for byte.
+    let film = PathBuf::from(&out).join("replays/web.json");
+    let written = std::fs::read(&film).unwrap();
     replays_exactly(&base, &record);
+    assert!(std::fs::read(&film).unwrap() == written, "the replay's film is the session's");
+    report_replays(&browser, &config, &out, "tabletop");
+    assert_eq!(browser.eval("document.querySelector('figure.replay canvas') !== null"), json!(true));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -306,8 +344,9 @@ fn tennis_page_plays_a_game_that_counts_for_its_player_in_fig_13() {
     let dir = scratch("web-tennis");
     let (config, out) = small_run(&dir, "tennis");
     let port = free_port();
+    let record = dir.join("game.jsonl").to_string_lossy().into_owned();
     let args = ["play", "--config", &config, "--out", &out, "--agent", "3r", "--games", "1", "--player", "webplayer"];
-    let server = serve(&args, port);
+    let server = serve(&[&args[..], &["--record", &record]].concat(), port);
     let browser = Browser::start();
     browser.open(port, "tennis");
     browser.eval("window.stickY = -0.3");
@@ -325,5 +364,6 @@ fn tennis_page_plays_a_game_that_counts_for_its_player_in_fig_13() {
     assert_eq!(summary["people"]["webplayer"]["games"]["student aim/3r"], 1);
     let fig = std::fs::read_to_string(PathBuf::from(&out).join("plots/assist_bounces.svg")).unwrap();
     assert!(fig.contains("person webplayer"), "Fig. 13 has the web player's group");
+    report_replays(&browser, &config, &out, "tennis");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -141,7 +141,8 @@ struct PlayArgs {
     /// Tennis: the teacher kind whose decoder and students play (default: the config's first).
     #[arg(long)]
     teacher: Option<String>,
-    /// Write the session (the input and the state after it, per step) as JSON lines.
+    /// Write the session (the input and the state after it, per step) as JSON lines; its film
+    /// (also a replay's) goes to OUT/replays/NAME.json for report.html.
     #[arg(long)]
     record: Option<PathBuf>,
     /// Play a recording back, checking every recorded state.
@@ -191,7 +192,14 @@ fn play(args: PlayArgs) -> Result<()> {
     };
     let live = matches!(driver, Driver::Keyboard | Driver::Web(_));
     let headless = args.headless || (!live && !std::io::stdout().is_terminal());
-    let options = PlayOptions { driver, record: args.record, headless, seconds: args.seconds, games: args.games };
+    // A recorded or replayed session's film goes to RUN/replays/, which report.html plays back.
+    let film = args
+        .record
+        .as_ref()
+        .or(args.replay.as_ref())
+        .and_then(|p| p.file_stem())
+        .map(|stem| run.root().join("replays").join(format!("{}.json", stem.to_string_lossy())));
+    let options = PlayOptions { driver, record: args.record, headless, seconds: args.seconds, games: args.games, film };
     let outcome = tsl_play::play(setup.scene.as_mut(), &setup.header, &options)?;
     eprintln!(
         "{} steps in {:.1} s; {} frames ({:.1} frames/s)",

@@ -18,6 +18,7 @@ pub fn write_page<C: RunSettings, T: Serialize, S: Serialize>(
     mut student_block: impl FnMut(&mut Report, &str, &S),
 ) -> Result<()> {
     let mut page = Report::new(&format!("tsl run: {} task, teacher {teacher}", summary.task));
+    page.opening(&ctx.dir.films(), figures.first().map(|f| (f.path.as_str(), f.caption.as_str())));
     page.paragraph(&format!(
         "Config {} (hash {}), device {}, seed {}. {about}",
         ctx.config.path.display(),

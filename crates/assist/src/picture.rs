@@ -45,6 +45,18 @@ pub enum Window {
     RightEdge { right: f64, centre_y: f64, height: f64 },
 }
 
+impl Window {
+    /// The world bounds (x, y) of the window on a canvas `aspect` times as wide as high.
+    pub fn bounds(self, aspect: f64) -> ([f64; 2], [f64; 2]) {
+        let (centre, height) = match self {
+            Window::Centred { centre, height } => (centre, height),
+            Window::RightEdge { right, centre_y, height } => ([right - height * aspect / 2.0, centre_y], height),
+        };
+        let width = height * aspect;
+        ([centre[0] - width / 2.0, centre[0] + width / 2.0], [centre[1] - height / 2.0, centre[1] + height / 2.0])
+    }
+}
+
 /// A scene's frame: title, shapes, and the keys that move z (for the help line).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Picture {

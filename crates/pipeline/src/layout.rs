@@ -42,4 +42,39 @@ impl RunDir {
     pub fn report(&self) -> PathBuf {
         self.root.join("report.html")
     }
+    /// The films of recorded `tsl play` sessions, which report.html plays back.
+    pub fn replays(&self) -> PathBuf {
+        self.root.join("replays")
+    }
+
+    /// Each film in [`replays`](Self::replays) by name, in name order, as JSON text. A file that
+    /// is not a film is named in a warning and left out: the report is written without it.
+    pub fn films(&self) -> Vec<(String, String)> {
+        let Ok(entries) = std::fs::read_dir(self.replays()) else { return Vec::new() };
+        let mut paths: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .collect();
+        paths.sort();
+        paths
+            .into_iter()
+            .filter_map(|path| {
+                let text = std::fs::read_to_string(&path).map_err(|e| e.to_string());
+                let film = text.and_then(|t| {
+                    let value: serde_json::Value = serde_json::from_str(&t).map_err(|e| e.to_string())?;
+                    match value.get("tsl_film") {
+                        Some(_) => Ok(t),
+                        None => Err("field `tsl_film`: missing, so it is not a film of `tsl play`".into()),
+                    }
+                });
+                match film {
+                    Ok(text) => Some((path.file_stem()?.to_string_lossy().into_owned(), text)),
+                    Err(e) => {
+                        eprintln!("warning: {}: {e}; the report leaves it out", path.display());
+                        None
+                    }
+                }
+            })
+            .collect()
+    }
 }

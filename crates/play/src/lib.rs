@@ -13,20 +13,24 @@
 //! a run's models, the CLI calls in here.
 
 mod draw;
+pub mod film;
 pub mod session_file;
 mod terminal;
+#[cfg(test)]
+mod test_scene;
 pub mod web;
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Result, anyhow, bail};
+use anyhow::{Context as _, Result, anyhow, bail};
 use tsl_assist::{LiveInput, LiveScene, RecordedTick, SessionHeader, Tick};
 
 pub use draw::MIN_SIZE;
 
 /// How far z may go, from the keys, the page or a stick.
 pub const Z_LIMIT: f64 = 3.0;
+use film::Film;
 use session_file::{Recorder, Recording, read_script};
 
 /// What drives z.
@@ -65,6 +69,8 @@ pub struct PlayOptions {
     pub seconds: Option<f64>,
     /// Scenes that play games: stop once this many games have ended.
     pub games: Option<usize>,
+    /// Write the session's film here at its end, for the report to play back ([`film`]).
+    pub film: Option<PathBuf>,
 }
 
 /// How a session went.
@@ -90,6 +96,8 @@ impl PlayOutcome {
 pub(crate) struct Session<'a> {
     pub scene: &'a mut dyn LiveScene,
     recorder: Option<Recorder>,
+    /// The film and where it goes, with the code held last.
+    film: Option<(Film, PathBuf, Vec<f64>)>,
     games_goal: Option<usize>,
     replayed: usize,
 }
@@ -97,7 +105,8 @@ pub(crate) struct Session<'a> {
 impl<'a> Session<'a> {
     fn new(scene: &'a mut dyn LiveScene, header: &SessionHeader, options: &PlayOptions) -> Result<Self> {
         let recorder = options.record.as_deref().map(|p| Recorder::create(p, header)).transpose()?;
-        Ok(Self { scene, recorder, games_goal: options.games, replayed: 0 })
+        let film = options.film.clone().map(|path| (Film::new(scene), path, vec![0.0; scene.latent_dim()]));
+        Ok(Self { scene, recorder, film, games_goal: options.games, replayed: 0 })
     }
 
     /// Applies `input` and records it with the state it led to.
@@ -106,6 +115,12 @@ impl<'a> Session<'a> {
         if let Some(r) = &mut self.recorder {
             let state = serde_json::value::RawValue::from_string(self.scene.state_text())?;
             r.tick(&Tick { input: input.clone(), state })?;
+        }
+        if let Some((film, _, held)) = &mut self.film {
+            if let LiveInput::Step { z } = input {
+                held.clone_from(z);
+            }
+            film.capture(self.scene, held);
         }
         Ok(())
     }
@@ -136,6 +151,10 @@ impl<'a> Session<'a> {
     fn finish(self, frames: usize, start: Instant, replay: bool) -> Result<PlayOutcome> {
         let steps = self.scene.steps();
         let recording = self.recorder.map(Recorder::finish).transpose()?;
+        if let Some((film, path, _)) = &self.film {
+            tsl_artifacts::write_atomic(path, film.to_json().as_bytes())
+                .with_context(|| format!("{}: cannot write the film", path.display()))?;
+        }
         Ok(PlayOutcome {
             steps,
             frames,

@@ -22,7 +22,7 @@ use axum::response::{Html, IntoResponse};
 use axum::routing::get;
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
-use tsl_assist::{LiveInput, LiveScene, Shape, Solid, Window};
+use tsl_assist::{LiveInput, LiveScene, Shape, Solid};
 
 use crate::{PlayOptions, Session};
 use messages::{MAX_MESSAGE_BYTES, Message, parse};
@@ -173,7 +173,7 @@ fn frame_json(
     (error, errors): (Option<&str>, usize),
 ) -> Result<String> {
     let scene: &dyn LiveScene = session.scene;
-    let (x, y) = bounds(scene.window(), aspect);
+    let (x, y) = scene.window().bounds(aspect);
     let picture = scene.picture(x, y);
     let frame = Frame {
         kind: "frame",
@@ -195,24 +195,16 @@ fn frame_json(
     Ok(serde_json::to_string(&frame)?)
 }
 
-/// The world bounds of `window` on a canvas `aspect` times as wide as high.
-fn bounds(window: Window, aspect: f64) -> ([f64; 2], [f64; 2]) {
-    let (centre, height) = match window {
-        Window::Centred { centre, height } => (centre, height),
-        Window::RightEdge { right, centre_y, height } => ([right - height * aspect / 2.0, centre_y], height),
-    };
-    let width = height * aspect;
-    ([centre[0] - width / 2.0, centre[0] + width / 2.0], [centre[1] - height / 2.0, centre[1] + height / 2.0])
-}
-
 /// The server's thread: the page at `/`, its WebSocket at `/ws`, until `quit`.
 fn spawn_server(listener: std::net::TcpListener, shared: Arc<Shared>) -> Result<std::thread::JoinHandle<Result<()>>> {
     let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
+    // The page with the scene's drawing code, which report.html's replays share.
+    let page_text: Arc<str> = PAGE.replace("/*tsl-scene.js*/", tsl_report::SCENE_JS).into();
     Ok(std::thread::spawn(move || {
         runtime.block_on(async move {
             let listener = tokio::net::TcpListener::from_std(listener)?;
             let app = axum::Router::new()
-                .route("/", get(|| async { Html(PAGE) }))
+                .route("/", get(move || std::future::ready(Html(page_text.to_string()))))
                 .route("/ws", get(socket))
                 .with_state(shared.clone());
             let stop = shared.clone();

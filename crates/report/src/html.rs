@@ -1,31 +1,43 @@
 //! A self-contained HTML report page: headings, paragraphs, tables, SVG figures by relative
-//! path and pretty-printed JSON, with a small inline style sheet and no external assets.
+//! path, recorded sessions played back on a canvas and pretty-printed JSON, with a small inline
+//! style sheet and script and no external assets.
+
+/// The drawing of a live scene on a canvas (a flat picture, or a solid with a camera one can
+/// turn), shared by `tsl play --web`'s page and the report's replays.
+pub const SCENE_JS: &str = include_str!("html/scene.js");
+/// The replays' player.
+const REPLAY_JS: &str = include_str!("html/replay.js");
 
 /// A report page, built block by block and rendered with [`Report::render`].
 #[derive(Debug, Clone, Default)]
 pub struct Report {
     title: String,
     blocks: Vec<String>,
+    /// A block holds a replay: the page carries the player.
+    replays: bool,
 }
 
 const STYLE: &str = "\
 body { font-family: system-ui, sans-serif; max-width: 60rem; margin: 2rem auto; padding: 0 1rem; color: #222; line-height: 1.5; }
 h1 { border-bottom: 2px solid #1f77b4; padding-bottom: .3rem; }
 h2 { margin-top: 2.2rem; border-bottom: 1px solid #ddd; }
-table { border-collapse: collapse; margin: 1rem 0; font-variant-numeric: tabular-nums; }
-th, td { border: 1px solid #ccc; padding: .3rem .7rem; text-align: right; }
+table { border-collapse: collapse; margin: 1rem 0; font-variant-numeric: tabular-nums; font-size: .9rem; display: block; max-width: 100%; overflow-x: auto; }
+th, td { border: 1px solid #ccc; padding: .25rem .5rem; text-align: right; }
+th { font-weight: 600; }
 th { background: #f0f4f8; }
 td:first-child, th:first-child { text-align: left; }
 figure { margin: 1.5rem 0; }
 figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { color: #555; font-size: .9rem; }
+figure.replay canvas { width: 100%; aspect-ratio: 16 / 10; background: #000; display: block; }
+figure.replay .numbers { background: none; border: none; padding: 0; margin: .3rem 0; }
 pre { background: #f7f7f7; border: 1px solid #e4e4e4; padding: .8rem; overflow-x: auto; font-size: .85rem; }
 ";
 
 impl Report {
     /// An empty report; `title` is the page title and the top heading.
     pub fn new(title: &str) -> Self {
-        Report { title: title.to_string(), blocks: Vec::new() }
+        Report { title: title.to_string(), blocks: Vec::new(), replays: false }
     }
 
     /// A paragraph of plain text (escaped).
@@ -61,6 +73,33 @@ impl Report {
         ))
     }
 
+    /// A recorded session played back on a canvas (Play, a slider, a drag turns a 3-D scene's
+    /// camera), from its film: the JSON text `tsl play` writes (`tsl_play::film`).
+    pub fn replay(&mut self, film: &str, caption: &str) -> &mut Self {
+        self.replays = true;
+        // JSON has `</` only inside strings, where `<\/` reads the same.
+        let film = film.replace("</", "<\\/");
+        let caption = escape_html(caption);
+        self.push(format!(
+            "<figure class=\"replay\">\n<canvas width=\"960\" height=\"600\"></canvas>\n\
+             <div><button>Play</button> <input type=\"range\" min=\"0\" max=\"0\" value=\"0\"> <span class=\"at\"></span></div>\n\
+             <pre class=\"numbers\"></pre>\n<figcaption>{caption}</figcaption>\n\
+             <script type=\"application/json\">{film}</script>\n</figure>"
+        ))
+    }
+
+    /// The page's opening picture: each recorded session's replay (`films`: name and film),
+    /// or, with none, the `lead` figure (path, caption).
+    pub fn opening(&mut self, films: &[(String, String)], lead: Option<(&str, &str)>) -> &mut Self {
+        for (name, film) in films {
+            self.replay(film, &format!("The recorded session `{name}` played back (replays/{name}.json, written by `tsl play --record`); a drag turns a 3-D scene."));
+        }
+        if let (true, Some((path, caption))) = (films.is_empty(), lead) {
+            self.figure(path, caption);
+        }
+        self
+    }
+
     /// A pretty-printed JSON value in a `<pre>` block, with a caption.
     pub fn json(&mut self, caption: &str, value: &serde_json::Value) -> &mut Self {
         let text = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("(cannot print JSON: {e})"));
@@ -79,6 +118,9 @@ impl Report {
         for block in &self.blocks {
             html += block;
             html.push('\n');
+        }
+        if self.replays {
+            html += &format!("<script>\n{SCENE_JS}\n{REPLAY_JS}</script>\n");
         }
         html += "</body>\n</html>\n";
         html
@@ -132,6 +174,20 @@ mod tests {
         assert!(html.contains("&quot;p50&quot;: 0.004"));
         assert!(html.contains("&quot;arm&quot;: &quot;5R&quot;"));
         assert!(html.contains("<style>") && !html.contains("http"));
+    }
+
+    #[test]
+    fn a_replay_carries_its_film_and_the_player_once() {
+        let film = r#"{"tsl_film":1,"frames":[{"title":"a </script> b"}]}"#;
+        let mut report = Report::new("r");
+        assert!(!report.render().contains("rebuildFrames"), "no player without a replay");
+        report.replay(film, "one").replay(film, "two");
+        let html = report.render();
+        assert_eq!(html.matches("<figure class=\"replay\">").count(), 2);
+        assert_eq!(html.matches("function rebuildFrames").count(), 1, "the player once");
+        assert_eq!(html.matches("function drawScene").count(), 1);
+        assert!(html.contains(r#""a <\/script> b""#), "the film cannot end its script");
+        assert_eq!(html.matches("</script>").count(), 3);
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //!   on the common chart frame ([`frame`], which the tasks' own figures draw on too);
 //! - [`arms`]: grids of planar robot arm drawings with a shared, equal-aspect world window
 //!   (teacher and student configurations, Fig. 10 of the paper);
-//! - [`html`]: a self-contained HTML report page referring to the SVG files.
+//! - [`html`]: a self-contained HTML report page referring to the SVG files, with recorded
+//!   sessions played back on a canvas (the scene drawing it shares with `tsl play --web`).
 //!
 //! The crate depends on nothing else of the project: callers pass plain numbers and get
 //! SVG or HTML text back, and write the files themselves. It uses `plotters` (SVG backend
@@ -28,5 +29,5 @@ pub use figures::{
     Band, BoxGroup, HeatGrid, HistogramSeries, Overlay, Series, bar_chart, bin_counts, curves_with_bands,
     grouped_box_plot, heat_map, histogram, line_chart, scatter, side_by_side,
 };
-pub use html::{Report, escape_html};
+pub use html::{Report, SCENE_JS, escape_html};
 pub use stats::{Percentiles, mean, median, percentiles, quantile, spearman};

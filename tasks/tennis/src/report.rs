@@ -17,7 +17,7 @@ use tsl_report::{
 };
 
 use crate::records::{Context, RANDOM_INIT, TennisEvalRecord, TennisTeacherRecord, agent_name};
-use summary::TennisSummary;
+use summary::{StudentRow, TennisSummary};
 
 /// A curve of `ys` against 1, 2, ... (epochs or steps).
 pub(crate) fn epochs(name: &str, ys: &[f64]) -> Series {
@@ -177,6 +177,9 @@ pub fn write(
 ) -> Result<()> {
     let figures = write_figures(ctx, record, teachers)?;
     let mut page = Report::new("tsl run: Tennis task, 4R teacher");
+    // Fig. 13, the assistive games, opens the page when no session was recorded.
+    let lead = figures.iter().find(|f| f.path.contains("assist_bounces")).or(figures.first());
+    page.opening(&ctx.dir.films(), lead.map(|f| (f.path.as_str(), f.caption.as_str())));
     intro(&mut page, ctx, summary);
     let players: Vec<&str> = record.players.iter().map(String::as_str).collect();
     contacts_table(&mut page, summary, &players);
@@ -242,27 +245,35 @@ fn contacts_table(page: &mut Report, summary: &TennisSummary, players: &[&str]) 
     ));
 }
 
-/// Each student's contacts and retention per player, its bat-point gap and unreachable pairs.
+/// Each student's contacts and retention per player (two tables, so that seven players and more
+/// fit the page), then its bat-point gap and unreachable pairs.
 fn student_table(page: &mut Report, summary: &TennisSummary, players: &[&str]) {
-    let mut student_rows = Vec::new();
-    for (kind, row) in &summary.teachers {
-        for (name, st) in &row.students {
-            let mut r = vec![format!("student {kind}/{name}")];
-            r.extend(players.iter().map(|p| st.mean_bounces.get(*p).map_or("-".into(), |m| format!("{m:.2}"))));
-            r.extend(players.iter().map(|p| opt(st.retention.get(*p).copied().flatten(), 3)));
-            r.push(opt(st.tip_distance.after_10, 3));
-            r.push(format!("{}", st.unreachable_pairs));
-            student_rows.push(r);
-        }
+    let students: Vec<(String, &StudentRow)> = summary
+        .teachers
+        .iter()
+        .flat_map(|(kind, row)| row.students.iter().map(move |(name, st)| (format!("student {kind}/{name}"), st)))
+        .collect();
+    if students.is_empty() {
+        return;
     }
-    if !student_rows.is_empty() {
-        let mut header: Vec<String> = vec!["student".into()];
-        header.extend(players.iter().map(|p| format!("contacts ({p})")));
-        header.extend(players.iter().map(|p| format!("retention ({p})")));
-        header.extend(["bat points after 10 steps / L".into(), "unreachable pairs".into()]);
-        let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        page.heading("The TSL students (Eq. 13)").table(&header, &student_rows);
-    }
+    let mut header = vec!["student"];
+    header.extend(players);
+    let per_player = |value: &dyn Fn(&StudentRow, &str) -> String| -> Vec<Vec<String>> {
+        students
+            .iter()
+            .map(|(label, st)| std::iter::once(label.clone()).chain(players.iter().map(|p| value(st, p))).collect())
+            .collect()
+    };
+    let contacts = per_player(&|st, p| st.mean_bounces.get(p).map_or("-".into(), |m| format!("{m:.2}")));
+    page.heading("The TSL students (Eq. 13)");
+    page.paragraph("Wall contacts per 30 s game (mean), by player:").table(&header, &contacts);
+    let retention = per_player(&|st, p| opt(st.retention.get(p).copied().flatten(), 3));
+    page.paragraph("Retention (the student's contacts over its teacher's), by player:").table(&header, &retention);
+    let rows: Vec<Vec<String>> = students
+        .iter()
+        .map(|(label, st)| vec![label.clone(), opt(st.tip_distance.after_10, 3), format!("{}", st.unreachable_pairs)])
+        .collect();
+    page.table(&["student", "bat points after 10 steps / L", "unreachable pairs"], &rows);
 }
 
 /// What z does to each teacher.

@@ -1,86 +1,16 @@
-//! The web session end to end over a real socket, with a toy scene: a point that z moves.
+//! The web session end to end over a real socket, with the toy scene (a point that z moves).
 
 use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use tsl_assist::{LiveInput, LiveScene, Picture, SessionHeader, Shape, Window, tagged_state};
+use tsl_assist::LiveInput;
 use tungstenite::{Message as WsMessage, WebSocket, stream::MaybeTlsStream};
 
 use crate::session_file::Recording;
+use crate::test_scene::{header, toy};
 use crate::{Driver, PlayOptions, play};
-
-/// A point at `p` that moves by `z dt` each step; two agents, the second twice as fast.
-struct Toy {
-    p: [f64; 2],
-    agent: usize,
-    steps: usize,
-}
-
-impl LiveScene for Toy {
-    fn task(&self) -> &'static str {
-        "toy"
-    }
-    fn latent_dim(&self) -> usize {
-        2
-    }
-    fn dt(&self) -> f64 {
-        0.01
-    }
-    fn agents(&self) -> Vec<String> {
-        vec!["slow".into(), "fast".into()]
-    }
-    fn agent(&self) -> &str {
-        ["slow", "fast"][self.agent]
-    }
-    fn steps(&self) -> usize {
-        self.steps
-    }
-    fn apply_input(&mut self, input: &LiveInput) -> Result<(), String> {
-        match input {
-            LiveInput::Step { z } => {
-                let gain = (self.agent + 1) as f64 * self.dt();
-                self.p = [self.p[0] + gain * z[0], self.p[1] + gain * z[1]];
-                self.steps += 1;
-            }
-            LiveInput::Reset => self.p = [0.0, 0.0],
-            LiveInput::Switch { agent } => self.agent = usize::from(agent == "fast"),
-        }
-        Ok(())
-    }
-    fn state_text(&self) -> String {
-        tagged_state("toy", &(self.p, self.agent))
-    }
-    fn window(&self) -> Window {
-        Window::Centred { centre: [0.0, 0.0], height: 4.0 }
-    }
-    fn picture(&self, _x: [f64; 2], _y: [f64; 2]) -> Picture {
-        let shapes = vec![Shape::Points { points: vec![self.p], colour: tsl_assist::Colour::Yellow }];
-        Picture { title: "toy".into(), shapes, keys: "arrows: z" }
-    }
-    fn numbers(&self, z: &[f64], _games_goal: Option<usize>) -> Vec<String> {
-        vec![format!("z {z:?}")]
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-}
-
-fn toy() -> Toy {
-    Toy { p: [0.0, 0.0], agent: 0, steps: 0 }
-}
-
-fn header() -> SessionHeader {
-    SessionHeader {
-        tsl_play: tsl_assist::SESSION_FORMAT,
-        task: "toy".into(),
-        config_hash: "0".into(),
-        seed: 0,
-        agent: "slow".into(),
-        ghost: false,
-    }
-}
 
 fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
@@ -136,6 +66,7 @@ fn a_web_session_steers_refuses_bad_messages_and_replays_exactly() {
         headless: false,
         seconds: Some(60.0),
         games: None,
+        film: None,
     };
     let session = std::thread::spawn(move || play(&mut toy(), &header(), &options).unwrap());
     let mut socket = connect(port);
@@ -183,6 +114,7 @@ fn a_web_session_steers_refuses_bad_messages_and_replays_exactly() {
         headless: true,
         seconds: None,
         games: None,
+        film: None,
     };
     assert_eq!(play(&mut toy(), &header(), &replay).unwrap().replayed, Some(outcome.steps + 2));
     // A script of the same inputs reaches the same states.
@@ -204,6 +136,7 @@ fn a_web_session_steers_refuses_bad_messages_and_replays_exactly() {
         headless: true,
         seconds: None,
         games: None,
+        film: None,
     };
     play(&mut toy(), &header(), &by_script).unwrap();
     let states = |path: &PathBuf| -> Vec<String> {
