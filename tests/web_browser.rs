@@ -251,6 +251,8 @@ fn circle_page_is_steered_by_a_gamepad_as_a_script_steers_and_refuses_a_second_p
     browser.wait_until("document.getElementById('z').textContent === '0.00, 1.50'");
     let at: usize = browser.text("steps").parse().unwrap();
     browser.wait_until(&format!("Number(document.getElementById('steps').textContent) > {}", at + 20));
+    // The pad draws z's history: the held code is in it.
+    browser.wait_until("window.zHistory.filter((z) => z[0] === 0 && z[1] === 1.5).length > 10");
 
     // A second page is told, in one line, and steers nothing.
     let client = browser.client();
