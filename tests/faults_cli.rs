@@ -27,15 +27,6 @@ fn timed(args: &[&str]) -> Duration {
     start.elapsed()
 }
 
-/// Runs `command` once into `out`, untimed: the first run of a fresh build is slower than the
-/// next (measured in CI's clean clones: a reference of 2.2-3.3 s whose reruns finished in under
-/// 0.1 s), and the kills are timed against a run like theirs.
-fn warm_up(command: &[&str], out: &str) {
-    let mut args = command.to_vec();
-    args.extend(["--out", out]);
-    timed(&args);
-}
-
 /// Starts `tsl args`, sends `signal` after `delay`, and returns how the process ended.
 fn killed(args: &[&str], delay: Duration, signal: &str) -> ExitStatus {
     let mut child = Command::new(env!("CARGO_BIN_EXE_tsl"))
@@ -92,16 +83,15 @@ fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
         "long.toml",
         &[("epochs = 30", "epochs = 150"), ("steps = 60", "steps = 600")],
     );
-    let (a, b, w) = (dir.join("a"), dir.join("b"), dir.join("warm-up"));
-    let (a_s, b_s, w_s) = (a.to_str().unwrap(), b.to_str().unwrap(), w.to_str().unwrap());
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
     let stages: [&[&str]; 2] = [&["train-teacher"], &["transfer", "--student", "4r"]];
-    for out in [a_s, b_s, w_s] {
+    for out in [a_s, b_s] {
         assert!(tsl(&["gen-expert", "--config", &cfg, "--out", out]).status.success());
     }
     for stage in stages {
         let mut command = stage.to_vec();
         command.extend(["--config", &cfg]);
-        warm_up(&command, w_s);
         let mut reference = command.clone();
         reference.extend(["--out", a_s]);
         let time = timed(&reference);
@@ -129,7 +119,6 @@ fn a_killed_expert_training_resumes_to_its_total() {
         &[("total_env_steps = 1024", "total_env_steps = 24576")],
     );
     let a = dir.join("a");
-    warm_up(&["train-expert", "--config", &cfg], dir.join("warm-up").to_str().unwrap());
     let time = timed(&["train-expert", "--config", &cfg, "--out", a.to_str().unwrap()]);
     let b = dir.join("b");
     interrupt_then_finish(&["train-expert", "--config", &cfg], b.to_str().unwrap(), time);
