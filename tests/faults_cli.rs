@@ -10,15 +10,6 @@ use std::time::{Duration, Instant};
 
 use common::{config_with as config, files_under, read_json, root, scratch, stderr, tsl};
 
-/// The tests here time a stage, then kill a rerun at a share of that time: they run one at a
-/// time, so that one test's processes do not slow another's reference run (on 2 cores, a
-/// reference slowed that way let the rerun finish before its kill).
-static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
-    ONE_AT_A_TIME.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
 /// Runs `tsl args` and returns how long it took.
 fn timed(args: &[&str]) -> Duration {
     let start = Instant::now();
@@ -49,21 +40,8 @@ fn interrupt_then_finish(command: &[&str], out: &str, reference: Duration) {
     let mut args = command.to_vec();
     args.extend(["--out", out]);
     for (share, signal) in [(0.25, "KILL"), (0.25, "INT")] {
-        // A run that finished before its signal tried nothing: again, sooner (a rerun after a
-        // kill has less left to do than the reference had).
-        let mut delay = reference.mul_f64(share);
-        let mut status = killed(&args, delay, signal);
-        for _ in 0..3 {
-            if !status.success() {
-                break;
-            }
-            delay /= 2;
-            status = killed(&args, delay, signal);
-        }
-        assert!(
-            !status.success(),
-            "{command:?} finished before SIG{signal} at {delay:?} ({share} of {reference:?}, halved)"
-        );
+        let status = killed(&args, reference.mul_f64(share), signal);
+        assert!(!status.success(), "{command:?} finished before SIG{signal} at {share} of {reference:?}");
     }
     let o = tsl(&args);
     assert!(o.status.success(), "{command:?} after the kills: {}", stderr(&o));
@@ -74,7 +52,6 @@ fn interrupt_then_finish(command: &[&str], out: &str, reference: Duration) {
 
 #[test]
 fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
-    let _serial = one_at_a_time();
     let dir = scratch("faults-circle");
     // Stages long enough (a few seconds) to be killed part way.
     let cfg = config(
@@ -110,7 +87,6 @@ fn killed_circle_stages_rerun_to_the_uninterrupted_result() {
 
 #[test]
 fn a_killed_expert_training_resumes_to_its_total() {
-    let _serial = one_at_a_time();
     let dir = scratch("faults-ppo");
     let cfg = config(
         &dir,
@@ -171,7 +147,6 @@ impl Drop for Tmpfs {
 /// artefacts as they were, with no temporary behind.
 #[test]
 fn a_full_disk_stops_a_stage_and_leaves_the_previous_files_whole() {
-    let _serial = one_at_a_time();
     let dir = scratch("faults-disk");
     let cfg = "configs/circle-small.toml";
     let done = dir.join("done");
