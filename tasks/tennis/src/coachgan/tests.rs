@@ -93,13 +93,15 @@ fn the_teacher_pair_and_a_student_against_its_frozen_critic_learn_the_contact_ma
     let _rng = device_rng();
     let device = DeviceKind::Ndarray.device().unwrap();
     let autodiff = device.clone().autodiff();
-    let config = settings(32, 600, 1200, 128);
+    // 600 teacher steps left the teacher's median error between 1.6 and 9.8 cm over seeds 0-7
+    // (so a CPU's rounding could fail it); 1200 give 0.4-1.2 cm, the student 0.3-0.6 cm.
+    let config = settings(32, 1200, 1200, 128);
     let mut rng = Rng::seed_from(1);
     let (train, heldout) = (contacts(2000, &mut rng), contacts(100, &mut rng));
     let data = IsvData::new(&train);
     let teacher_chain = PlanarChain::new(vec![0.25; 4]).unwrap();
     let (pair, history) = train_teacher_pair(&teacher_chain, &data, &config, &autodiff, 2, &mut Silent).unwrap();
-    assert_eq!(history.len(), 600);
+    assert_eq!(history.len(), 1200);
     assert!(history.iter().all(|r| r.part(CRITIC_LOSS).is_finite() && r.part(GENERATOR_LOSS).is_finite()));
     let proposer = |generator: &tsl_models::Decoder, chain: &PlanarChain| Proposer {
         generator: tsl_models::DenseMlp::from_mlp(generator.mlp()),
