@@ -235,17 +235,42 @@ fn replays_exactly(args: &[&str], record: &Path) {
     assert!(o.status.success() && stderr(&o).contains("reproduced exactly"), "{}", stderr(&o));
 }
 
+/// `tsl play`'s arguments for `agent` on a run, the teacher's ghost beside it.
+fn play_args<'a>(config: &'a str, out: &'a str, agent: &'a str) -> [&'a str; 9] {
+    ["play", "--config", config, "--out", out, "--agent", agent, "--ghost", "teacher"]
+}
+
+/// A small run of a task, and a web session on it (`play_args`, recording to `web.jsonl`, for at
+/// most 120 s) whose page is open in a browser.
+struct WebSession {
+    dir: PathBuf,
+    config: String,
+    out: String,
+    record: PathBuf,
+    port: u16,
+    server: Child,
+    browser: Browser,
+}
+
+impl WebSession {
+    fn start(task: &str, agent: &str) -> Self {
+        let dir = scratch(&format!("web-{task}"));
+        let (config, out) = small_run(&dir, task);
+        let record = dir.join("web.jsonl");
+        let record_text = record.to_string_lossy().into_owned();
+        let port = free_port();
+        let base = play_args(&config, &out, agent);
+        let server = serve(&[&base[..], &["--record", &record_text, "--seconds", "120"]].concat(), port);
+        let browser = Browser::start();
+        browser.open(port, task);
+        WebSession { dir, config, out, record, port, server, browser }
+    }
+}
+
 #[test]
 fn circle_page_is_steered_by_a_gamepad_as_a_script_steers_and_refuses_a_second_page() {
-    let dir = scratch("web-circle");
-    let (config, out) = small_run(&dir, "circle");
-    let record = dir.join("web.jsonl");
-    let record_text = record.to_string_lossy().into_owned();
-    let base = ["play", "--config", &config, "--out", &out, "--agent", "4r", "--ghost", "teacher"];
-    let port = free_port();
-    let server = serve(&[&base[..], &["--record", &record_text, "--seconds", "120"]].concat(), port);
-    let browser = Browser::start();
-    browser.open(port, "circle");
+    let WebSession { dir, config, out, record, port, server, browser } = WebSession::start("circle", "4r");
+    let base = play_args(&config, &out, "4r");
     browser.eval("window.stickY = -0.5");
     browser.wait_until("document.getElementById('source').textContent === 'gamepad'");
     browser.wait_until("document.getElementById('z').textContent === '0.00, 1.50'");
@@ -287,15 +312,8 @@ fn circle_page_is_steered_by_a_gamepad_as_a_script_steers_and_refuses_a_second_p
 
 #[test]
 fn tabletop_page_draws_the_arms_in_3d_a_drag_turns_the_camera_and_ctrl_c_keeps_the_record() {
-    let dir = scratch("web-tabletop");
-    let (config, out) = small_run(&dir, "tabletop");
-    let record = dir.join("web.jsonl");
-    let record_text = record.to_string_lossy().into_owned();
-    let base = ["play", "--config", &config, "--out", &out, "--agent", "ur5e", "--ghost", "teacher"];
-    let port = free_port();
-    let server = serve(&[&base[..], &["--record", &record_text, "--seconds", "120"]].concat(), port);
-    let browser = Browser::start();
-    browser.open(port, "tabletop");
+    let WebSession { dir, config, out, record, server, browser, .. } = WebSession::start("tabletop", "ur5e");
+    let base = play_args(&config, &out, "ur5e");
     assert_eq!(browser.text("view"), "View: 3-D (v)", "the tabletop scene is drawn in 3-D");
     assert_eq!(browser.eval("document.getElementById('view').hidden"), json!(false));
     browser.eval("window.stickY = 0.4");
