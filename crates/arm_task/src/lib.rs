@@ -14,6 +14,9 @@
 //! - [`transfer`]: the TSL's phases for any arm ([`ArmTransfer`]) and their record.
 //! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
 //!   both decode.
+//! - [`scene`]: the live scene of a run, its agents loaded and checked.
+//! - [`task_run`]: the stages every arm task has ([`ArmStages`]), in order, behind the CLI's
+//!   interface ([`ArmTaskRun`]).
 //! - [`records`]: the VAE's record and the frame of `summary.json`; [`report`]: the frame of
 //!   `report.html`.
 //!
@@ -27,7 +30,9 @@ pub mod live;
 pub mod pairs;
 pub mod records;
 pub mod report;
+pub mod scene;
 pub mod settings;
+pub mod task_run;
 pub mod transfer;
 pub mod vae;
 
@@ -36,4 +41,5 @@ pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
 pub use pairs::{TeacherPairs, TeacherPart};
 pub use records::{Summary, Timings, VaeRecord};
 pub use settings::{ArmBody, ArmEffector, ArmSettings, SteeringTraining};
+pub use task_run::{ArmStages, ArmTaskRun, run_stages};
 pub use transfer::{ArmTransfer, Trained, TransferRecord};

@@ -6,7 +6,7 @@ use anyhow::{Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use tsl_models::{OptimConfig, VaeTrainingConfig};
 use tsl_pipeline::RunSettings;
-use tsl_transfer::{EvalConfig, GradientKind, HandConfig, SteeringEval, TransferConfig};
+use tsl_transfer::{DirectConfig, EvalConfig, GradientKind, HandConfig, SteeringEval, TransferConfig};
 
 /// What the skeleton's stages read of an arm task's config.
 pub trait ArmSettings: RunSettings {
@@ -15,6 +15,8 @@ pub trait ArmSettings: RunSettings {
     fn teacher_training(&self) -> &VaeTrainingConfig;
     fn transfer(&self) -> &TransferConfig;
     fn eval(&self) -> &EvalConfig;
+    /// `[direct]`: whether each student also gets a VAE of its own expert's data.
+    fn direct(&self) -> &DirectConfig;
     /// `[steering]`, where the config has one.
     fn steering(&self) -> Option<&SteeringEval>;
     /// `[steering_training]`, where the config has one.
@@ -54,7 +56,7 @@ pub trait ArmSettings: RunSettings {
 }
 
 /// Implements [`ArmSettings`] for a task's config struct whose tables every arm task has keep
-/// their usual names (`task`, `teacher_training`, `transfer`, `eval`, `steering`,
+/// their usual names (`task`, `teacher_training`, `transfer`, `eval`, `direct`, `steering`,
 /// `steering_training`). Items after the type (a default method overridden) go into the impl.
 /// A macro, not a shared struct: a config keeps `#[serde(deny_unknown_fields)]`, which serde
 /// cannot combine with `flatten`, and its key order, which is its hash.
@@ -74,6 +76,9 @@ macro_rules! impl_arm_settings {
             fn eval(&self) -> &$crate::settings::macro_support::EvalConfig {
                 &self.eval
             }
+            fn direct(&self) -> &$crate::settings::macro_support::DirectConfig {
+                &self.direct
+            }
             fn steering(&self) -> Option<&$crate::settings::macro_support::SteeringEval> {
                 self.steering.as_ref()
             }
@@ -89,7 +94,7 @@ macro_rules! impl_arm_settings {
 #[doc(hidden)]
 pub mod macro_support {
     pub use tsl_models::VaeTrainingConfig;
-    pub use tsl_transfer::{EvalConfig, SteeringEval, TransferConfig};
+    pub use tsl_transfer::{DirectConfig, EvalConfig, SteeringEval, TransferConfig};
 }
 
 /// `[steering_training]`: after the one-step TSL, Eq. 12 unrolled over `horizon` actions of a

@@ -134,6 +134,19 @@ pub fn save_student<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody, studen
     Ok(())
 }
 
+/// Loads the teacher's decoder of run `ctx`, checked against the teacher `arm` and the task.
+pub fn load_teacher<C: ArmSettings>(
+    ctx: &Context<C>,
+    arm: &impl ArmBody,
+    device: &burn::tensor::Device,
+) -> Result<Decoder> {
+    let path = ctx.dir.teacher();
+    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
+    let body = arm.body();
+    let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(arm.name()), links: Some(&body) };
+    Ok(load_decoder(&path, &expect, device)?.0)
+}
+
 /// The decoders an evaluation measures for a student arm: the TSL student's, the same widths at
 /// their random initialisation, and the direct VAE's decoder where the run trained one.
 pub struct StudentDecoders {

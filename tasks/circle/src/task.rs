@@ -1,13 +1,15 @@
-//! The Circle task behind the CLI's one interface: each subcommand of [`TaskRun`] on a Circle run.
+//! The Circle task behind the CLI's one interface: its stages as every arm task's
+//! ([`tsl_arm_task::ArmStages`]).
 
 use std::path::Path;
 
 use anyhow::Result;
-use serde_json::Value;
-use tsl_pipeline::{Loaded, Overrides, PlaySetup, SceneRequest, StudentJobs, Task, TaskRun};
+use tsl_arm_task::{ArmStages, ArmTaskRun, VaeRecord};
+use tsl_pipeline::{Loaded, Overrides, PlaySetup, SceneRequest, Task, TaskRun};
 
 use crate::config::Config;
 use crate::stages::{self, Context};
+use crate::summary::Summary;
 
 /// The Circle task (`task = "circle"`, the default when a config names none).
 pub struct Circle;
@@ -19,24 +21,24 @@ impl Task for Circle {
 
     fn open(&self, text: &str, path: &Path, o: Overrides) -> Result<Box<dyn TaskRun>> {
         let config: Loaded<Config> = Loaded::parse(text, path)?;
-        Ok(Box::new(CircleRun(Context::new(config, o.out, o.seed, o.device))))
+        Ok(Box::new(ArmTaskRun(CircleRun(Context::new(config, o.out, o.seed, o.device)))))
     }
 }
 
 /// A Circle run.
 struct CircleRun(Context);
 
-impl TaskRun for CircleRun {
-    fn task(&self) -> &'static str {
-        "circle"
+impl ArmStages for CircleRun {
+    type Settings = Config;
+    type Summary = Summary;
+    const TASK: &'static str = "circle";
+
+    fn ctx(&self) -> &Context {
+        &self.0
     }
 
-    fn config_path(&self) -> &Path {
-        &self.0.config.path
-    }
-
-    fn root(&self) -> &Path {
-        self.0.dir.root()
+    fn students(&self) -> Vec<String> {
+        self.0.settings().students.keys().cloned().collect()
     }
 
     fn gen_expert(&self) -> Result<String> {
@@ -44,8 +46,8 @@ impl TaskRun for CircleRun {
         Ok(format!("expert: {} samples in {:.2} s", r.samples, r.seconds))
     }
 
-    fn train_teacher(&self) -> Result<String> {
-        Ok(stages::train_teacher(&self.0)?.line())
+    fn train_teacher(&self) -> Result<VaeRecord> {
+        stages::train_teacher(&self.0)
     }
 
     fn transfer(&self, student: &str) -> Result<String> {
@@ -53,16 +55,12 @@ impl TaskRun for CircleRun {
         Ok(format!("transfer {student}: final TSL loss {:.3e}, {:.1} s", r.final_loss, r.seconds))
     }
 
-    fn eval(&self, student: Option<&str>) -> Result<Value> {
-        let students = match student {
-            Some(s) => vec![s.to_string()],
-            None => self.0.settings().students.keys().cloned().collect(),
-        };
-        Ok(serde_json::to_value(stages::eval(&self.0, &students)?)?)
+    fn direct_vae(&self, student: &str) -> Result<VaeRecord> {
+        stages::direct_vae(&self.0, student)
     }
 
-    fn run(&self, students: &StudentJobs) -> Result<Value> {
-        Ok(serde_json::to_value(stages::run(&self.0, students)?)?)
+    fn eval(&self, students: &[String]) -> Result<Summary> {
+        stages::eval(&self.0, students)
     }
 
     fn live_scene(&self, request: SceneRequest) -> Result<PlaySetup> {

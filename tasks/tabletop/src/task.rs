@@ -1,13 +1,15 @@
-//! The tabletop task behind the CLI's one interface: each subcommand of [`TaskRun`] on a run.
+//! The tabletop task behind the CLI's one interface: its stages as every arm task's
+//! ([`tsl_arm_task::ArmStages`]).
 
 use std::path::Path;
 
 use anyhow::Result;
-use serde_json::Value;
-use tsl_pipeline::{Loaded, Overrides, PlaySetup, SceneRequest, StudentJobs, Task, TaskRun};
+use tsl_arm_task::{ArmStages, ArmTaskRun, VaeRecord};
+use tsl_pipeline::{Loaded, Overrides, PlaySetup, SceneRequest, Task, TaskRun};
 
 use crate::config::{Arms, Config};
 use crate::stages::{self, Context, Run};
+use crate::summary::Summary;
 
 /// The tabletop task (`task = "tabletop"`): real arms from URDF.
 pub struct Tabletop;
@@ -20,37 +22,34 @@ impl Task for Tabletop {
     fn open(&self, text: &str, path: &Path, o: Overrides) -> Result<Box<dyn TaskRun>> {
         let config: Loaded<Config> = Loaded::parse(text, path)?;
         let arms = Arms::load(&config.config, path)?;
-        Ok(Box::new(TabletopRun(Run { ctx: Context::new(config, o.out, o.seed, o.device), arms })))
+        Ok(Box::new(ArmTaskRun(Run { ctx: Context::new(config, o.out, o.seed, o.device), arms })))
     }
 }
 
-/// A tabletop run.
-struct TabletopRun(Run);
+impl ArmStages for Run {
+    type Settings = Config;
+    type Summary = Summary;
+    const TASK: &'static str = "tabletop";
 
-impl TaskRun for TabletopRun {
-    fn task(&self) -> &'static str {
-        "tabletop"
+    fn ctx(&self) -> &Context {
+        &self.ctx
     }
 
-    fn config_path(&self) -> &Path {
-        &self.0.ctx.config.path
-    }
-
-    fn root(&self) -> &Path {
-        self.0.ctx.dir.root()
+    fn students(&self) -> Vec<String> {
+        self.arms.students.keys().cloned().collect()
     }
 
     fn gen_expert(&self) -> Result<String> {
-        let r = stages::gen_expert(&self.0)?;
+        let r = stages::gen_expert(self)?;
         Ok(format!("expert: {} samples, {} limit events, {:.2} s", r.samples, r.limit_events, r.seconds))
     }
 
-    fn train_teacher(&self) -> Result<String> {
-        Ok(stages::train_teacher(&self.0)?.line())
+    fn train_teacher(&self) -> Result<VaeRecord> {
+        stages::train_teacher(self)
     }
 
     fn transfer(&self, student: &str) -> Result<String> {
-        let r = stages::transfer(&self.0, student)?;
+        let r = stages::transfer(self, student)?;
         let (mm, deg) =
             (r.task.position_mm.last().copied().unwrap_or(f64::NAN), r.task.orientation_deg.last().copied());
         Ok(format!(
@@ -61,19 +60,15 @@ impl TaskRun for TabletopRun {
         ))
     }
 
-    fn eval(&self, student: Option<&str>) -> Result<Value> {
-        let students = match student {
-            Some(s) => vec![s.to_string()],
-            None => self.0.arms.students.keys().cloned().collect(),
-        };
-        Ok(serde_json::to_value(stages::eval(&self.0, &students)?)?)
+    fn direct_vae(&self, student: &str) -> Result<VaeRecord> {
+        stages::direct_vae(self, student)
     }
 
-    fn run(&self, students: &StudentJobs) -> Result<Value> {
-        Ok(serde_json::to_value(stages::run(&self.0, students)?)?)
+    fn eval(&self, students: &[String]) -> Result<Summary> {
+        stages::eval(self, students)
     }
 
     fn live_scene(&self, request: SceneRequest) -> Result<PlaySetup> {
-        crate::scene::play_setup(&self.0, request)
+        crate::scene::play_setup(self, request)
     }
 }

@@ -6,8 +6,7 @@ use anyhow::Result;
 use burn::module::Module;
 use tsl_arm_task::transfer::train_phases;
 use tsl_arm_task::vae::save_student;
-use tsl_models::{Decoder, DenseMlp, Expectation, load_decoder};
-use tsl_pipeline::require;
+use tsl_models::{Decoder, DenseMlp};
 
 use super::seconds;
 use crate::config::Config;
@@ -16,12 +15,7 @@ use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
 pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {
-    let cfg = ctx.settings();
-    let path = ctx.dir.teacher();
-    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
-    let expect =
-        Expectation { task: Some(&cfg.task), robot: Some(&cfg.teacher.robot), links: Some(&cfg.teacher.links) };
-    Ok(load_decoder(&path, &expect, device)?.0)
+    tsl_arm_task::vae::load_teacher(ctx, &ctx.settings().teacher_arm()?, device)
 }
 
 /// The Circle transfer from the config's teacher to its student `name`.

@@ -8,8 +8,7 @@ use anyhow::Result;
 use burn::module::Module;
 use tsl_arm_task::transfer::train_phases;
 use tsl_arm_task::vae::save_student;
-use tsl_models::{Decoder, DenseMlp, Expectation, StepRecord, load_decoder};
-use tsl_pipeline::require;
+use tsl_models::{Decoder, DenseMlp, StepRecord};
 use tsl_transfer::{StartPool, TransferConfig, refine_student};
 
 use super::seconds;
@@ -19,12 +18,7 @@ use crate::transfer::{ORIENTATION_DEG, POSITION_MM, TabletopTransfer};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another arm or task.
 pub fn load_teacher(run: &Run, device: &burn::tensor::Device) -> Result<Decoder> {
-    let (ctx, arm) = (&run.ctx, &run.arms.teacher);
-    let path = ctx.dir.teacher();
-    require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
-    let body = arm.body();
-    let expect = Expectation { task: Some(&ctx.settings().task), robot: Some(&arm.name), links: Some(&body) };
-    Ok(load_decoder(&path, &expect, device)?.0)
+    tsl_arm_task::vae::load_teacher(&run.ctx, &run.arms.teacher, device)
 }
 
 /// The tabletop transfer from the config's teacher to its student `name`.
