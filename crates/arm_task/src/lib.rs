@@ -14,6 +14,8 @@
 //! - [`transfer`]: the TSL's phases for any arm ([`ArmTransfer`]) and their record.
 //! - [`cases`]: the evaluations' cases, a teacher and a student on one effector and the codes
 //!   both decode.
+//! - [`evaluation`]: `tsl eval`'s measurements of each student and its baselines, over a
+//!   task's two measurements ([`Measures`]).
 //! - [`scene`]: the live scene of a run, its agents loaded and checked.
 //! - [`task_run`]: the stages every arm task has ([`ArmStages`]), in order, behind the CLI's
 //!   interface ([`ArmTaskRun`]).
@@ -25,6 +27,7 @@
 //! page), `artifacts` and `rng`.
 
 pub mod cases;
+pub mod evaluation;
 pub mod expert_walk;
 pub mod live;
 pub mod pairs;
@@ -37,6 +40,7 @@ pub mod transfer;
 pub mod vae;
 
 pub use cases::{Cases, Trial};
+pub use evaluation::{DecoderEval, Measures, StudentEval};
 pub use live::{ArmAgent, ArmLive, ArmState, LiveArmTask, TRACE_LEN};
 pub use pairs::{TeacherPairs, TeacherPart};
 pub use records::{Summary, Timings, VaeRecord};

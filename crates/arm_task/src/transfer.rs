@@ -10,13 +10,16 @@ use tsl_models::{Decoder, DenseMlp, StepRecord};
 use tsl_pipeline::{Context, RunSettings, seconds};
 use tsl_transfer::{StartPool, TransferConfig, TransferError, TransferTask, refine_student, train_student};
 
-use crate::settings::SteeringTraining;
+use crate::settings::{ArmBody, SteeringTraining};
 
 /// The transfer task of an arm task, as its stages and evaluations read it: a teacher-student
 /// pair whose start pairs follow a pool config (so that a second phase can draw its own), and
 /// whose arms can start on one effector.
 pub trait ArmTransfer: TransferTask<Source = DenseMlp> + Sync + Clone {
     type Pool;
+    /// The student's arm.
+    type Arm: ArmBody;
+    fn student_arm(&self) -> &Self::Arm;
     fn with_pool(&self, pool: Self::Pool) -> Self;
     /// The pool of the steering phase `phase`, made from this one.
     fn steering_pool(&self, phase: &SteeringTraining) -> Self::Pool;

@@ -85,9 +85,9 @@ fn student_figures(
             format!("TSL loss per step of the {name} student (horizon {}).", t.horizon),
         )?;
     }
-    let p = percentiles(&e.tsl.distance_ratio)?;
+    let p = percentiles(&e.tsl.drift.distance_ratio)?;
     let markers = vec![("p50".to_string(), p.p50), ("p90".to_string(), p.p90), ("p99".to_string(), p.p99)];
-    let series = [HistogramSeries { name: format!("TSL student {name}"), values: e.tsl.distance_ratio.clone() }];
+    let series = [HistogramSeries { name: format!("TSL student {name}"), values: e.tsl.drift.distance_ratio.clone() }];
     out.save(
         &format!("distance_{name}"),
         histogram(
@@ -100,14 +100,14 @@ fn student_figures(
         format!(
             "Fig. 10: distance between teacher and {name} effectors after {} actions with the same z, {} samples.",
             cfg.eval.steps,
-            e.tsl.distance_ratio.len()
+            e.tsl.drift.distance_ratio.len()
         ),
     )?;
     let mut bars = Vec::new();
     for (label, report) in
         [("TSL", Some(&e.tsl)), ("random init", Some(&e.random_init)), ("direct VAE", e.direct.as_ref())]
     {
-        if let Some(r) = report {
+        if let Some(r) = report.map(|r| &r.drift) {
             let q = percentiles(&r.distance_ratio)?;
             bars.push((format!("{label} p50"), q.p50, None));
             bars.push((format!("{label} p99"), q.p99, None));
@@ -120,11 +120,11 @@ fn student_figures(
             "The {name} TSL student against a randomly initialised student and the robot's own directly trained VAE (whose code means something else)."
         ),
     )?;
-    if let Some(steering) = &e.steering {
+    if let Some(steering) = crate::steering_summary::SteeringEvals::of(e) {
         let steps = steering.tsl.distance_ratio.len();
         out.save(
             &format!("steering_{name}"),
-            crate::steering_summary::steering_chart(name, steering, cfg.circle.dt)?,
+            crate::steering_summary::steering_chart(name, &steering, cfg.circle.dt)?,
             format!(
                 "Steering for seconds (beyond the paper): distance between teacher and {name} effectors while a simulated hand moves z every step, {steps} actions, in-region paths; TSL student against a random initialisation and the direct VAE."
             ),
@@ -145,9 +145,10 @@ fn student_figures(
 fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {
     let panels: Vec<ArmPanel> = e
         .tsl
+        .drift
         .examples
         .iter()
-        .zip(&e.tsl.distance_ratio)
+        .zip(&e.tsl.drift.distance_ratio)
         .map(|(x, distance_ratio)| {
             let first_last = |arm: &Arm, path: &[Vec<f64>], colour| {
                 [(path.first(), true), (path.last(), false)]

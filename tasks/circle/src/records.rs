@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 pub use tsl_arm_task::VaeRecord;
 
 use crate::drift::DriftReport;
-use crate::steering_summary::SteeringEvals;
+use crate::steering::SteeringReport;
 
 /// The stages' context: a Circle run's.
 pub type Context = tsl_pipeline::Context<crate::config::Config>;
@@ -27,12 +27,5 @@ pub struct TransferCurves {
     pub distance_ratio: Vec<f64>,
 }
 
-/// The drift of one student and of its baselines, on identical starts and codes.
-pub struct StudentEval {
-    pub name: String,
-    pub tsl: DriftReport,
-    pub random_init: DriftReport,
-    pub direct: Option<DriftReport>,
-    /// The steering evaluation, when the config has `[steering]`.
-    pub steering: Option<SteeringEvals>,
-}
+/// The drift and steering of one student and of its baselines, on identical starts and codes.
+pub type StudentEval = tsl_arm_task::StudentEval<DriftReport, SteeringReport>;

@@ -5,13 +5,21 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use tsl_report::{Percentiles, Series, line_chart, percentiles};
 
+use crate::records::StudentEval;
 use crate::steering::SteeringReport;
 
 /// One student's steering reports and its baselines', on identical starts and code sequences.
-pub struct SteeringEvals {
-    pub tsl: SteeringReport,
-    pub random_init: SteeringReport,
-    pub direct: Option<SteeringReport>,
+pub struct SteeringEvals<'a> {
+    pub tsl: &'a SteeringReport,
+    pub random_init: &'a SteeringReport,
+    pub direct: Option<&'a SteeringReport>,
+}
+
+impl<'a> SteeringEvals<'a> {
+    /// The student's, when the config has `[steering]`.
+    pub fn of(e: &'a StudentEval) -> Option<Self> {
+        e.steering().map(|(tsl, random_init, direct)| Self { tsl, random_init, direct })
+    }
 }
 
 /// `summary.json`'s `students.NAME.steering`.
@@ -51,8 +59,8 @@ fn in_region_by_step(report: &SteeringReport) -> Vec<Option<Percentiles>> {
 }
 
 impl SteeringSummary {
-    pub fn new(e: &SteeringEvals) -> Result<Self> {
-        let by_step = in_region_by_step(&e.tsl);
+    pub fn new(e: SteeringEvals) -> Result<Self> {
+        let by_step = in_region_by_step(e.tsl);
         let at = |f: fn(&Percentiles) -> f64| by_step.iter().map(|p| p.as_ref().map_or(f64::NAN, f)).collect();
         Ok(Self {
             steps: e.tsl.distance_ratio.len(),
@@ -66,22 +74,16 @@ impl SteeringSummary {
             },
             in_region_by_step: ByStep { p50: at(|p| p.p50), p99: at(|p| p.p99) },
             random_init_distance_ratio_final: percentiles(&e.random_init.final_distances(false))?,
-            direct_vae_distance_ratio_final: e
-                .direct
-                .as_ref()
-                .map(|d| percentiles(&d.final_distances(false)))
-                .transpose()?,
+            direct_vae_distance_ratio_final: e.direct.map(|d| percentiles(&d.final_distances(false))).transpose()?,
         })
     }
 }
 
 /// The figure: in-region p50 and p90 of the distance against time for the TSL student, the
 /// random initialisation and the direct VAE (log scale: they lie orders of magnitude apart).
-pub fn steering_chart(name: &str, e: &SteeringEvals, dt: f64) -> Result<String> {
+pub fn steering_chart(name: &str, e: &SteeringEvals<'_>, dt: f64) -> Result<String> {
     let mut series = Vec::new();
-    for (label, report) in
-        [("TSL", Some(&e.tsl)), ("random init", Some(&e.random_init)), ("direct VAE", e.direct.as_ref())]
-    {
+    for (label, report) in [("TSL", Some(e.tsl)), ("random init", Some(e.random_init)), ("direct VAE", e.direct)] {
         let Some(report) = report else { continue };
         let steps = in_region_by_step(report);
         for (quantile, pick) in [("p50", (|p: &Percentiles| p.p50) as fn(&Percentiles) -> f64), ("p90", |p| p.p90)] {

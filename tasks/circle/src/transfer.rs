@@ -92,6 +92,10 @@ impl CircleTransfer {
 
 impl tsl_arm_task::ArmTransfer for CircleTransfer {
     type Pool = PoolConfig;
+    type Arm = Arm;
+    fn student_arm(&self) -> &Arm {
+        &self.student
+    }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
     }

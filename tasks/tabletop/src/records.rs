@@ -55,15 +55,7 @@ pub struct TransferExtras {
 }
 
 /// One decoder's reports: fixed z, and steered when the config has `[steering]`.
-pub struct DecoderEval {
-    pub drift: DriftReport,
-    pub steering: Option<SteeringReport>,
-}
+pub type DecoderEval = tsl_arm_task::DecoderEval<DriftReport, SteeringReport>;
 
 /// A student and its baselines, on identical starts and codes.
-pub struct StudentEval {
-    pub name: String,
-    pub tsl: DecoderEval,
-    pub random_init: DecoderEval,
-    pub direct: Option<DecoderEval>,
-}
+pub type StudentEval = tsl_arm_task::StudentEval<DriftReport, SteeringReport>;

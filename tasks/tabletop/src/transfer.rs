@@ -92,6 +92,10 @@ impl TabletopTransfer {
 
 impl tsl_arm_task::ArmTransfer for TabletopTransfer {
     type Pool = PoolConfig;
+    type Arm = SpatialArm;
+    fn student_arm(&self) -> &SpatialArm {
+        &self.student
+    }
     fn with_pool(&self, pool: PoolConfig) -> Self {
         Self { pool, ..self.clone() }
     }

@@ -5,54 +5,26 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::Result;
-use tsl_arm_task::Trial;
-use tsl_arm_task::vae::load_student_decoders;
+use tsl_arm_task::Measures;
+use tsl_arm_task::evaluation::evaluate_students;
 use tsl_models::DenseMlp;
 
 use super::seconds;
 use super::transfer::{load_teacher, tabletop_transfer};
-use crate::drift::evaluate_drift;
-use crate::records::{DecoderEval, ExpertRecord, Run, StudentEval, TransferRecord, VaeRecord};
-use crate::steering::evaluate_steering;
+use crate::drift::{DriftReport, evaluate_drift};
+use crate::records::{ExpertRecord, Run, StudentEval, TransferRecord, VaeRecord};
+use crate::steering::{SteeringReport, evaluate_steering};
 use crate::summary::{PoseErrors, PoseStats, SteeringSummary, StudentSummary, Summary, TeacherSummary, Timings};
 use crate::transfer::TabletopTransfer;
 
-fn evaluate(
-    run: &Run,
-    task: &TabletopTransfer,
-    teacher: &DenseMlp,
-    student: &DenseMlp,
-    keep: usize,
-) -> Result<DecoderEval> {
-    let (ctx, cfg) = (&run.ctx, run.ctx.settings());
-    let trial = |seed| Trial { pair: task, teacher, student, seed };
-    let drift = evaluate_drift(&trial(ctx.seed_for("eval")), (cfg.eval.samples, cfg.eval.steps), keep)?;
-    let steering = cfg
-        .steering
-        .as_ref()
-        .map(|s| evaluate_steering(&trial(ctx.seed_for("steering")), &s.hand, (s.samples, s.steps)))
-        .transpose()?;
-    Ok(DecoderEval { drift, steering })
-}
-
-fn evaluate_student(run: &Run, teacher: &DenseMlp, name: &str) -> Result<StudentEval> {
-    let ctx = &run.ctx;
-    let task = tabletop_transfer(run, name)?;
-    let decoders = load_student_decoders(ctx, &task.student, &ctx.device()?)?;
-    let examples = ctx.settings().eval.examples;
-    let tsl = evaluate(run, &task, teacher, &decoders.tsl, examples)?;
-    let random_init = evaluate(run, &task, teacher, &decoders.random_init, examples)?;
-    let direct = decoders.direct.map(|direct| evaluate(run, &task, teacher, &direct, 0)).transpose()?;
-    Ok(StudentEval { name: name.to_string(), tsl, random_init, direct })
-}
+/// The tabletop's two measurements: the fixed-z pose errors and the steered ones.
+const MEASURES: Measures<TabletopTransfer, DriftReport, SteeringReport> =
+    Measures { drift: evaluate_drift, steering: evaluate_steering };
 
 fn student_summary(run: &Run, e: &StudentEval, record: &TransferRecord, reach: f64) -> Result<StudentSummary> {
     let cfg = run.ctx.settings();
-    let steering = match (&e.tsl.steering, &e.random_init.steering, &cfg.steering) {
-        (Some(tsl), Some(random), Some(s)) => {
-            let direct = e.direct.as_ref().and_then(|d| d.steering.as_ref());
-            Some(SteeringSummary::new(tsl, random, direct, s.steps, reach)?)
-        }
+    let steering = match (e.steering(), &cfg.steering) {
+        (Some((tsl, random, direct)), Some(s)) => Some(SteeringSummary::new(tsl, random, direct, s.steps, reach)?),
         _ => None,
     };
     Ok(StudentSummary {
@@ -73,13 +45,7 @@ pub fn eval(run: &Run, students: &[String]) -> Result<Summary> {
     let ctx = &run.ctx;
     let start = Instant::now();
     let teacher = DenseMlp::from_mlp(load_teacher(run, &ctx.device()?)?.mlp());
-    let bar = ctx.bars.task("eval", students.len() as u64);
-    let mut evals = Vec::new();
-    for name in students {
-        evals.push(evaluate_student(run, &teacher, name)?);
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+    let evals = evaluate_students(ctx, (&teacher, students), |name| tabletop_transfer(run, name), MEASURES)?;
     let eval_seconds = seconds(start);
     let expert: ExpertRecord = ctx.load_record("expert", "gen-expert")?;
     let teacher_record: VaeRecord = ctx.load_record("teacher", "train-teacher")?;
