@@ -1,14 +1,15 @@
 //! The live scene of `tsl play` on an arm task's run: `teacher`, every trained student and
 //! `random-NAME` (a decoder of the student's shape, initialised as the evaluation's baseline is,
-//! [`crate::vae::load_student_decoders`]), with the teacher as a ghost on request.
+//! [`crate::vae::random_init`]), with the teacher as a ghost on request.
 
 use anyhow::{Result, anyhow, bail};
 use burn::tensor::Device;
-use tsl_models::{Decoder, DenseMlp, Expectation, MlpShape, load_decoder};
+use tsl_models::{Decoder, DenseMlp, MlpShape};
 use tsl_pipeline::{Context, PlaySetup, SceneRequest, require, unknown_agent};
 
 use crate::live::{ArmAgent, ArmLive, LiveArmTask};
 use crate::settings::{ArmBody, ArmSettings};
+use crate::vae::{load_arm_decoder, random_init};
 
 /// The arms a scene is made of: the teacher's, and each student's by name in the config's order.
 pub struct SceneArms<A> {
@@ -48,19 +49,15 @@ pub fn play_setup<C: ArmSettings, T: LiveArmTask>(
         if name == agent {
             require(&student, &format!("transfer --config {} --student {name}", path.display()))?;
         }
-        // The evaluation's random baseline has the trained student's shape and this seed.
+        // The evaluation's random baseline has the trained student's shape.
         let mut shape = MlpShape::new(latent + arm.dof(), &ctx.settings().transfer().hidden, arm.dof());
         if student.exists() {
-            let body = arm.body();
-            let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(&name), links: Some(&body) };
-            let (decoder, _) = load_decoder(&student, &expect, &device)?;
+            let decoder = load_arm_decoder(ctx, &student, &arm, &device)?;
             shape = decoder.shape();
             let mlp = DenseMlp::from_mlp(decoder.mlp());
             others.push(ArmAgent::new(&name, arm.clone(), mlp).map_err(anyhow::Error::msg)?);
         }
-        let seed = ctx.seed_for(&format!("random init {name}"));
-        let random = tsl_models::seeded(&device, seed, |device| Decoder::new(&shape, device));
-        let mlp = DenseMlp::from_mlp(random.mlp());
+        let mlp = DenseMlp::from_mlp(random_init(ctx, &arm, &shape, &device).mlp());
         others.push(ArmAgent::new(&format!("random-{name}"), arm, mlp).map_err(anyhow::Error::msg)?);
     }
     let scene = ArmLive::new(task, teacher, others, agent, ghost, ctx.seed_for("play"))

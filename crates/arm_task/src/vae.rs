@@ -9,8 +9,8 @@ use anyhow::{Context as _, Result};
 use burn::module::Module;
 use tsl_envs::Dataset;
 use tsl_models::{
-    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, DenseMlp, Expectation, PairData, VaeFit,
-    load_decoder, save_checkpoint, to_vec, train_vae,
+    Architecture, CheckpointMeta, ConditionalVae, CvaeShape, Decoder, DenseMlp, Expectation, MlpShape, PairData,
+    VaeFit, load_decoder, save_checkpoint, to_vec, train_vae,
 };
 use tsl_pipeline::{Context, require, seconds};
 
@@ -134,6 +134,19 @@ pub fn save_student<C: ArmSettings>(ctx: &Context<C>, arm: &impl ArmBody, studen
     Ok(())
 }
 
+/// Loads the decoder at `path`, refusing a checkpoint of another arm or task than `arm` of run
+/// `ctx`.
+pub fn load_arm_decoder<C: ArmSettings>(
+    ctx: &Context<C>,
+    path: &Path,
+    arm: &impl ArmBody,
+    device: &burn::tensor::Device,
+) -> Result<Decoder> {
+    let body = arm.body();
+    let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(arm.name()), links: Some(&body) };
+    Ok(load_decoder(path, &expect, device)?.0)
+}
+
 /// Loads the teacher's decoder of run `ctx`, checked against the teacher `arm` and the task.
 pub fn load_teacher<C: ArmSettings>(
     ctx: &Context<C>,
@@ -142,9 +155,19 @@ pub fn load_teacher<C: ArmSettings>(
 ) -> Result<Decoder> {
     let path = ctx.dir.teacher();
     require(&path, &format!("train-teacher --config {}", ctx.config.path.display()))?;
-    let body = arm.body();
-    let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(arm.name()), links: Some(&body) };
-    Ok(load_decoder(&path, &expect, device)?.0)
+    load_arm_decoder(ctx, &path, arm, device)
+}
+
+/// The random initialisation `arm`'s student is compared with: a decoder of `shape` drawn from
+/// the run's seed for it, the same on every device.
+pub fn random_init<C: ArmSettings>(
+    ctx: &Context<C>,
+    arm: &impl ArmBody,
+    shape: &MlpShape,
+    device: &burn::tensor::Device,
+) -> Decoder {
+    let seed = ctx.seed_for(&format!("random init {}", arm.name()));
+    tsl_models::seeded(device, seed, |device| Decoder::new(shape, device))
 }
 
 /// The decoders an evaluation measures for a student arm: the TSL student's, the same widths at
@@ -161,16 +184,14 @@ pub fn load_student_decoders<C: ArmSettings>(
     arm: &impl ArmBody,
     device: &burn::tensor::Device,
 ) -> Result<StudentDecoders> {
-    let (name, body) = (arm.name(), arm.body());
-    let expect = Expectation { task: Some(ctx.settings().task()), robot: Some(name), links: Some(&body) };
+    let name = arm.name();
     let path = ctx.dir.student(name);
     require(&path, &format!("transfer --student {name}"))?;
-    let (decoder, _) = load_decoder(&path, &expect, device)?;
-    let seed = ctx.seed_for(&format!("random init {name}"));
-    let random = tsl_models::seeded(device, seed, |device| Decoder::new(&decoder.shape(), device));
+    let decoder = load_arm_decoder(ctx, &path, arm, device)?;
+    let random = random_init(ctx, arm, &decoder.shape(), device);
     let direct_path = ctx.dir.direct(name);
     let direct = if direct_path.exists() {
-        Some(DenseMlp::from_mlp(load_decoder(&direct_path, &expect, device)?.0.mlp()))
+        Some(DenseMlp::from_mlp(load_arm_decoder(ctx, &direct_path, arm, device)?.mlp()))
     } else {
         None
     };
