@@ -7,8 +7,10 @@ use tsl_envs::Arm;
 use tsl_models::{Decoder, DenseMlp, MlpShape, OptimConfig, StepClock};
 use tsl_transfer::{TransferConfig, TransferTask, train_student};
 
+use tsl_planar_task::{PlanarRegion, PoolConfig};
+
+use crate::CircleTransfer;
 use crate::env::CircleTask;
-use crate::transfer::{CircleTransfer, PoolConfig};
 
 /// The TSL step's durations (ms) after `warmup` steps, at batch `batch`, `steps` timed.
 pub fn tsl_step_ms(

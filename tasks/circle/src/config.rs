@@ -1,19 +1,20 @@
 //! The Circle run's TOML configuration (`task = "circle"`): every setting of the run. How configs
-//! are read and checked is in [`crate::settings`].
+//! are read and checked is in `tsl_pipeline::settings`; what the stages read of it, in
+//! [`tsl_planar_task::PlanarSettings`].
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
-use tsl_arm_task::{ArmSettings, SteeringTraining};
-use tsl_envs::Arm;
+use tsl_arm_task::SteeringTraining;
+use tsl_envs::{Arm, ArmError, Dataset};
 use tsl_models::{DeviceKind, VaeTrainingConfig};
 use tsl_pipeline::settings::{Loaded, RunHeader, RunSettings};
+use tsl_planar_task::{PlanarSettings, PoolConfig, RobotConfig, TeacherRobot};
 use tsl_transfer::{DirectConfig, EvalConfig, SteeringEval, TransferConfig};
 
 use crate::env::{CircleExpert, CircleTask};
-use crate::transfer::PoolConfig;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -47,39 +48,6 @@ pub struct Config {
 /// A Circle run's config.
 pub type LoadedConfig = Loaded<Config>;
 
-/// A robot body: link lengths and the posture its IK keeps.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RobotConfig {
-    pub links: Vec<f64>,
-    /// Rest angle of the non-base joints; absent: the bend that reaches the task's middle radius.
-    #[serde(default)]
-    pub posture_bend: Option<f64>,
-    #[serde(default = "default_posture_gain")]
-    pub posture_gain: f64,
-}
-
-fn default_posture_gain() -> f64 {
-    1.0
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TeacherRobot {
-    pub robot: String,
-    pub links: Vec<f64>,
-    #[serde(default)]
-    pub posture_bend: Option<f64>,
-    #[serde(default = "default_posture_gain")]
-    pub posture_gain: f64,
-}
-
-impl TeacherRobot {
-    pub fn body(&self) -> RobotConfig {
-        RobotConfig { links: self.links.clone(), posture_bend: self.posture_bend, posture_gain: self.posture_gain }
-    }
-}
-
 tsl_arm_task::impl_arm_settings!(
     Config,
     /// For Fig. 9's latent map.
@@ -88,59 +56,34 @@ tsl_arm_task::impl_arm_settings!(
     }
 );
 
+impl PlanarSettings for Config {
+    type Region = CircleTask;
+    fn region(&self) -> &CircleTask {
+        &self.circle
+    }
+    fn teacher(&self) -> &TeacherRobot {
+        &self.teacher
+    }
+    fn students(&self) -> &BTreeMap<String, RobotConfig> {
+        &self.students
+    }
+    fn pool(&self) -> &PoolConfig {
+        &self.pool
+    }
+    fn validate_expert(&self) -> Result<(), String> {
+        self.expert.validate()
+    }
+    fn expert_dataset(&self, arm: &Arm, seed: u64, config_hash: &str) -> Result<Dataset, ArmError> {
+        self.expert.dataset(&self.circle, arm, seed, config_hash)
+    }
+}
+
 impl RunSettings for Config {
     fn validate(&self) -> Result<()> {
-        if self.task != "circle" {
-            bail!("field `task`: `{}` is not a Circle config (expected task = \"circle\")", self.task);
-        }
-        self.circle.validate().map_err(|e| anyhow::anyhow!("[circle]: {e}"))?;
-        self.expert.validate().map_err(|e| anyhow::anyhow!("[expert]: {e}"))?;
-        if self.students.is_empty() {
-            bail!("[students]: name at least one student, e.g. [students.4r] links = [0.25, 0.25, 0.25, 0.25]");
-        }
-        self.validate_arm_tables()?;
-        if let Some(s) = &self.pool.steering {
-            if !(0.0..=1.0).contains(&s.share) {
-                bail!("[pool] `steering.share` must lie in [0, 1]");
-            }
-            s.hand.validate().map_err(|e| anyhow::anyhow!("[pool] `steering.hand`: {e}"))?;
-        }
-        if self.pool.size == 0 {
-            bail!("[pool]: size must be at least 1");
-        }
-        self.teacher_arm()?;
-        for name in self.students.keys() {
-            self.student_arm(name)?;
-        }
-        Ok(())
+        self.validate_planar()
     }
 
     fn header(&self) -> RunHeader<'_> {
         RunHeader { out: &self.out, seed: self.seed, device: self.device }
-    }
-}
-
-impl Config {
-    fn arm(&self, name: &str, body: &RobotConfig, table: &str) -> Result<Arm> {
-        Arm::new(
-            name,
-            body.links.clone(),
-            body.posture_bend,
-            self.circle.middle_radius() * body.links.iter().sum::<f64>(),
-            body.posture_gain,
-        )
-        .map_err(|e| anyhow::anyhow!("[{table}] `links`: {e}"))
-    }
-
-    pub fn teacher_arm(&self) -> Result<Arm> {
-        self.arm(&self.teacher.robot, &self.teacher.body(), "teacher")
-    }
-
-    pub fn student_arm(&self, name: &str) -> Result<Arm> {
-        let Some(body) = self.students.get(name) else {
-            let known: Vec<_> = self.students.keys().map(String::as_str).collect();
-            bail!("no student `{name}` in the config (it has: {})", known.join(", "));
-        };
-        self.arm(name, body, &format!("students.{name}"))
     }
 }

@@ -9,7 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 use tsl_arm_task::expert_walk::{ExpertRun, Sector, WalkState, expert_dataset};
+use tsl_assist::Window;
 use tsl_envs::{Arm, ArmError, Dataset};
+use tsl_planar_task::PlanarRegion;
+use tsl_report::Arc;
 use tsl_rng::Rng;
 
 /// The task region and motion; lengths are fractions of the arm's total length L.
@@ -30,10 +33,15 @@ impl CircleTask {
     pub fn paper() -> Self {
         Self { inner_radius: 0.5, outer_radius: 0.8, angle_min: 0.0, angle_max: std::f64::consts::FRAC_PI_2, dt: 0.05 }
     }
+}
+
+impl PlanarRegion for CircleTask {
+    const NAME: &'static str = "circle";
+    const TITLE: &'static str = "Circle";
 
     /// A description of the first thing wrong, naming the field.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the checks too
-    pub fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), String> {
         if !(self.inner_radius > 0.0 && self.inner_radius < self.outer_radius && self.outer_radius < 1.0) {
             return Err("inner_radius and outer_radius must satisfy 0 < inner_radius < outer_radius < 1".into());
         }
@@ -47,12 +55,12 @@ impl CircleTask {
     }
 
     /// The radius half-way between the circles, in units of L: where rest postures should reach.
-    pub fn middle_radius(&self) -> f64 {
+    fn middle_radius(&self) -> f64 {
         0.5 * (self.inner_radius + self.outer_radius)
     }
 
     /// A point drawn uniformly (by area) in the region between the circles, for an arm of length `l`.
-    pub fn sample_point(&self, l: f64, rng: &mut Rng) -> [f64; 2] {
+    fn sample_point(&self, l: f64, rng: &mut Rng) -> [f64; 2] {
         let (r1, r2) = (self.inner_radius * l, self.outer_radius * l);
         let r = rng.uniform(r1 * r1, r2 * r2).sqrt();
         let a = rng.uniform(self.angle_min, self.angle_max);
@@ -60,14 +68,46 @@ impl CircleTask {
     }
 
     /// Whether `p` lies in the region (boundary included), for an arm of length `l`.
-    pub fn contains(&self, p: [f64; 2], l: f64) -> bool {
+    fn contains(&self, p: [f64; 2], l: f64) -> bool {
         let (r, a) = (p[0].hypot(p[1]), p[1].atan2(p[0]));
         (self.inner_radius * l..=self.outer_radius * l).contains(&r) && (self.angle_min..=self.angle_max).contains(&a)
     }
 
-    /// A start configuration of `arm`: a sampled point reached with the posture term.
-    pub fn sample_start(&self, arm: &Arm, rng: &mut Rng) -> Result<Vec<f64>, ArmError> {
-        arm.reach(self.sample_point(arm.total_length(), rng))
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The two arcs and the two radial edges.
+    fn outline(&self) -> Vec<Vec<[f64; 2]>> {
+        let arc = |radius: f64| -> Vec<[f64; 2]> {
+            (0..=48)
+                .map(|i| {
+                    let a = self.angle_min + (self.angle_max - self.angle_min) * f64::from(i) / 48.0;
+                    [radius * a.cos(), radius * a.sin()]
+                })
+                .collect()
+        };
+        let mut lines = vec![arc(self.inner_radius), arc(self.outer_radius)];
+        for a in [self.angle_min, self.angle_max] {
+            let (c, s) = (a.cos(), a.sin());
+            lines.push(vec![
+                [self.inner_radius * c, self.inner_radius * s],
+                [self.outer_radius * c, self.outer_radius * s],
+            ]);
+        }
+        lines
+    }
+
+    /// The two circles.
+    fn arcs(&self, l: f64) -> Vec<Arc> {
+        [self.inner_radius, self.outer_radius]
+            .iter()
+            .map(|r| Arc { centre: [0.0, 0.0], radius: r * l, from: self.angle_min, to: self.angle_max })
+            .collect()
+    }
+
+    fn window(&self) -> Window {
+        Window::Centred { centre: [0.45, 0.4], height: 1.25 }
     }
 }
 

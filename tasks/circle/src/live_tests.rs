@@ -3,9 +3,11 @@
 use tsl_assist::{LiveInput, LiveScene};
 use tsl_envs::Arm;
 use tsl_models::{DenseMlp, DeviceKind, Mlp, MlpShape};
+use tsl_planar_task::Planar;
+use tsl_planar_task::live::{ghost_distance, joints};
 
 use crate::env::CircleTask;
-use crate::live::{CircleAgent, CircleLive, ghost_distance, joints};
+use crate::{CircleAgent, CircleLive};
 
 pub(crate) fn decoder(seed: u64, input: usize, output: usize) -> DenseMlp {
     let device = DeviceKind::Ndarray.device().unwrap();
@@ -22,7 +24,7 @@ fn circle_agent(name: &str, links: Vec<f64>, seed: u64) -> CircleAgent {
 fn circle(ghost: bool) -> CircleLive {
     let teacher = circle_agent("teacher", vec![0.2; 5], 1);
     let student = circle_agent("4r", vec![0.25; 4], 2);
-    CircleLive::new(CircleTask::paper(), teacher, vec![student], "4r", ghost, 7).unwrap()
+    CircleLive::new(Planar(CircleTask::paper()), teacher, vec![student], "4r", ghost, 7).unwrap()
 }
 
 fn step(z: &[f64]) -> LiveInput {

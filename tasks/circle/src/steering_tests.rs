@@ -2,12 +2,14 @@
 
 use tsl_arm_task::Trial;
 use tsl_models::{DenseMlp, Silent};
+use tsl_planar_task::PlanarRegion;
+use tsl_planar_task::steering::evaluate_steering;
+use tsl_planar_task::transfer::{DISTANCE_RATIO, PoolConfig, PoolSteering};
 use tsl_rng::Rng;
 use tsl_transfer::testing::{device_rng, small_transfer};
 use tsl_transfer::{HandConfig, JointMotion, TransferTask, decode_steered, train_student};
 
-use crate::steering::evaluate_steering;
-use crate::transfer::{CircleTransfer, DISTANCE_RATIO, PoolConfig, PoolSteering};
+use crate::CircleTransfer;
 use crate::transfer_tests::{arms, cpu, random_teacher};
 
 fn steered_task(share: f64, max_steps: usize) -> CircleTransfer {

@@ -2,13 +2,15 @@ use burn::tensor::Device;
 use tsl_arm_task::Trial;
 use tsl_envs::Arm;
 use tsl_models::{Decoder, DenseMlp, DeviceKind, MlpShape, OptimConfig, Silent};
+use tsl_planar_task::PlanarRegion;
+use tsl_planar_task::drift::evaluate_drift;
+use tsl_planar_task::transfer::{DISTANCE_RATIO, PoolConfig};
 use tsl_rng::Rng;
 use tsl_transfer::testing::{device_rng, small_transfer};
 use tsl_transfer::{GradientKind, StartPool, TransferConfig, TransferTask, train_student};
 
-use crate::drift::evaluate_drift;
+use crate::CircleTransfer;
 use crate::env::CircleTask;
-use crate::transfer::{CircleTransfer, DISTANCE_RATIO, PoolConfig};
 
 pub(crate) fn cpu() -> Device {
     DeviceKind::Ndarray.device().unwrap()

@@ -9,34 +9,34 @@ use tsl_arm_task::vae::save_student;
 use tsl_models::{Decoder, DenseMlp};
 
 use super::seconds;
-use crate::config::Config;
 use crate::records::{Context, TransferCurves, TransferRecord};
-use crate::transfer::{CircleTransfer, DISTANCE_RATIO};
+use crate::settings::PlanarSettings;
+use crate::transfer::{DISTANCE_RATIO, PlanarTransfer};
 
 /// Loads the teacher's decoder, refusing a checkpoint of another robot or task.
-pub(crate) fn load_teacher(ctx: &Context, device: &burn::tensor::Device) -> Result<Decoder> {
+pub(crate) fn load_teacher<C: PlanarSettings>(ctx: &Context<C>, device: &burn::tensor::Device) -> Result<Decoder> {
     tsl_arm_task::vae::load_teacher(ctx, &ctx.settings().teacher_arm()?, device)
 }
 
-/// The Circle transfer from the config's teacher to its student `name`.
-pub(crate) fn circle_transfer(cfg: &Config, name: &str) -> Result<CircleTransfer> {
-    Ok(CircleTransfer::new(cfg.circle.clone(), cfg.teacher_arm()?, cfg.student_arm(name)?, cfg.pool.clone()))
+/// The planar transfer from the config's teacher to its student `name`.
+pub(crate) fn planar_transfer<C: PlanarSettings>(cfg: &C, name: &str) -> Result<PlanarTransfer<C::Region>> {
+    Ok(PlanarTransfer::new(cfg.region().clone(), cfg.teacher_arm()?, cfg.student_arm(name)?, cfg.pool().clone()))
 }
 
-pub fn transfer(ctx: &Context, name: &str) -> Result<TransferRecord> {
+pub fn transfer<C: PlanarSettings>(ctx: &Context<C>, name: &str) -> Result<TransferRecord> {
     let cfg = ctx.settings();
-    let task = circle_transfer(cfg, name)?;
+    let task = planar_transfer(cfg, name)?;
     let start = Instant::now();
     let device = ctx.device()?.autodiff();
     let teacher = DenseMlp::from_mlp(load_teacher(ctx, &device)?.mlp());
-    let steering = cfg.steering_training.as_ref();
-    let trained = train_phases(ctx, &task, &teacher, &cfg.transfer, steering, &device)?;
+    let steering = cfg.steering_training();
+    let trained = train_phases(ctx, &task, &teacher, cfg.transfer(), steering, &device)?;
     let seconds = seconds(start);
     save_student(ctx, &task.student, &trained.student.valid())?;
     let curves = TransferCurves { distance_ratio: trained.history.iter().map(|r| r.part(DISTANCE_RATIO)).collect() };
     let phase = steering.map(|t| (t.steps, t.horizon));
     let times = (seconds, trained.pool_seconds);
-    let record = TransferRecord::new(name, times, &cfg.transfer, phase, &trained.history, curves);
+    let record = TransferRecord::new(name, times, cfg.transfer(), phase, &trained.history, curves);
     ctx.save_record(&format!("transfer_{name}"), &record)?;
     Ok(record)
 }

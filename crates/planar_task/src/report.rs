@@ -6,6 +6,8 @@ use tsl_pipeline::Figure;
 use tsl_report::{Percentiles, Report};
 
 use crate::records::Context;
+use crate::region::PlanarRegion;
+use crate::settings::PlanarSettings;
 use crate::summary::{StudentSummary, Summary};
 
 fn row(label: &str, p: &Percentiles) -> Vec<String> {
@@ -18,14 +20,14 @@ fn row(label: &str, p: &Percentiles) -> Vec<String> {
     ]
 }
 
-pub fn write(ctx: &Context, summary: &Summary, figures: &[Figure]) -> Result<()> {
+pub fn write<C: PlanarSettings>(ctx: &Context<C>, summary: &Summary, figures: &[Figure]) -> Result<()> {
     let cfg = ctx.settings();
     let about = format!(
         "A teacher VAE learned the IK expert of the {} arm; each student decoder learned from the frozen teacher decoder alone through the Task-Specific Loss.",
-        cfg.teacher.robot
+        cfg.teacher().robot
     );
-    write_page(ctx, summary, (&cfg.teacher.robot, &about), figures, |page, name, s| {
-        student_block(page, name, s, summary, cfg.circle.dt)
+    write_page(ctx, summary, (&cfg.teacher().robot, &about), figures, |page, name, s| {
+        student_block(page, name, s, summary, cfg.region().dt())
     })
 }
 

@@ -6,20 +6,21 @@ use anyhow::Result;
 use tsl_envs::Arm;
 use tsl_pipeline::{Figure, FigureWriter};
 use tsl_report::{
-    Arc, ArmDrawing, ArmPanel, HistogramSeries, Series, arm_grid_with_arcs, bar_chart, histogram, line_chart,
-    percentiles, scatter,
+    ArmDrawing, ArmPanel, HistogramSeries, Series, arm_grid_with_arcs, bar_chart, histogram, line_chart, percentiles,
+    scatter,
 };
 
-use crate::config::Config;
 use crate::records::{Context, StudentEval, TransferRecord, VaeRecord};
+use crate::region::PlanarRegion;
+use crate::settings::PlanarSettings;
 
 fn curve(name: &str, ys: &[f64]) -> Series {
     Series { name: name.to_string(), points: ys.iter().enumerate().map(|(i, y)| (i as f64 + 1.0, *y)).collect() }
 }
 
 /// Writes every figure and returns them in report order.
-pub fn write_all(
-    ctx: &Context,
+pub fn write_all<C: PlanarSettings>(
+    ctx: &Context<C>,
     teacher: &VaeRecord,
     transfers: &BTreeMap<String, TransferRecord>,
     directs: &BTreeMap<String, VaeRecord>,
@@ -38,11 +39,11 @@ pub fn write_all(
 /// Fig. 9: the VAEs' losses per epoch and the teacher's codes of a batch.
 fn teacher_figures(
     out: &mut FigureWriter,
-    cfg: &Config,
+    cfg: &impl PlanarSettings,
     teacher: &VaeRecord,
     directs: &BTreeMap<String, VaeRecord>,
 ) -> Result<()> {
-    let teacher_name = &cfg.teacher.robot;
+    let teacher_name = &cfg.teacher().robot;
     let mut losses = vec![
         curve(&format!("reconstruction ({teacher_name} teacher)"), &teacher.epochs.reconstruction),
         curve(&format!("KL ({teacher_name} teacher)"), &teacher.epochs.kl),
@@ -68,7 +69,7 @@ fn teacher_figures(
 /// One student's figures: its TSL curve, Fig. 10's distances and arms, the baselines, steering.
 fn student_figures(
     out: &mut FigureWriter,
-    cfg: &Config,
+    cfg: &impl PlanarSettings,
     teacher_arm: &Arm,
     transfer: Option<&TransferRecord>,
     e: &StudentEval,
@@ -91,7 +92,7 @@ fn student_figures(
     out.save(
         &format!("distance_{name}"),
         histogram(
-            &format!("Effector distance after {} actions ({name})", cfg.eval.steps),
+            &format!("Effector distance after {} actions ({name})", cfg.eval().steps),
             "distance / L",
             &series,
             40,
@@ -99,7 +100,7 @@ fn student_figures(
         )?,
         format!(
             "Fig. 10: distance between teacher and {name} effectors after {} actions with the same z, {} samples.",
-            cfg.eval.steps,
+            cfg.eval().steps,
             e.tsl.drift.distance_ratio.len()
         ),
     )?;
@@ -115,7 +116,7 @@ fn student_figures(
     }
     out.save(
         &format!("baselines_{name}"),
-        bar_chart(&format!("{name}: distance / L after {} actions", cfg.eval.steps), "distance / L", &bars)?,
+        bar_chart(&format!("{name}: distance / L after {} actions", cfg.eval().steps), "distance / L", &bars)?,
         format!(
             "The {name} TSL student against a randomly initialised student and the robot's own directly trained VAE (whose code means something else)."
         ),
@@ -124,7 +125,7 @@ fn student_figures(
         let steps = steering.tsl.distance_ratio.len();
         out.save(
             &format!("steering_{name}"),
-            crate::steering_summary::steering_chart(name, &steering, cfg.circle.dt)?,
+            crate::steering_summary::steering_chart(name, &steering, cfg.region().dt())?,
             format!(
                 "Steering for seconds (beyond the paper): distance between teacher and {name} effectors while a simulated hand moves z every step, {steps} actions, in-region paths; TSL student against a random initialisation and the direct VAE."
             ),
@@ -136,13 +137,13 @@ fn student_figures(
         arm_figure(cfg, teacher_arm, &student_arm, e)?,
         format!(
             "Fig. 10 (right): teacher and {name} configurations at the start (faded) and after {} actions, with effector paths.",
-            cfg.eval.steps
+            cfg.eval().steps
         ),
     )?;
     Ok(())
 }
 
-fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {
+fn arm_figure(cfg: &impl PlanarSettings, teacher: &Arm, student: &Arm, e: &StudentEval) -> Result<String> {
     let panels: Vec<ArmPanel> = e
         .tsl
         .drift
@@ -173,10 +174,7 @@ fn arm_figure(cfg: &Config, teacher: &Arm, student: &Arm, e: &StudentEval) -> Re
         })
         .collect();
     let l = teacher.total_length();
-    let arcs: Vec<Arc> = [cfg.circle.inner_radius, cfg.circle.outer_radius]
-        .iter()
-        .map(|r| Arc { centre: [0.0, 0.0], radius: r * l, from: cfg.circle.angle_min, to: cfg.circle.angle_max })
-        .collect();
+    let arcs = cfg.region().arcs(l);
     let legend = [(0, format!("teacher {}", teacher.name)), (1, format!("student {}", student.name))];
     Ok(arm_grid_with_arcs(
         &format!("Teacher and {} student after the same commands", student.name),

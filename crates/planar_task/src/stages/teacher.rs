@@ -9,17 +9,18 @@ use tsl_envs::{Arm, Dataset};
 
 use super::seconds;
 use crate::records::{Context, ExpertRecord, VaeRecord};
+use crate::settings::PlanarSettings;
 
-fn make_dataset(ctx: &Context, arm: &Arm) -> Result<Dataset> {
+fn make_dataset<C: PlanarSettings>(ctx: &Context<C>, arm: &Arm) -> Result<Dataset> {
     let cfg = ctx.settings();
     let bar = ctx.bars.task(&format!("expert {}", arm.name), 1);
-    let data = cfg.expert.dataset(&cfg.circle, arm, ctx.seed_for(&format!("expert {}", arm.name)), &ctx.config.hash)?;
+    let data = cfg.expert_dataset(arm, ctx.seed_for(&format!("expert {}", arm.name)), &ctx.config.hash)?;
     bar.finish_and_clear();
     Ok(data)
 }
 
 /// `tsl gen-expert`: the teacher's IK expert dataset.
-pub fn gen_expert(ctx: &Context) -> Result<ExpertRecord> {
+pub fn gen_expert<C: PlanarSettings>(ctx: &Context<C>) -> Result<ExpertRecord> {
     let arm = ctx.settings().teacher_arm()?;
     let start = Instant::now();
     let data = make_dataset(ctx, &arm)?;
@@ -30,13 +31,13 @@ pub fn gen_expert(ctx: &Context) -> Result<ExpertRecord> {
 }
 
 /// `tsl train-teacher`: the teacher VAE on the expert dataset.
-pub fn train_teacher(ctx: &Context) -> Result<VaeRecord> {
+pub fn train_teacher<C: PlanarSettings>(ctx: &Context<C>) -> Result<VaeRecord> {
     train_teacher_of(ctx, &ctx.settings().teacher_arm()?)
 }
 
 /// The "no transfer" route for student `name`: its own IK expert data and its own VAE, timed
 /// together (the expert generation is cheap for IK, but it is part of the route).
-pub fn direct_vae(ctx: &Context, name: &str) -> Result<VaeRecord> {
+pub fn direct_vae<C: PlanarSettings>(ctx: &Context<C>, name: &str) -> Result<VaeRecord> {
     let arm = ctx.settings().student_arm(name)?;
     direct_vae_of(ctx, &arm, || make_dataset(ctx, &arm))
 }

@@ -11,24 +11,23 @@ use tsl_models::DenseMlp;
 use tsl_report::percentiles;
 
 use super::seconds;
-use super::transfer::{circle_transfer, load_teacher};
+use super::transfer::{load_teacher, planar_transfer};
 use crate::drift::{DriftReport, evaluate_drift};
 use crate::records::{Context, ExpertRecord, TransferRecord, VaeRecord};
+use crate::settings::PlanarSettings;
 use crate::steering::{SteeringReport, evaluate_steering};
 use crate::steering_summary::{SteeringEvals, SteeringSummary};
 use crate::summary::{StudentSummary, Summary, TeacherSummary, Timings};
-use crate::transfer::CircleTransfer;
-
-/// Circle's two measurements: Fig. 10's drift and steering for seconds.
-const MEASURES: Measures<CircleTransfer, DriftReport, SteeringReport> =
-    Measures { drift: evaluate_drift, steering: evaluate_steering };
 
 /// Evaluates `students`, then writes summary.json, the figures and report.html from the
 /// records of the earlier stages.
-pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
+pub fn eval<C: PlanarSettings>(ctx: &Context<C>, students: &[String]) -> Result<Summary> {
     let start = Instant::now();
     let teacher = DenseMlp::from_mlp(load_teacher(ctx, &ctx.device()?)?.mlp());
-    let evals = evaluate_students(ctx, (&teacher, students), |name| circle_transfer(ctx.settings(), name), MEASURES)?;
+    // The planar tasks' two measurements: Fig. 10's drift and steering for seconds.
+    let measures: Measures<_, DriftReport, SteeringReport> =
+        Measures { drift: evaluate_drift::<C::Region>, steering: evaluate_steering::<C::Region> };
+    let evals = evaluate_students(ctx, (&teacher, students), |name| planar_transfer(ctx.settings(), name), measures)?;
     let eval_seconds = seconds(start);
     let expert: ExpertRecord = ctx.load_record("expert", "gen-expert")?;
     let teacher: VaeRecord = ctx.load_record("teacher", "train-teacher")?;
@@ -52,7 +51,7 @@ pub fn eval(ctx: &Context, students: &[String]) -> Result<Summary> {
                 direct_vae_train_s: direct.as_ref().filter(|_| e.direct.is_some()).map(|d| d.seconds),
                 mean_travel_ratio: tsl_report::mean(&e.tsl.drift.travel_ratio),
                 samples: e.tsl.drift.distance_ratio.len(),
-                steps: ctx.settings().eval.steps,
+                steps: ctx.settings().eval().steps,
                 horizon: record.horizon,
                 steering: SteeringEvals::of(e).map(SteeringSummary::new).transpose()?,
             },

@@ -1,4 +1,4 @@
-//! The stages of a Circle run, in the paper's order: IK expert -> teacher VAE -> each student's
+//! The stages of a planar run, in the paper's order: IK expert -> teacher VAE -> each student's
 //! transfer (and, for Sect. 6.3's comparison, its direct VAE) -> evaluation. Each reads what the
 //! stage before it wrote in the run folder and writes its own files and a record of what it
 //! measured; `tsl run` runs them in turn as every arm task's ([`tsl_arm_task::run_stages`]).

@@ -7,7 +7,8 @@ use tsl_envs::Arm;
 use tsl_transfer::TransferError;
 use tsl_transfer::decode_rollout;
 
-use crate::transfer::CircleTransfer;
+use crate::region::PlanarRegion;
+use crate::transfer::PlanarTransfer;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct DriftReport {
@@ -23,8 +24,8 @@ pub struct DriftReport {
 /// `task.teacher`) on `samples` starts in `task.region`, `steps` actions each, codes
 /// z ~ N(0, I). The same seed gives the same starts and codes for every student, so students are
 /// compared on identical cases.
-pub fn evaluate_drift(
-    trial: &Trial<'_, CircleTransfer>,
+pub fn evaluate_drift<R: PlanarRegion>(
+    trial: &Trial<'_, PlanarTransfer<R>>,
     (samples, steps): (usize, usize),
     keep_examples: usize,
 ) -> Result<DriftReport, TransferError> {

@@ -1,4 +1,4 @@
-//! Steering for seconds in a Circle run (beyond the paper): the summary block of each student
+//! Steering for seconds in a planar run (beyond the paper): the summary block of each student
 //! and the figure of the effector distance against time.
 
 use anyhow::Result;

@@ -1,4 +1,4 @@
-//! The Circle task as a [`TransferTask`]: the decoder state is the joint angles, the step is
+//! A planar task as a [`TransferTask`]: the decoder state is the joint angles, the step is
 //! q' = q + dt a, and the loss compares effector positions (Eq. 11-12).
 //!
 //! Start pairs: the TSL only teaches when d_0 is small (Eq. 9), so pairs are built to start
@@ -30,7 +30,7 @@ use tsl_transfer::parallel_map;
 use tsl_transfer::{StartPool, TransferTask};
 use tsl_transfer::{effector_distance, tsl_loss};
 
-use crate::env::CircleTask;
+use crate::region::PlanarRegion;
 
 /// The name of the recorded part: the mean effector distance after the horizon, / L.
 pub const DISTANCE_RATIO: &str = "distance_ratio";
@@ -61,27 +61,25 @@ pub struct PoolSteering {
     pub hand: HandConfig,
 }
 
-/// The Circle transfer from `teacher` to `student` in `region`.
+/// The planar transfer from `teacher` to `student` in `region`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CircleTransfer {
-    pub region: CircleTask,
+pub struct PlanarTransfer<R> {
+    pub region: R,
     pub teacher: Arm,
     pub student: Arm,
     pub pool: PoolConfig,
 }
 
-impl CircleTransfer {
-    pub fn new(region: CircleTask, teacher: Arm, student: Arm, pool: PoolConfig) -> Self {
+impl<R: PlanarRegion> PlanarTransfer<R> {
+    pub fn new(region: R, teacher: Arm, student: Arm, pool: PoolConfig) -> Self {
         Self { region, teacher, student, pool }
     }
 
     /// Both arms' step: joint speeds, q' = q + dt a.
     pub fn motion(&self) -> JointMotion {
-        JointMotion::Velocity { dt: self.region.dt }
+        JointMotion::Velocity { dt: self.region.dt() }
     }
-}
 
-impl CircleTransfer {
     /// `size` teacher starts: points drawn in the region, reached by the teacher's IK.
     fn teacher_starts(&self, size: usize, rng: &mut Rng) -> Result<Vec<f64>, TransferError> {
         let arm = &self.teacher;
@@ -90,7 +88,7 @@ impl CircleTransfer {
     }
 }
 
-impl tsl_arm_task::ArmTransfer for CircleTransfer {
+impl<R: PlanarRegion> tsl_arm_task::ArmTransfer for PlanarTransfer<R> {
     type Pool = PoolConfig;
     type Arm = Arm;
     fn student_arm(&self) -> &Arm {
@@ -109,7 +107,7 @@ impl tsl_arm_task::ArmTransfer for CircleTransfer {
         self.teacher.dof()
     }
     fn dt(&self) -> f64 {
-        self.region.dt
+        self.region.dt()
     }
     /// Teacher starts in the task region, and the student's IK posture on each one's effector
     /// point (a planar arm's IK within its reach does not miss).
@@ -126,7 +124,7 @@ impl tsl_arm_task::ArmTransfer for CircleTransfer {
     }
 }
 
-impl TransferTask for CircleTransfer {
+impl<R: PlanarRegion> TransferTask for PlanarTransfer<R> {
     type Source = DenseMlp;
     /// The effector distance `[batch, 1]` (Eq. 5, 7, 11).
     type Terms = Tensor<2>;
@@ -157,7 +155,7 @@ impl TransferTask for CircleTransfer {
         let steered_pairs = config.steering.as_ref().map(|s| SteeredPairs {
             size: steered,
             hand: &s.hand,
-            dt: self.region.dt,
+            dt: self.region.dt(),
             max_steps: s.max_steps,
             inside: |q: &[f64]| self.region.contains(teacher_arm.chain.effector(q), teacher_arm.total_length()),
         });

@@ -20,7 +20,8 @@ use tsl_transfer::JointMotion;
 use tsl_transfer::TransferError;
 use tsl_transfer::parallel_steered;
 
-use crate::transfer::CircleTransfer;
+use crate::region::PlanarRegion;
+use crate::transfer::PlanarTransfer;
 
 /// What [`evaluate_steering`] measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,8 +59,8 @@ impl SteeringReport {
 /// Steers the trial's student (for `task.student`) and teacher (for `task.teacher`) with the same
 /// `samples` code sequences of `steps` steps from `hand`, from coinciding effector starts drawn
 /// in the task region. The same seed gives the same starts and codes for every student.
-pub fn evaluate_steering(
-    trial: &Trial<'_, CircleTransfer>,
+pub fn evaluate_steering<R: PlanarRegion>(
+    trial: &Trial<'_, PlanarTransfer<R>>,
     hand: &HandConfig,
     (samples, steps): (usize, usize),
 ) -> Result<SteeringReport, TransferError> {

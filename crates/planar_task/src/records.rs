@@ -7,8 +7,8 @@ pub use tsl_arm_task::VaeRecord;
 use crate::drift::DriftReport;
 use crate::steering::SteeringReport;
 
-/// The stages' context: a Circle run's.
-pub type Context = tsl_pipeline::Context<crate::config::Config>;
+/// The stages' context: a planar run's, of config `C`.
+pub type Context<C> = tsl_pipeline::Context<C>;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ExpertRecord {
@@ -17,10 +17,10 @@ pub struct ExpertRecord {
     pub seconds: f64,
 }
 
-/// A Circle transfer's record.
+/// A planar transfer's record.
 pub type TransferRecord = tsl_arm_task::TransferRecord<TransferCurves>;
 
-/// What a Circle transfer records beside the TSL loss.
+/// What a planar transfer records beside the TSL loss.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TransferCurves {
     /// Per step: the mean effector distance after the horizon / L.

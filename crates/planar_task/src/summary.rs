@@ -5,7 +5,7 @@ use tsl_report::Percentiles;
 
 use crate::steering_summary::SteeringSummary;
 
-/// A Circle run's `summary.json`.
+/// A planar run's `summary.json`.
 pub type Summary = tsl_arm_task::Summary<TeacherSummary, StudentSummary>;
 pub use tsl_arm_task::Timings;
 
