@@ -56,6 +56,24 @@ fn broken_steering_tables_are_refused_naming_the_field() {
     );
 }
 
+/// A planar config's own tables (the region, the pool, the arms) are refused in one line naming
+/// the table, as the planar skeleton checks them for every planar task.
+#[test]
+fn broken_planar_tables_are_refused_naming_the_table() {
+    assert_edits_refused(
+        "circle-small.toml",
+        &[
+            ("inner_radius = 0.5", "inner_radius = 0.9", "[circle]: inner_radius and outer_radius"),
+            ("dt = 0.05 ", "dt = -0.05 ", "[circle]: dt must be a positive number"),
+            ("dt = 0.05 ", "dt = 0.05\nradius = 1.0 ", "unknown field `radius`"),
+            ("speed = 0.3 ", "speed = -0.3 ", "[expert]"),
+            ("size = 2048", "size = 0", "[pool]: size must be at least 1"),
+            ("links = [0.25, 0.25, 0.25, 0.25]", "links = []", "[students.4r] `links`"),
+            ("links = [0.2, 0.2, 0.2, 0.2, 0.2]", "links = [0.2, -0.2]", "[teacher] `links`"),
+        ],
+    );
+}
+
 /// Tabletop's `[steering_training]` is the table Circle's is, checked alike; its pairs start
 /// within the pool's burn-in, so Circle's `max_steps` is refused. The expert's walk is checked
 /// as Circle's.

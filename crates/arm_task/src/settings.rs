@@ -143,6 +143,11 @@ impl SteeringTraining {
     }
 }
 
+/// The default of every arm task's `posture_gain`: an arm's pull to its rest posture, 1/s.
+pub fn default_posture_gain() -> f64 {
+    1.0
+}
+
 /// What the stages read of an arm: its name, its joints and its body (the numbers a dataset
 /// and a checkpoint are checked against).
 pub trait ArmBody {

@@ -1,10 +1,11 @@
 //! The planar arm tasks' skeleton: a planar chain's effector moves over a region of the plane,
 //! steered by z, and everything of such a task but its region and its expert's walk, written
 //! once. Circle is its instance; a new planar task gives a region ([`PlanarRegion`]), an IK
-//! expert and a config struct ([`PlanarSettings`]).
+//! expert and one line declaring its config ([`planar_config!`]).
 //!
-//! - [`region`]: what a planar task gives, its region; [`settings`]: what the stages read of its
-//!   config, its arms and their checks.
+//! - [`region`]: what a planar task gives, its region; [`config`]: the config struct every
+//!   planar task declares ([`planar_config!`]); [`settings`]: what the stages read of it, its
+//!   arms and their checks.
 //! - [`transfer`]: the [`tsl_transfer::TransferTask`] of a planar pair (Eq. 11-12 on the
 //!   effector), its start pools and the steering phase; [`drift`]: the Fig. 10 measurement;
 //!   [`steering`]: steering for seconds with a z that moves every step (beyond the paper).
@@ -17,6 +18,7 @@
 //! evaluation) and the task-independent crates: `envs`, `kinematics`, `models`, `transfer`,
 //! `report`, `assist`, `pipeline` and `rng`.
 
+pub mod config;
 pub mod drift;
 pub mod figures;
 pub mod live;

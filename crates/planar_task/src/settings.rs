@@ -89,12 +89,8 @@ pub struct RobotConfig {
     /// Rest angle of the non-base joints; absent: the bend that reaches the task's middle radius.
     #[serde(default)]
     pub posture_bend: Option<f64>,
-    #[serde(default = "default_posture_gain")]
+    #[serde(default = "tsl_arm_task::settings::default_posture_gain")]
     pub posture_gain: f64,
-}
-
-fn default_posture_gain() -> f64 {
-    1.0
 }
 
 /// `[teacher]`: the teacher's name and body.
@@ -105,7 +101,7 @@ pub struct TeacherRobot {
     pub links: Vec<f64>,
     #[serde(default)]
     pub posture_bend: Option<f64>,
-    #[serde(default = "default_posture_gain")]
+    #[serde(default = "tsl_arm_task::settings::default_posture_gain")]
     pub posture_gain: f64,
 }
 

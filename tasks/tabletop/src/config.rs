@@ -97,12 +97,8 @@ pub struct PoseLossConfig {
     #[serde(default)]
     pub posture_weight: f64,
     /// Gain of that pull, 1/s.
-    #[serde(default = "default_posture_gain")]
+    #[serde(default = "tsl_arm_task::settings::default_posture_gain")]
     pub posture_gain: f64,
-}
-
-fn default_posture_gain() -> f64 {
-    1.0
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
