@@ -193,19 +193,6 @@ fn a_students_own_bat_point_is_its_alone() {
     assert!(error.contains("middle") && error.contains("tennis.toml") && !error.contains('\n'), "{error}");
 }
 
-/// An own-state round's rate factor outside (0, 1] is refused naming the field.
-#[test]
-fn a_broken_own_state_rate_decay_is_refused_naming_the_field() {
-    assert_edits_refused(
-        "tennis-small.toml",
-        &[
-            ("max_gap = 0.1", "max_gap = 0.1\nlr_decay = 0.0", "[own_states] `lr_decay`"),
-            ("max_gap = 0.1", "max_gap = 0.1\nlr_decay = 1.5", "[own_states] `lr_decay`"),
-            ("max_gap = 0.1", "max_gap = 0.1\nlr_decay = nan", "[own_states] `lr_decay`"),
-        ],
-    );
-}
-
 /// A broken expert selection is refused in one line naming the table and the field.
 #[test]
 fn broken_expert_selections_are_refused_naming_the_field() {

@@ -87,20 +87,6 @@ pub struct OwnStates {
     /// Which teacher state labels each pair (`tsl_transfer::OwnStateLabel`).
     #[serde(default)]
     pub label: OwnStateLabelKind,
-    /// Each round's peak learning rate is `[transfer] optim.lr` times `lr_decay` to the round's
-    /// index (1, the default: every round starts at the transfer's peak). Left out of the
-    /// config's JSON at 1, so configs without it keep their hash.
-    #[serde(default = "one", skip_serializing_if = "is_one")]
-    pub lr_decay: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-#[allow(clippy::trivially_copy_pass_by_ref)] // serde's skip_serializing_if passes a reference
-fn is_one(x: &f64) -> bool {
-    *x == 1.0
 }
 
 /// `[own_states] label`: `"recorded"`, the teacher's state at the same step of its game (the pair
@@ -124,7 +110,6 @@ impl Default for OwnStates {
             games: 0,
             fresh_games: false,
             label: OwnStateLabelKind::Recorded,
-            lr_decay: 1.0,
         }
     }
 }
@@ -159,10 +144,6 @@ impl TennisRun {
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
         if o.steps == 0 || o.every == 0 || !(o.max_gap > 0.0) {
             bail!("[own_states]: steps and every must be at least 1 and max_gap > 0");
-        }
-        #[allow(clippy::neg_cmp_op_on_partial_ord)] // written so that NaN fails the check too
-        if !(o.lr_decay > 0.0 && o.lr_decay <= 1.0) {
-            bail!("[own_states] `lr_decay`: expected a factor in (0, 1], got {}", o.lr_decay);
         }
         if o.games > p.games {
             bail!("[own_states] `games`: {} replayed games, but [pool] plays only {}", o.games, p.games);

@@ -21,7 +21,7 @@ use tsl_transfer::{StartPool, TransferConfig, TransferTask, refine_student, trai
 
 use crate::agents::load_teacher_agent;
 use crate::assistive::agent::DecoderAgent;
-use crate::config::students::{OwnStateLabelKind, OwnStates};
+use crate::config::students::OwnStateLabelKind;
 use crate::env::play_games;
 use crate::paths::TennisPaths;
 use crate::records::Context;
@@ -254,14 +254,6 @@ struct Trained {
     training_seconds: f64,
 }
 
-/// Round `round`'s training settings (from 0): `[own_states] steps` steps from the transfer's
-/// peak learning rate times `lr_decay` to the round's index.
-fn round_training(transfer: &TransferConfig, own: &OwnStates, round: usize) -> TransferConfig {
-    let mut config = TransferConfig { steps: own.steps, ..transfer.clone() };
-    config.optim.lr *= own.lr_decay.powi(round as i32);
-    config
-}
-
 /// The own-state rounds of `[own_states]`: each replays the teacher's games on the current
 /// student, adds the pairs of the states it reached to `pool` and refines it; the last replay only
 /// measures the trained student. Returns it, each round's replay and the replays' time.
@@ -284,6 +276,7 @@ fn own_state_rounds(
     let Trained { mut student, mut history, mut training_seconds } = trained;
     let mut rounds = Vec::with_capacity(own.rounds);
     let (ready, _) = task.student_posture(&cfg.teacher_ready())?;
+    let round_config = TransferConfig { steps: own.steps, ..cfg.transfer.clone() };
     let mut replay_seconds = 0.0;
     for round in 0..=own.rounds {
         let replay = Instant::now();
@@ -308,9 +301,8 @@ fn own_state_rounds(
         replay_seconds += seconds(replay);
         let seed = ctx.seed_for(&format!("tennis own states {kind} {name} {round}"));
         let training = Instant::now();
-        let config = round_training(&cfg.transfer, own, round);
-        let refined =
-            refine_student(task, pool, &config, student, device, seed, &mut ctx.bars.clone()).with_context(context)?;
+        let refined = refine_student(task, pool, &round_config, student, device, seed, &mut ctx.bars.clone())
+            .with_context(context)?;
         student = refined.0;
         history.extend(refined.1);
         training_seconds += seconds(training);
@@ -355,22 +347,5 @@ mod tests {
         let warning = held_warning(&[round(294.0), round(22.0)]).expect("22 steps held warns");
         assert!(warning.contains("only 22 steps") && !warning.contains('\n'), "{warning}");
         assert_eq!(held_warning(&[round(HELD_WARNING_STEPS)]), None);
-    }
-
-    /// Each round trains `[own_states] steps` steps from the transfer's peak rate times
-    /// `lr_decay` to the round's index; at the default 1 every round starts at the peak.
-    #[test]
-    fn each_round_starts_at_the_decayed_peak_rate() {
-        let transfer = tsl_transfer::testing::small_transfer();
-        let own = OwnStates { steps: 700, lr_decay: 0.5, ..OwnStates::default() };
-        let lrs: Vec<f64> = (0..3).map(|r| round_training(&transfer, &own, r).optim.lr).collect();
-        assert_eq!(lrs, [transfer.optim.lr, transfer.optim.lr * 0.5, transfer.optim.lr * 0.25]);
-        let third = round_training(&transfer, &own, 2);
-        assert_eq!(
-            (third.steps, third.batch, third.optim.lr_final_ratio),
-            (700, transfer.batch, transfer.optim.lr_final_ratio)
-        );
-        let flat = OwnStates::default();
-        assert!((0..9).all(|r| round_training(&transfer, &flat, r).optim.lr == transfer.optim.lr));
     }
 }
