@@ -6,8 +6,9 @@
 /// `$region` of type `$Region` and whose `[expert]` is `$Expert` (with `validate()` and
 /// `dataset(&region, arm, seed, hash)`), and implements `ArmSettings`, [`PlanarSettings`] and
 /// `RunSettings` for it. The fields keep this order, which is the order a config is written in.
-/// A macro, not a generic struct: serde names a field by its Rust name, and a config keeps
-/// `#[serde(deny_unknown_fields)]`, which cannot be combined with `flatten`.
+/// The declaring crate depends on `serde` (the derives name it). A macro, not a generic struct:
+/// serde names a field by its Rust name, and a config keeps `#[serde(deny_unknown_fields)]`,
+/// which cannot be combined with `flatten`.
 ///
 /// [`PlanarSettings`]: crate::PlanarSettings
 #[macro_export]

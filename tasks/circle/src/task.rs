@@ -5,15 +5,17 @@ use std::path::Path;
 
 use anyhow::Result;
 use tsl_pipeline::{Overrides, Task, TaskRun};
+use tsl_planar_task::PlanarRegion;
 
 use crate::config::Config;
+use crate::env::CircleTask;
 
 /// The Circle task (`task = "circle"`, the default when a config names none).
 pub struct Circle;
 
 impl Task for Circle {
     fn name(&self) -> &'static str {
-        "circle"
+        CircleTask::NAME
     }
 
     fn open(&self, text: &str, path: &Path, o: Overrides) -> Result<Box<dyn TaskRun>> {
